@@ -1,0 +1,147 @@
+"""The design: a flat sheet outline with groups of grooves, a material and a protocol.
+
+Plain frozen dataclasses, all lengths in mm, angles in rad, times in s (see
+:mod:`groovemorph.units`). Coordinates: x along the sheet length, y across its width,
+z through the thickness; the sheet occupies 0 <= z <= thickness, ``side="top"`` grooves
+are cut from z = thickness downwards, ``side="bottom"`` ones from z = 0 upwards.
+Rectangles occupy [0, length] x [0, width]; annulus sectors are centred at the origin
+with the sector symmetric about the +y axis.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal, Union
+
+from ..materials import Material
+
+
+@dataclass(frozen=True)
+class Rectangle:
+    length: float
+    width: float
+    kind: Literal["rectangle"] = "rectangle"
+
+
+@dataclass(frozen=True)
+class AnnulusSector:
+    """Annulus sector between ``inner_radius`` and ``outer_radius`` over ``angle`` (theta_a,
+    Fig. 4A), centred at the origin, symmetric about +y (uncut, Fig. 4F). A cut sector
+    (Fig. 4E) replaces the outer arc by the circle through three points ``outer_circle``,
+    e.g. ((0, 36), (24, 0), (-24, 0)) mm."""
+
+    inner_radius: float
+    outer_radius: float
+    angle: float
+    outer_circle: tuple[tuple[float, float], ...] | None = None
+    kind: Literal["annulus_sector"] = "annulus_sector"
+
+
+@dataclass(frozen=True)
+class Polygon:
+    """Closed polygon (counter-clockwise or not), points in mm; ``source`` records the file
+    it came from (SVG/DXF) if any."""
+
+    points: tuple[tuple[float, float], ...]
+    source: str | None = None
+    kind: Literal["polygon"] = "polygon"
+
+
+Outline = Union[Rectangle, AnnulusSector, Polygon]
+
+
+@dataclass(frozen=True)
+class Sheet:
+    outline: Outline
+    thickness: float
+
+
+@dataclass(frozen=True)
+class Region:
+    """Axis-aligned box in the sheet plane that clips a groove group (mm)."""
+
+    xmin: float = float("-inf")
+    xmax: float = float("inf")
+    ymin: float = float("-inf")
+    ymax: float = float("inf")
+
+
+@dataclass(frozen=True)
+class GrooveGroup:
+    """One group of straight grooves on one face.
+
+    ``parallel``: lines at ``angle`` (beta, Fig. 3A) to the x (length) axis, period
+    ``width + gap`` measured perpendicular to the lines; the pattern is centred on the
+    outline and starts and ends with a full gap (unless ``count``/``offset`` say otherwise).
+    ``radial``: rays from ``center`` with angular period ``angular_period`` (Delta theta,
+    Eq. 3); groove width is constant, so the gap grows with radius; ``gap`` then is the gap
+    at the inner radius if given instead of ``angular_period``.
+
+    ``width`` is the opening at the face; with ``wall_tilt`` > 0 the walls lean inwards
+    and the groove bottom is ``width - 2 depth tan(wall_tilt)`` wide (frustum, Fig. 2C).
+    """
+
+    pattern: Literal["parallel", "radial"]
+    side: Literal["top", "bottom"]
+    width: float
+    depth: float
+    gap: float | None = None
+    angle: float = 1.5707963267948966
+    wall_tilt: float = 0.0
+    angular_period: float | None = None
+    count: int | None = None
+    offset: float = 0.0
+    center: tuple[float, float] = (0.0, 0.0)
+    region: Region | None = None
+
+    @property
+    def bottom_width(self) -> float:
+        import math
+
+        return self.width - 2.0 * self.depth * math.tan(self.wall_tilt)
+
+
+@dataclass(frozen=True)
+class Stage:
+    kind: Literal["swell", "deswell"]
+    duration: float
+    #: surface time scale t_d of Eq. 6 for this stage; None = the material's
+    t_d: float | None = None
+
+
+@dataclass(frozen=True)
+class Protocol:
+    stages: tuple[Stage, ...] = (Stage("swell", 600.0),)
+    #: width of the Fermi-Dirac smoothing at a stage switch [s]; None = t_d / 4
+    switch_width: float | None = None
+
+    @property
+    def end_time(self) -> float:
+        return sum(s.duration for s in self.stages)
+
+
+@dataclass(frozen=True)
+class Symmetry:
+    """Which mirror planes to cut the model at (half/quarter models): x = mid-length
+    plane, y = mid-width plane (rectangles only)."""
+
+    x: bool = False
+    y: bool = False
+
+
+@dataclass(frozen=True)
+class MeshSettings:
+    size: float | None = None          #: global element size [mm]; None = automatic
+    groove_size: float | None = None   #: size in and around grooves [mm]; None = automatic
+
+
+@dataclass(frozen=True)
+class Design:
+    material: Material
+    sheet: Sheet
+    grooves: tuple[GrooveGroup, ...] = ()
+    protocol: Protocol = field(default_factory=Protocol)
+    symmetry: Symmetry = field(default_factory=Symmetry)
+    mesh: MeshSettings = field(default_factory=MeshSettings)
+    name: str = "design"
+    #: minimum wall (solid material between neighbouring grooves) allowed [mm]
+    min_wall: float = 0.1

@@ -1,0 +1,41 @@
+"""User-facing errors: each carries a one-line message the CLI prints as is (exit code 2)."""
+
+
+class GroovemorphError(Exception):
+    """Base class: ``str(err)`` is a complete one-line message for the user."""
+
+
+class UnitError(GroovemorphError):
+    """A quantity without a unit, with an unknown unit, or of the wrong dimension."""
+
+
+class DesignError(GroovemorphError):
+    """A design that cannot be built. ``problems`` lists every problem found, not just the first."""
+
+    def __init__(self, problems):
+        if isinstance(problems, str):
+            problems = [problems]
+        self.problems = list(problems)
+        super().__init__("; ".join(self.problems))
+
+    def __str__(self):
+        if len(self.problems) == 1:
+            return self.problems[0]
+        return f"{len(self.problems)} problems:\n" + "\n".join(f"  - {p}" for p in self.problems)
+
+
+class MaterialError(GroovemorphError):
+    """Unknown material preset or an invalid parameter set."""
+
+
+class MeshError(GroovemorphError):
+    """The geometry kernel or mesher failed on a design that passed validation."""
+
+
+class ConvergenceError(GroovemorphError):
+    """The solver gave up. ``time`` is where, ``reason`` why; results up to ``time`` are kept."""
+
+    def __init__(self, message, time=None, reason=None):
+        self.time = time
+        self.reason = reason
+        super().__init__(message)

@@ -1,0 +1,104 @@
+"""The one place where units are handled.
+
+Internal unit system (stated once, used everywhere inside groovemorph):
+
+    length  mm        time  s        stress / energy density  MPa (= N/mm^2 = mJ/mm^3)
+    amount  mol       temperature K  angle  rad
+
+Derived: diffusivity mm^2/s, molar volume mm^3/mol, chemical potential per
+molar volume (mu - mu0)/Omega in MPa, gas constant R = 8314.462618 mJ/(mol K).
+Design and material files carry units as strings ("1.5 mm", "90 deg", "2e-9 m^2/s");
+``parse`` turns them into floats in these units.
+"""
+from __future__ import annotations
+
+import math
+import re
+
+import pint
+
+ureg = pint.UnitRegistry()
+ureg.formatter.default_format = "~P"  # pint >= 0.24
+
+#: internal unit for each physical kind used in design/material files
+INTERNAL = {
+    "length": "mm",
+    "time": "s",
+    "angle": "rad",
+    "stress": "MPa",
+    "diffusivity": "mm**2/s",
+    "molar_volume": "mm**3/mol",
+    "temperature": "K",
+    "curvature": "1/mm",
+    "dimensionless": "",
+}
+
+#: gas constant in internal units, mJ/(mol K)
+GAS_CONSTANT = 8314.462618
+
+
+def _dimensionality(kind):
+    return ureg.Quantity(1, INTERNAL[kind]).dimensionality
+
+
+def parse(value, kind: str, key: str = "value") -> float:
+    """Parse ``value`` ("1.5 mm") as a quantity of ``kind`` and return it in internal units.
+
+    ``key`` names the entry in error messages. Raises :class:`UnitError` for a bare
+    number (except for ``kind='dimensionless'``), an unknown unit, a wrong dimension or
+    a non-finite value.
+    """
+    from .errors import UnitError
+
+    if kind not in INTERNAL:
+        raise ValueError(f"unknown quantity kind {kind!r}")
+    if kind == "dimensionless":
+        if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+            raise UnitError(f"{key}: expected a number, got {value!r}")
+        try:
+            x = float(ureg.Quantity(value).to("").magnitude) if isinstance(value, str) else float(value)
+        except Exception:
+            raise UnitError(f"{key}: {value!r} is not a dimensionless number") from None
+        if not math.isfinite(x):
+            raise UnitError(f"{key}: value {value!r} is not finite")
+        return x
+    unit = INTERNAL[kind]
+    if isinstance(value, bool) or isinstance(value, (int, float)):
+        raise UnitError(f"{key}: {value!r} has no unit; write it with one, e.g. \"{value} {_example_unit(kind)}\"")
+    if not isinstance(value, str):
+        raise UnitError(f"{key}: expected a quantity with a unit as a string, got {value!r}")
+    text = value.strip()
+    if kind == "temperature":
+        text = text.replace("°C", "degC").replace("° C", "degC")
+    try:
+        m = re.fullmatch(r"\s*([-+0-9.eE]+|nan|inf)\s*(.*)", text, flags=re.I)
+        q = ureg.Quantity(float(m.group(1)), m.group(2).strip() or "") if m else ureg.Quantity(text)
+    except Exception as exc:  # pint raises several error types
+        raise UnitError(f"{key}: cannot read {value!r} as a quantity ({type(exc).__name__}: {exc})") from None
+    if not isinstance(q, ureg.Quantity) or q.unitless:
+        raise UnitError(f"{key}: {value!r} has no unit; write it with one, e.g. \"{value} {_example_unit(kind)}\"")
+    if q.dimensionality != _dimensionality(kind):
+        article = "an" if kind[0] in "aeiou" else "a"
+        raise UnitError(f"{key}: {value!r} is not {article} {kind.replace('_', ' ')} "
+                        f"(expected a unit like {_example_unit(kind)})")
+    x = float(q.to(unit).magnitude)
+    if not math.isfinite(x):
+        raise UnitError(f"{key}: value {value!r} is not finite")
+    return x
+
+
+def _example_unit(kind):
+    return {"length": "mm", "time": "s", "angle": "deg", "stress": "MPa", "diffusivity": "m^2/s",
+            "molar_volume": "m^3/mol", "temperature": "K", "curvature": "1/mm"}.get(kind, "")
+
+
+def format_quantity(x: float, kind: str, unit: str | None = None, digits: int = 12) -> str:
+    """Inverse of :func:`parse`: float in internal units -> string with a unit ("1.5 mm")."""
+    unit = unit or {"angle": "deg"}.get(kind, INTERNAL[kind])
+    q = ureg.Quantity(x, INTERNAL[kind]).to(unit) if unit != INTERNAL[kind] else ureg.Quantity(x, unit)
+    mag = float(f"{q.magnitude:.{digits}g}")
+    if mag == int(mag) and abs(mag) < 1e15:
+        mag_s = str(int(mag))
+    else:
+        mag_s = repr(mag)
+    return f"{mag_s} {unit}".strip() if unit else mag_s
