@@ -72,7 +72,10 @@ def parse(value, kind: str, key: str = "value") -> float:
         text = text.replace("°C", "degC").replace("° C", "degC")
     try:
         m = re.fullmatch(r"\s*([-+0-9.eE]+|nan|inf)\s*(.*)", text, flags=re.I)
-        q = ureg.Quantity(float(m.group(1)), m.group(2).strip() or "") if m else ureg.Quantity(text)
+        unit_text = m.group(2).strip() if m else ""
+        if unit_text.startswith("/"):  # "0.078/mm" means 0.078 (1/mm)
+            unit_text = "1" + unit_text
+        q = ureg.Quantity(float(m.group(1)), unit_text) if m else ureg.Quantity(text)
     except Exception as exc:  # pint raises several error types
         raise UnitError(f"{key}: cannot read {value!r} as a quantity ({type(exc).__name__}: {exc})") from None
     if not isinstance(q, ureg.Quantity) or q.unitless:

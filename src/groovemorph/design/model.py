@@ -25,9 +25,10 @@ class Rectangle:
 @dataclass(frozen=True)
 class AnnulusSector:
     """Annulus sector between ``inner_radius`` and ``outer_radius`` over ``angle`` (theta_a,
-    Fig. 4A), centred at the origin, symmetric about +y (uncut, Fig. 4F). A cut sector
-    (Fig. 4E) replaces the outer arc by the circle through three points ``outer_circle``,
-    e.g. ((0, 36), (24, 0), (-24, 0)) mm."""
+    Fig. 4A, 0 < angle <= 2 pi; 2 pi is a full ring), centred at the origin, symmetric about
+    +y (uncut, Fig. 4F). A cut sector (Fig. 4E) is the uncut sector intersected with the
+    disk bounded by the circle through the three points ``outer_circle``, e.g.
+    ((0, 36), (24, 0), (-24, 0)) mm, which then replaces the outer arc."""
 
     inner_radius: float
     outer_radius: float
@@ -78,6 +79,15 @@ class GrooveGroup:
 
     ``width`` is the opening at the face; with ``wall_tilt`` > 0 the walls lean inwards
     and the groove bottom is ``width - 2 depth tan(wall_tilt)`` wide (frustum, Fig. 2C).
+
+    ``offset`` shifts the pattern: a length [mm] across the lines for ``parallel``, an angle
+    [rad] for ``radial``. ``inner_radius``/``outer_radius`` (radial only, mm from ``center``)
+    end the grooves with vertical caps; without them the outline ends them. The gap of a
+    radial group is measured at its inner radius: ``inner_radius`` if given, else the
+    distance from ``center`` to the outline (the inner radius of an annulus sector).
+    A groove is the straight prism of its trapezoid cross-section along its centre line,
+    clipped by vertical walls: outline, ``region`` and the radial caps (see
+    :mod:`groovemorph.design.layout`).
     """
 
     pattern: Literal["parallel", "radial"]
@@ -92,6 +102,8 @@ class GrooveGroup:
     offset: float = 0.0
     center: tuple[float, float] = (0.0, 0.0)
     region: Region | None = None
+    inner_radius: float | None = None
+    outer_radius: float | None = None
 
     @property
     def bottom_width(self) -> float:
@@ -111,7 +123,7 @@ class Stage:
 @dataclass(frozen=True)
 class Protocol:
     stages: tuple[Stage, ...] = (Stage("swell", 600.0),)
-    #: width of the Fermi-Dirac smoothing at a stage switch [s]; None = t_d / 4
+    #: width of the Fermi-Dirac smoothing at a stage switch [s]; None = t_d / 8
     switch_width: float | None = None
 
     @property

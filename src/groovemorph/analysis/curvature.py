@@ -1,0 +1,309 @@
+"""Strip bending curvature, measured as the lab does (Supplementary Text, "Measurement
+method for strip-based swelling tests"), plus a least-squares circle fit.
+
+Both measures take the deformed outline as an ordered (N, 2) array of section points
+(x, z) or an (N, 3) array, ordered along the strip (reference x increasing).
+
+SIGN CONVENTION (both measures): in the (x, z) plane, the raw curvature is positive when
+the tangent turns counter-clockwise while walking along increasing x (the ends rise: the
+top face z = thickness becomes concave). It is multiplied by ``side`` (+1 grooves on the top
+face, -1 on the bottom face), so a positive result always means *the grooved face became
+concave*. This module imports numpy only and is cheap enough to call every time step.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._coords import as_points, default_tol, is_section, thickness_column
+
+__all__ = ["EndTangentMeasure", "end_tangent_measure", "end_tangent_curvature", "circle_fit_curvature",
+           "strip_curvatures", "bottom_outline_indices", "bottom_outline", "planar_coordinates"]
+
+_TWO_PI = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class EndTangentMeasure:
+    """Result of :func:`end_tangent_measure`.
+
+    ``curvature`` [1/mm] = ``turning`` / ``window_distance``; ``bending_angle`` [rad] =
+    ``curvature * length``, the end-tangent angle extrapolated to the very ends of the
+    outline; ``length`` [mm] is the deformed length of the outline."""
+
+    curvature: float
+    bending_angle: float
+    turning: float
+    window_distance: float
+    length: float
+
+
+def planar_coordinates(points, plane: str = "fit") -> np.ndarray:
+    """Outline points -> in-plane (u, v) coordinates whose orientation matches (x, z).
+
+    (N, 2) input is returned as is (it already is (x, z)). For (N, 3): ``plane="xz"`` drops
+    y; ``plane="fit"`` (default) projects on the least-squares plane through the points, its
+    normal n oriented so that n . (-e_y) >= 0 (n = e_x x e_z for a strip bending in the x-z
+    plane, where the result equals ``"xz"``), u along the projection of e_x and v = n x u.
+    A (nearly) collinear outline has no plane; it falls back to ``"xz"`` (its turning is ~0
+    in any plane). A bending plane tilted about x by more than 90 degrees flips the sign.
+    """
+    p = as_points(points)
+    if p.shape[1] == 2:
+        return p
+    if plane == "xz":
+        return p[:, [0, 2]]
+    if plane != "fit":
+        raise ValueError(f"plane must be 'fit' or 'xz', got {plane!r}")
+    c = p - p.mean(axis=0)
+    _, s, vt = np.linalg.svd(c, full_matrices=False)
+    if len(s) < 3 or s[1] <= 1e-9 * max(s[0], 1e-300):
+        return p[:, [0, 2]]
+    n = vt[2]
+    if n[1] > 0:
+        n = -n
+    ex = np.array([1.0, 0.0, 0.0])
+    u = ex - n * (n @ ex)
+    if np.linalg.norm(u) < 1e-8:  # plane normal along x: use the chord direction instead
+        u = c[-1] - c[0]
+        u = u - n * (n @ u)
+    u /= np.linalg.norm(u)
+    v = np.cross(n, u)
+    return np.column_stack([c @ u, c @ v])
+
+
+def _clean(points, plane):
+    p = planar_coordinates(points, plane)
+    if len(p) < 2:
+        raise ValueError(f"outline needs at least 2 points, got {len(p)}")
+    seg = np.diff(p, axis=0)
+    ds = np.hypot(seg[:, 0], seg[:, 1])
+    keep = np.concatenate([[True], ds > 1e-12 * max(float(np.ptp(p, axis=0).max()), 1e-300)])
+    p = p[keep]
+    seg = np.diff(p, axis=0)
+    ds = np.hypot(seg[:, 0], seg[:, 1])
+    return p, np.concatenate([[0.0], np.cumsum(ds)])
+
+
+def _window_tangent(p, s):
+    """Unit least-squares direction of the points (oriented first -> last) and the arc-length
+    centre of the window: for a symmetric window on a circle it is the tangent there."""
+    c = p - p.mean(axis=0)
+    if len(p) == 2:
+        d = c[1] - c[0]
+    else:
+        d = np.linalg.svd(c, full_matrices=False)[2][0]
+        if d @ (p[-1] - p[0]) < 0:
+            d = -d
+    return d / np.linalg.norm(d), 0.5 * (s[0] + s[-1])
+
+
+def _unwrapped_turning(p, s, sa, sb):
+    """Tangent turning between arc lengths sa and sb from <= 64 chords, unwrapped: a coarse
+    but wrap-free estimate used to pick the 2 pi branch of the exact end-tangent angle."""
+    idx = np.unique(np.round(np.linspace(0, len(p) - 1, min(len(p) - 1, 64) + 1)).astype(int))
+    ch = p[idx[1:]] - p[idx[:-1]]
+    ang = np.unwrap(np.arctan2(ch[:, 1], ch[:, 0]))
+    smid = 0.5 * (s[idx[1:]] + s[idx[:-1]])
+    if len(ang) == 1:
+        return 0.0
+    return float(np.interp(sb, smid, ang) - np.interp(sa, smid, ang))
+
+
+def end_tangent_measure(points, side: int = +1, end_fraction: float = 0.05,
+                        plane: str = "fit") -> EndTangentMeasure:
+    """The paper's bending measure: angle between the end tangents of the deformed outline
+    divided by its deformed length (Supplementary Text), signed (module docstring).
+
+    Each end tangent is the least-squares line through the points of the first/last
+    ``end_fraction`` of the arc length (at least 2 points). That line is parallel to the
+    tangent at the centre of its window, so the turning angle is divided by the arc length
+    between the two window centres: exact for a circular arc, and for a non-uniform
+    curvature the mean curvature between the window centres (= the paper's angle / length
+    up to O(end_fraction)). The angle is unwrapped (cumulative turning, may exceed pi and
+    2 pi for a planar curve that coils, e.g. a ring closing on itself) as long as the
+    outline resolves it: 64 chords, each turning less than pi. A 3D helix projected on its
+    best plane is not a planar curve: use :func:`groovemorph.analysis.helix.fit_helix`.
+
+    points: (N, 2) section (x, z) or (N, 3) [mm], ordered along the strip. side: +1 top
+    grooves, -1 bottom. plane: see :func:`planar_coordinates`. Returns curvature in 1/mm.
+    """
+    if side not in (1, -1):
+        raise ValueError(f"side must be +1 or -1, got {side!r}")
+    if not 0.0 < end_fraction <= 0.5:
+        raise ValueError(f"end_fraction must lie in (0, 0.5], got {end_fraction}")
+    p, s = _clean(points, plane)
+    length = float(s[-1])
+    if len(p) < 3:
+        return EndTangentMeasure(0.0, 0.0, 0.0, 0.0, length)
+    k0 = max(2, int(np.count_nonzero(s <= end_fraction * length)))
+    k1 = max(2, int(np.count_nonzero(s >= (1.0 - end_fraction) * length)))
+    ta, sa = _window_tangent(p[:k0], s[:k0])
+    tb, sb = _window_tangent(p[-k1:], s[-k1:])
+    dist = sb - sa
+    if dist <= 0.0:
+        return EndTangentMeasure(0.0, 0.0, 0.0, 0.0, length)
+    wrapped = math.atan2(ta[0] * tb[1] - ta[1] * tb[0], ta @ tb)
+    coarse = _unwrapped_turning(p, s, sa, sb)
+    turning = wrapped + _TWO_PI * round((coarse - wrapped) / _TWO_PI)
+    kappa = side * turning / dist
+    return EndTangentMeasure(kappa, kappa * length, side * turning, dist, length)
+
+
+def end_tangent_curvature(points, side: int = +1, end_fraction: float = 0.05, plane: str = "fit") -> float:
+    """Signed end-tangent bending curvature [1/mm] (see :func:`end_tangent_measure`)."""
+    return end_tangent_measure(points, side, end_fraction, plane).curvature
+
+
+# ---------------------------------------------------------------- circle fit
+
+def _taubin(p):
+    """Algebraic circle fit (Taubin, via SVD as in Chernov's book). Returns (centre, radius)
+    or None for a line."""
+    c = p.mean(axis=0)
+    x, y = (p - c).T
+    z = x * x + y * y
+    zm = z.mean()
+    if zm <= 0:
+        return None
+    z0 = (z - zm) / (2.0 * math.sqrt(zm))
+    v = np.linalg.svd(np.column_stack([z0, x, y]), full_matrices=False)[2][-1]
+    a0 = v[0] / (2.0 * math.sqrt(zm))
+    if abs(a0) < 1e-9 / math.sqrt(zm):  # radius > 1e9 x the point spread: a line
+        return None
+    a3 = -zm * a0
+    centre = -v[1:3] / (2.0 * a0) + c
+    r = math.sqrt(max(v[1] ** 2 + v[2] ** 2 - 4 * a0 * a3, 0.0)) / (2.0 * abs(a0))
+    return centre, r
+
+
+def _circle_residuals(prm, w0):
+    """Geometric distances of points w0 (relative to a reference point) from the circle
+    through q = d n with unit tangent t = (cos phi, sin phi) there, left normal n and signed
+    curvature k (centre q + n / k). Smooth through k = 0 (a line); Jacobian analytic."""
+    k, phi, d = prm
+    t = np.array([math.cos(phi), math.sin(phi)])
+    n = np.array([-t[1], t[0]])
+    w = w0 - d * n
+    wn, wt = w @ n, w @ t
+    ww = wn * wn + wt * wt
+    a = k * ww - 2.0 * wn
+    root = np.sqrt(np.maximum(1.0 + k * a, 0.0))
+    den = 1.0 + root
+    eps = a / den
+    root = np.maximum(root, 1e-12)
+    de_da = (den - a * k / (2 * root)) / den ** 2
+    de_dk = -a * a / (2 * root * den ** 2)
+    jac = np.column_stack([de_da * ww + de_dk,
+                           de_da * 2.0 * wt * (1.0 + k * d),
+                           de_da * (2.0 - 2.0 * k * wn)])
+    return eps, jac
+
+
+def circle_fit_curvature(points, side: int = +1, plane: str = "fit") -> float:
+    """Signed curvature [1/mm] of the least-squares (geometric) circle through the whole
+    outline: Taubin algebraic fit for the start, then Levenberg-Marquardt on the true
+    point-circle distances in a (curvature, direction, offset) parametrisation that
+    contains straight lines (k = 0), so a straight outline gives 0 without division by zero.
+    Sign as in the module docstring (ordering of the points gives the direction).
+    points: (N, 2) (x, z) or (N, 3) [mm], N >= 3 (fewer -> 0)."""
+    if side not in (1, -1):
+        raise ValueError(f"side must be +1 or -1, got {side!r}")
+    p, s = _clean(points, plane)
+    if len(p) < 3:
+        return 0.0
+    scale = float(np.sqrt(((p - p.mean(axis=0)) ** 2).sum(axis=1).mean()))
+    if scale <= 0:
+        return 0.0
+    q = p / scale
+    i = int(np.searchsorted(s, 0.5 * s[-1]))
+    i = min(max(i, 1), len(q) - 2)
+    q0 = q[i]
+    tan0 = q[i + 1] - q[i - 1]
+    phi = math.atan2(tan0[1], tan0[0])
+    k = 0.0
+    init = _taubin(q)
+    if init is not None:
+        centre, r = init
+        cross = tan0[0] * (centre[1] - q0[1]) - tan0[1] * (centre[0] - q0[0])
+        k = math.copysign(1.0 / r, cross) if r > 0 else 0.0
+    prm = np.array([k, phi, 0.0])
+    w0 = q - q0
+    eps, jac = _circle_residuals(prm, w0)
+    cost = eps @ eps
+    lam = 1e-3
+    for _ in range(100):
+        jtj = jac.T @ jac
+        g = jac.T @ eps
+        step = np.linalg.solve(jtj + lam * (np.diag(np.diag(jtj)) + 1e-12 * np.eye(3)), -g)
+        trial = prm + step
+        e2, j2 = _circle_residuals(trial, w0)
+        c2 = e2 @ e2
+        if c2 <= cost:
+            done = cost - c2 <= 1e-15 * max(cost, 1e-300) or np.abs(step).max() < 1e-13
+            prm, eps, jac, cost = trial, e2, j2, c2
+            lam = max(lam / 3.0, 1e-12)
+            if done:
+                break
+        else:
+            lam *= 4.0
+            if lam > 1e12:
+                break
+    k, phi = prm[0], prm[1]
+    if math.cos(phi) * tan0[0] + math.sin(phi) * tan0[1] < 0:  # fitted direction reversed
+        k = -k
+    return float(side * k / scale)
+
+
+def strip_curvatures(points, side: int = +1, end_fraction: float = 0.05) -> tuple[float, float]:
+    """(end-tangent curvature, circle-fit curvature) in 1/mm of one deformed outline: the two
+    columns ``curvature_per_mm`` and ``curvature_fit_per_mm`` of curvature.csv."""
+    return end_tangent_curvature(points, side, end_fraction), circle_fit_curvature(points, side)
+
+
+# ---------------------------------------------------------------- outline selection
+
+def bottom_outline_indices(points_ref, *, face: str = "bottom", line_y: float | None = None,
+                           tol: float | None = None) -> np.ndarray:
+    """Indices of the outline nodes of a strip, sorted by reference x (compute once, reuse
+    every step: ``deformed = points_ref[idx] + displacement[idx]``).
+
+    points_ref: reference vertices [mm], a 2D section (N, 2) (x, z) or (N, 3) (x, z, 0), or a
+    3D mesh (N, 3) (x, y, z). face: "bottom" (z = min, default) or "top" (z = max); for
+    bottom grooves the flat face is the top one. In 3D the nodes on the face line
+    y = ``line_y`` are taken (default: the smallest y, i.e. the edge y = 0 of the face, where
+    an unstructured mesh always has nodes; pass W/2 on a symmetry_y half model for the centre
+    line). ``tol``: plane tolerance [mm], default 1e-6 of the model size."""
+    p = as_points(points_ref, "points_ref")
+    tol = default_tol(p) if tol is None else tol
+    zc = thickness_column(p)
+    z = p[:, zc]
+    if face == "bottom":
+        mask = z <= z.min() + tol
+    elif face == "top":
+        mask = z >= z.max() - tol
+    else:
+        raise ValueError(f"face must be 'bottom' or 'top', got {face!r}")
+    if not is_section(p):
+        y = p[:, 1]
+        y0 = y[mask].min() if line_y is None else line_y
+        mask &= np.abs(y - y0) <= tol
+    idx = np.flatnonzero(mask)
+    if len(idx) < 2:
+        raise ValueError(f"found {len(idx)} outline node(s) on the {face} face; need at least 2")
+    return idx[np.argsort(p[idx, 0], kind="stable")]
+
+
+def bottom_outline(points_ref, displacement, **kw) -> np.ndarray:
+    """Deformed outline of a strip (see :func:`bottom_outline_indices` for the keywords):
+    (M, 2) deformed (x, z) for a section, (M, 3) for a 3D mesh, ordered by reference x.
+    displacement: same shape as points_ref (or 3 columns for a 2-column section) [mm]."""
+    p = as_points(points_ref, "points_ref")
+    u = np.asarray(displacement, dtype=float)
+    if u.shape[0] != p.shape[0]:
+        raise ValueError(f"displacement has {u.shape[0]} rows, points_ref {p.shape[0]}")
+    idx = bottom_outline_indices(p, **kw)
+    ncol = 2 if is_section(p) else 3
+    return p[idx, :ncol] + u[idx, :ncol]

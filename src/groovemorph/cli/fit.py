@@ -1,0 +1,87 @@
+"""``groovemorph fit KIND ...``: calibrate material parameters from measurements.
+
+    groovemorph fit compression DATA.csv [--out DIR] [--json] [--material-out material.toml]
+
+Each KIND is one entry of ``KINDS``: name -> (help, add_args(parser), run(args) -> int).
+Adding a kind (e.g. ``swelling``) is one more entry; nothing else changes.
+"""
+from __future__ import annotations
+
+import json
+import os
+
+from ..errors import GroovemorphError
+
+NAME = "fit"
+HELP = "fit material parameters to measurements (compression: neo-Hookean C1, G, E)"
+
+
+def add_args(parser):
+    sub = parser.add_subparsers(dest="fit_kind", metavar="KIND", required=True)
+    for kind, (help_text, add, _run) in KINDS.items():
+        p = sub.add_parser(kind, help=help_text, description=help_text)
+        add(p)
+
+
+def run(args) -> int:
+    return KINDS[args.fit_kind][2](args)
+
+
+# --- compression (Methods Eq. 1) ---------------------------------------------------------
+
+def _add_compression(p):
+    p.add_argument("data", metavar="DATA.csv",
+                   help="CSV with a header: 'strain' (or 'strain_percent') and 'stress_<unit>', e.g. stress_MPa")
+    p.add_argument("--out", metavar="DIR",
+                   help="folder for <stem>_fit.json and <stem>_fit.png (default: the folder of DATA.csv)")
+    p.add_argument("--max-strain", type=float, default=0.08, help="fit window |strain| <= this (default 0.08)")
+    p.add_argument("--confidence", type=float, default=0.95, help="confidence level of the interval (default 0.95)")
+    p.add_argument("--material-out", metavar="TOML", help="write a material with G = 2 C1, K = 100 G")
+    p.add_argument("--base", default="pasta", help="preset for the other material parameters (default pasta)")
+    p.add_argument("--name", help="material name (default <base>-fit)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+
+def _run_compression(args) -> int:
+    from ..calibrate import fit_compression, material_from_fit, plot_compression_fit, read_compression_csv
+    from ..materials import save
+
+    data = read_compression_csv(args.data)
+    fit = fit_compression(data, max_strain=args.max_strain, confidence=args.confidence)
+    out_dir = args.out or os.path.dirname(os.path.abspath(args.data))
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as exc:
+        raise GroovemorphError(f"--out {out_dir}: cannot create folder ({exc.strerror})") from None
+    stem = os.path.splitext(os.path.basename(args.data))[0]
+    plot_path = os.path.join(out_dir, f"{stem}_fit.png")
+    json_path = os.path.join(out_dir, f"{stem}_fit.json")
+    plot_compression_fit(data, fit, plot_path)
+    result = {"data": os.path.abspath(args.data), **fit.to_dict(), "plot": plot_path}
+    if args.material_out:
+        material = material_from_fit(fit, base=args.base, name=args.name)
+        save(material, args.material_out)
+        result["material"] = os.path.abspath(args.material_out)
+    with open(json_path, "w", encoding="utf-8") as fh:
+        json.dump(result, fh, indent=2)
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    lo, hi = fit.C1_ci
+    pct = f"{100 * fit.confidence:g}%"
+    print(f"neo-Hookean fit (Methods Eq. 1) of {fit.n_points} points with |strain| <= {fit.max_strain:g}:")
+    print(f"  C1 = {fit.C1:.4g} MPa   ({pct} CI {lo:.4g} .. {hi:.4g})")
+    print(f"  G  = {fit.shear_modulus:.4g} MPa   ({pct} CI {2 * lo:.4g} .. {2 * hi:.4g})")
+    print(f"  E  = {fit.youngs_modulus:.4g} MPa   ({pct} CI {6 * lo:.4g} .. {6 * hi:.4g})")
+    print(f"  R^2 = {fit.r2:.5f}")
+    print(f"  plot: {plot_path}")
+    if args.material_out:
+        print(f"  material: {args.material_out}")
+    return 0
+
+
+#: fit kinds: name -> (help, add_args, run)
+KINDS = {
+    "compression": ("neo-Hookean C1 (G = 2 C1, E = 6 C1) from uniaxial compression, Methods Eq. 1",
+                    _add_compression, _run_compression),
+}

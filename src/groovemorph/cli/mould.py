@@ -1,0 +1,68 @@
+"""``groovemorph mould DESIGN.toml --out mould.stl``: a stamp (dough) or casting (PDMS) mould.
+
+    groovemorph mould design.toml --out stamp.stl [--kind stamp] [--side top|bottom]
+                      [--plate-thickness 3mm] [--margin 2mm] [--stopper-width 3mm]
+    groovemorph mould design.toml --out cast.3mf --kind cast [--wall 3mm] [--floor 3mm]
+
+The file is ready to print (plate on z = 0, ridges up; top-face layouts mirrored so the
+pressed or turned-over sheet carries the design's grooves; see groovemorph.fabricate.mould).
+"""
+from __future__ import annotations
+
+import json
+import os
+
+from ..errors import GroovemorphError
+from ..units import parse
+
+NAME = "mould"
+HELP = "stamp or casting mould for a design, as a watertight STL/3MF"
+
+
+def add_args(parser):
+    parser.add_argument("design", metavar="DESIGN.toml", help="the design")
+    parser.add_argument("--out", required=True, help="output file, .stl or .3mf")
+    parser.add_argument("--kind", choices=("stamp", "cast"), default="stamp",
+                        help="stamp: plate with ridges and depth stoppers (dough); cast: open box with ridges (PDMS)")
+    parser.add_argument("--side", choices=("top", "bottom"), help="stamp: which grooved face (double-sided designs)")
+    parser.add_argument("--plate-thickness", default="3 mm", help="stamp plate thickness (default 3 mm)")
+    parser.add_argument("--margin", default="2 mm", help="stamp: clearance outline to stoppers (default 2 mm)")
+    parser.add_argument("--stopper-width", default="3 mm", help="stamp: stopper bar width (default 3 mm)")
+    parser.add_argument("--wall", default="3 mm", help="cast: wall thickness (default 3 mm)")
+    parser.add_argument("--floor", help="cast: floor thickness (default: the wall thickness)")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+
+
+def run(args) -> int:
+    from ..design.io import load
+    from ..fabricate.mould import cast_mould, cast_volume, save_mould, stamp_mould, stamp_volume
+
+    design = load(args.design)
+    if args.kind == "stamp":
+        opts = {"plate_thickness": parse(args.plate_thickness, "length", "--plate-thickness"),
+                "margin": parse(args.margin, "length", "--margin"),
+                "stopper_width": parse(args.stopper_width, "length", "--stopper-width"),
+                "side": args.side}
+        mesh, volume = stamp_mould(design, **opts), stamp_volume(design, **opts)
+    else:
+        if args.side:
+            raise GroovemorphError("--side applies to stamps; a casting mould moulds the only grooved face")
+        opts = {"wall": parse(args.wall, "length", "--wall"),
+                "floor": None if args.floor is None else parse(args.floor, "length", "--floor")}
+        mesh, volume = cast_mould(design, **opts), cast_volume(design, **opts)
+    save_mould(mesh, args.out)
+    info = {"file": os.path.abspath(args.out), "kind": args.kind, "side": mesh.metadata["side"],
+            "mirrored_y": mesh.metadata["mirrored_y"], "volume_mm3": float(mesh.volume),
+            "analytic_volume_mm3": volume, "extents_mm": [float(v) for v in mesh.extents],
+            "watertight": bool(mesh.is_watertight), "triangles": int(len(mesh.faces))}
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return 0
+    ex = info["extents_mm"]
+    print(f"{args.kind} mould for {mesh.metadata['side']}-face grooves -> {args.out}")
+    print(f"  size {ex[0]:.4g} x {ex[1]:.4g} x {ex[2]:.4g} mm, volume {mesh.volume:.6g} mm^3 "
+          f"(analytic {volume:.6g}), {len(mesh.faces)} triangles, watertight: {mesh.is_watertight}")
+    if info["mirrored_y"]:
+        print("  layout mirrored in y: " + ("press it face down" if args.kind == "stamp"
+                                            else "turn the cast sheet over") + " to get the design's grooves")
+    return 0

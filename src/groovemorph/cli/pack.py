@@ -1,0 +1,42 @@
+"""``groovemorph pack RESULTS_DIR``: packing volume of the flat sheet vs the morphed shape.
+
+    groovemorph pack results/helix [--frame last|first|peak|N] [--width 5mm] [--json]
+
+Saving = 1 - V_flat / V_morphed for the axis-aligned box, the minimum oriented box and
+the convex hull (Applications: the paper reports 59-86 % for Fig. 6, up to 60 % for a helix).
+"""
+from __future__ import annotations
+
+import json
+
+from ..fabricate.pack import MEASURES, pack_results
+from ..units import parse
+
+NAME = "pack"
+HELP = "flat-pack saving: packing volume of the flat sheet vs the morphed shape"
+
+_LABEL = {"aabb": "axis-aligned box", "obb": "oriented box", "hull": "convex hull"}
+
+
+def add_args(parser):
+    parser.add_argument("results", metavar="RESULTS_DIR", help="folder written by groovemorph simulate")
+    parser.add_argument("--frame", default="last",
+                        help="morphed frame: last (default), first, peak (time of peak curvature) or an index")
+    parser.add_argument("--width", help="sheet width for extruding a 2D section (default: from the design)")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+
+
+def run(args) -> int:
+    width = None if args.width is None else parse(args.width, "length", "--width")
+    res = pack_results(args.results, frame=args.frame, width=width)
+    if args.json:
+        print(json.dumps(res.to_dict(), indent=2))
+        return 0
+    t = res.source.get("morphed_time_s")
+    when = f" at t = {t:g} s" if t is not None else ""
+    print(f"flat-pack saving, {res.source['flat_frame']} (flat) vs {res.source['morphed_frame']}{when}:")
+    print(f"  {'measure':<17} {'flat mm^3':>12} {'morphed mm^3':>13} {'saving':>8}")
+    for m in MEASURES:
+        print(f"  {_LABEL[m]:<17} {getattr(res.flat, m):12.5g} {getattr(res.morphed, m):13.5g} "
+              f"{100 * res.saving[m]:7.1f}%")
+    return 0

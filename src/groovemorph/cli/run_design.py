@@ -1,0 +1,54 @@
+"""Shared by simulate and demo: run a design into a folder, plot, print a one-screen summary."""
+from __future__ import annotations
+
+import dataclasses
+
+from ._common import print_json
+
+
+def shorten(design, end):
+    """The design with its protocol cut at ``end`` seconds."""
+    from ..design.model import Protocol
+
+    stages, t = [], 0.0
+    for st in design.protocol.stages:
+        if t >= end:
+            break
+        stages.append(dataclasses.replace(st, duration=min(st.duration, end - t)))
+        t += st.duration
+    return dataclasses.replace(design, protocol=Protocol(tuple(stages), design.protocol.switch_width))
+
+
+def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=False, quiet=False):
+    from ..physics.protocol import boundary_potential
+    from ..solve.simulate import SolverSettings, simulate
+    from ..viz.plots import plot_curvature
+
+    if end is not None:
+        design = shorten(design, end)
+    settings = SolverSettings(dim=dim, size=size, min_size=min_size)
+    result = simulate(design, settings, out=out, resume=resume, quiet=quiet)
+    starts = boundary_potential(design.material, design.protocol).stage_starts()[1:]
+    plot_curvature(result.times, result.curvature, result.curvature_fit, path=f"{out}/curvature.png",
+                   title=f"{design.name} ({design.material.name}, {dim}D)", stage_starts=starts)
+    return result
+
+
+def report(result, as_json=False) -> int:
+    s = result.summary
+    if as_json:
+        print_json(s)
+    else:
+        lines = [
+            f"status            {s['status']}" + (f": {s['error']}" if s["error"] else ""),
+            f"mesh              {s['dim']}D, {s['elements']} elements, {s['dofs']} dofs",
+            f"time              {s['reached_time_s']:.1f} of {s['end_time_s']:.1f} s in {s['steps']} steps, "
+            f"{s['newton_iterations']} Newton iterations ({s['rejected_steps']} rejected), wall {s['wall_time_s']:.1f} s",
+            f"peak curvature    {s['peak_curvature_per_mm']:.5f} /mm at t = {s['time_of_peak_s']:.1f} s "
+            f"(circle fit {s['peak_curvature_fit_per_mm']:.5f} /mm)",
+            f"most negative     {s['min_curvature_per_mm']:.5f} /mm at t = {s['time_of_min_s']:.1f} s",
+            f"final curvature   {s['final_curvature_per_mm']:.5f} /mm",
+            f"results           {result.out}/ (summary.json, curvature.csv, curvature.png, fields.pvd)",
+        ]
+        print("\n".join(lines))
+    return 0 if s["status"] == "ok" else 1

@@ -1,0 +1,29 @@
+"""groovemorph simulate DESIGN.toml --out DIR: the transient gel simulation of a design."""
+from __future__ import annotations
+
+NAME = "simulate"
+HELP = "simulate swelling/deswelling of a design; writes a results folder"
+
+
+def add_args(p):
+    from ._common import quantity
+
+    p.add_argument("design", help="design TOML file")
+    p.add_argument("--out", required=True, help="results folder")
+    p.add_argument("--dim", type=int, choices=(2, 3), default=2, help="2 = plane-strain section (default), 3 = solid")
+    p.add_argument("--size", type=quantity("length", "--size"), help="bulk element size, e.g. 0.25mm")
+    p.add_argument("--min-size", type=quantity("length", "--min-size"), help="element size at exposed faces (2D)")
+    p.add_argument("--end", type=quantity("time", "--end"), help="stop at this time (shortens the protocol)")
+    p.add_argument("--resume", action="store_true", help="continue from the folder's last checkpoint")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--json", action="store_true", help="print summary.json")
+
+
+def run(args) -> int:
+    from ..design import load
+    from .run_design import report, run_design
+
+    design = load(args.design)
+    result = run_design(design, args.out, dim=args.dim, size=args.size, min_size=args.min_size,
+                        end=args.end, resume=args.resume, quiet=args.quiet)
+    return report(result, as_json=args.json)

@@ -1,0 +1,376 @@
+"""Groove layout as pure geometry (mm, rad), shared by validation, the mesher and pictures.
+
+Every groove is a straight prism: its trapezoid cross-section (opening ``width`` at the
+face, ``bottom_width = width - 2 depth tan(wall_tilt)`` at ``depth``, Fig. 2C) swept along
+its centre line ``origin + t*direction`` for ``t_start <= t <= t_end``, and clipped by
+vertical walls: the outline, the group's region box, and a flat vertical cap at each
+``closed_*`` end (radial inner/outer radius). Ends that are not closed lie on or beyond
+the outline, so a mesher may extend the prism there freely.
+
+Local groove coordinates: ``t`` along ``direction``; ``s`` along ``normal`` (direction
+turned clockwise by 90 deg), 0 on the centre line. Top grooves open at z = thickness and go
+down to z = thickness - depth, bottom grooves open at z = 0 and go up to z = depth.
+
+Placement (Figs. 1B, 3A, 4A):
+- parallel: lines at angle beta to x, period ``width + gap`` across the lines, centred on
+  the extent of the outline (within the region) across the lines, with a full gap at both
+  ends; ``count`` fixes the number, ``offset`` shifts the pattern across the lines [mm].
+- radial: rays from ``center`` at angular period Delta theta (given, or (w + g)/r1 from the
+  gap g at the inner radius r1), centred on the angle the outline spans seen from the
+  centre, with a full gap (at r1) at both ends; a centre surrounded by the outline gets
+  grooves all round, the first on +y. ``offset`` shifts by an angle [rad].
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import shapely
+from shapely.geometry import Point
+
+from .integrate import chord_integral, polygon_weighted_area
+from .model import AnnulusSector, Design, GrooveGroup, Region
+from .shapes import clipped_outline, outline_area, outline_polygon
+
+_EPS = 1e-9
+#: tolerance of the arc polygons used for placement (mm); placement is exact for polygons
+PLACEMENT_TOL = 1e-5
+
+
+@dataclass(frozen=True)
+class Groove:
+    """One groove (see the module docstring for the geometry)."""
+
+    group: int
+    index: int
+    side: str
+    pattern: str
+    origin: tuple[float, float]      #: point of the centre line at t = 0 [mm]
+    direction: tuple[float, float]   #: unit vector along the groove
+    t_start: float                   #: [mm]
+    t_end: float                     #: [mm]
+    closed_start: bool               #: True: vertical cap at t_start; False: the outline ends it
+    closed_end: bool
+    width: float                     #: opening at the face [mm]
+    bottom_width: float              #: [mm]
+    depth: float                     #: [mm]
+    region: Region | None = None
+
+    @property
+    def normal(self) -> tuple[float, float]:
+        return (self.direction[1], -self.direction[0])
+
+    def point(self, t: float, s: float = 0.0) -> tuple[float, float]:
+        """Sheet-plane point at (t along, s across) [mm]."""
+        n = self.normal
+        return (self.origin[0] + t * self.direction[0] + s * n[0],
+                self.origin[1] + t * self.direction[1] + s * n[1])
+
+    def section(self) -> tuple[tuple[float, float], ...]:
+        """Cross-section as (s, depth below the face) corners [mm], opening first."""
+        w, b, d = self.width / 2, self.bottom_width / 2, self.depth
+        return ((-w, 0.0), (w, 0.0), (b, d), (-b, d))
+
+    def face_z(self, thickness: float) -> float:
+        """z of the face the groove opens on [mm]."""
+        return thickness if self.side == "top" else 0.0
+
+    def depth_at(self, s: float) -> float:
+        """Groove depth at offset s from the centre line [mm] (0 outside)."""
+        a = abs(s)
+        if a <= self.bottom_width / 2:
+            return self.depth
+        if a >= self.width / 2:
+            return 0.0
+        return self.depth * (self.width / 2 - a) / ((self.width - self.bottom_width) / 2)
+
+
+@dataclass(frozen=True)
+class GroupLayout:
+    """Placement of one group: its grooves and the placement problems found (one-line
+    messages naming the group; empty when the group fits)."""
+
+    group: int
+    grooves: tuple[Groove, ...]
+    problems: tuple[str, ...] = ()
+    period: float | None = None          #: parallel: width + gap [mm]; radial: Delta theta [rad]
+    inner_radius: float | None = None    #: radial: r1 where the gap is measured [mm]
+    extent: tuple[float, float] | None = None  #: across-line (mm) or angular (rad) span available
+    full_circle: bool = False
+    info: dict = field(default_factory=dict, compare=False)
+
+
+def label(i: int, g: GrooveGroup) -> str:
+    """How messages name a group: ``grooves[1] (top, parallel)``."""
+    return f"grooves[{i}] ({g.side}, {g.pattern})"
+
+
+def _fmt(x):
+    return f"{x:.6g}"
+
+
+# ---------------------------------------------------------------- placement
+
+
+def layout_group(design: Design, i: int) -> GroupLayout:
+    """Place the grooves of ``design.grooves[i]``."""
+    g = design.grooves[i]
+    area = clipped_outline(design.sheet.outline, g.region, PLACEMENT_TOL)
+    if area.is_empty or area.area <= 0:
+        where = "its region does not overlap the outline" if g.region else "the outline is empty"
+        return GroupLayout(i, (), (f"{label(i, g)}: no groove fits: {where}",))
+    if g.pattern == "parallel":
+        return _layout_parallel(design, i, g, area)
+    return _layout_radial(design, i, g, area)
+
+
+def _coords(geom):
+    for poly in getattr(geom, "geoms", [geom]):
+        if poly.geom_type != "Polygon" or poly.is_empty:
+            continue
+        yield from poly.exterior.coords
+
+
+def _unit(angle):
+    """(cos, sin) with rounding noise below 1e-15 removed (exact axes for 0/90/180 deg)."""
+    c, s = math.cos(angle), math.sin(angle)
+    if abs(c) < 1e-15:
+        return (0.0, math.copysign(1.0, s))
+    if abs(s) < 1e-15:
+        return (math.copysign(1.0, c), 0.0)
+    return (c, s)
+
+
+def _make(g, i, k, origin, direction, t0, t1, c0, c1):
+    return Groove(group=i, index=k, side=g.side, pattern=g.pattern, origin=origin,
+                  direction=direction, t_start=t0, t_end=t1, closed_start=c0, closed_end=c1,
+                  width=g.width, bottom_width=g.bottom_width, depth=g.depth, region=g.region)
+
+
+def _layout_parallel(design, i, g, area):
+    d = _unit(g.angle)
+    n = (d[1], -d[0])
+    pts = list(_coords(area))
+    ss = [n[0] * x + n[1] * y for x, y in pts]
+    ts = [d[0] * x + d[1] * y for x, y in pts]
+    smin, smax = min(ss), max(ss)
+    tmin, tmax = min(ts), max(ts)
+    w, gap = g.width, g.gap
+    period = w + gap
+    across = smax - smin
+    problems = []
+    if g.count is not None:
+        count = g.count
+    else:
+        count = int(math.floor((across - gap) / period + _EPS))
+    lay = dict(group=i, period=period, extent=(smin, smax))
+    if count < 1:
+        msg = (f"{label(i, g)}: no groove fits: the outline is {_fmt(across)} mm across the grooves, "
+               f"one groove with a gap on each side needs {_fmt(w + 2 * gap)} mm")
+        return GroupLayout(grooves=(), problems=(msg,), **lay)
+    mid = 0.5 * (smin + smax) + g.offset
+    span = count * period - gap
+    lo, hi = mid - span / 2, mid + span / 2
+    wall = design.min_wall
+    if (g.count is not None or g.offset != 0.0) and (lo < smin + wall - _EPS or hi > smax - wall + _EPS):
+        what = f"{count} grooves" + (f" shifted by {_fmt(g.offset)} mm" if g.offset else "")
+        problems.append(f"{label(i, g)}: grooves do not fit: {what} span {_fmt(span)} mm across the "
+                        f"lines, the outline offers {_fmt(across)} mm with a wall of at least "
+                        f"min_wall {_fmt(wall)} mm at each end")
+    grooves = []
+    for k in range(count):
+        s_k = mid + (k - (count - 1) / 2) * period
+        grooves.append(_make(g, i, k, (s_k * n[0], s_k * n[1]), d, tmin, tmax, False, False))
+    return GroupLayout(grooves=tuple(grooves), problems=tuple(problems), **lay)
+
+
+def _winding(coords, c):
+    total = 0.0
+    prev = math.atan2(coords[0][1] - c[1], coords[0][0] - c[0])
+    for x, y in coords[1:]:
+        a = math.atan2(y - c[1], x - c[0])
+        da = (a - prev + math.pi) % (2 * math.pi) - math.pi
+        total += da
+        prev = a
+    return total
+
+
+def _angular_extent(area, c):
+    """(full_circle, phi_min, phi_max) of the area seen from c."""
+    ref_pt = area.representative_point()
+    ref = math.atan2(ref_pt.y - c[1], ref_pt.x - c[0])
+    lo, hi = math.inf, -math.inf
+    for poly in getattr(area, "geoms", [area]):
+        if poly.geom_type != "Polygon" or poly.is_empty:
+            continue
+        coords = list(poly.exterior.coords)
+        if abs(_winding(coords, c)) > math.pi:
+            return True, ref - math.pi, ref + math.pi
+        a0 = math.atan2(coords[0][1] - c[1], coords[0][0] - c[0])
+        acc = ref + (a0 - ref + math.pi) % (2 * math.pi) - math.pi
+        prev = a0
+        for x, y in coords:
+            a = math.atan2(y - c[1], x - c[0])
+            acc += (a - prev + math.pi) % (2 * math.pi) - math.pi
+            prev = a
+            lo, hi = min(lo, acc), max(hi, acc)
+    return False, lo, hi
+
+
+def _layout_radial(design, i, g, area):
+    c = g.center
+    outline = design.sheet.outline
+    problems = []
+    inside = bool(area.covers(Point(c)))
+    if g.inner_radius is not None:
+        r1 = g.inner_radius
+    elif inside:
+        msg = (f"{label(i, g)}: center ({_fmt(c[0])} mm, {_fmt(c[1])} mm) lies on or inside the "
+               f"outline: give inner_radius, where the grooves start")
+        return GroupLayout(i, (), (msg,))
+    else:
+        r1 = area.distance(Point(c))
+        if isinstance(outline, AnnulusSector) and math.hypot(*c) < _EPS:
+            r1 = max(r1, outline.inner_radius)   # exact arc instead of its chords
+    if r1 <= 0:
+        return GroupLayout(i, (), (f"{label(i, g)}: the grooves would start at the center itself: "
+                                   f"give inner_radius > 0",))
+    dtheta = g.angular_period if g.angular_period is not None else (g.width + g.gap) / r1
+    gap_angle = dtheta - g.width / r1
+    full, phi_lo, phi_hi = _angular_extent(area, c)
+    if g.outer_radius is not None:
+        t_end, closed_end = g.outer_radius, True
+    else:
+        t_end = max(math.hypot(x - c[0], y - c[1]) for x, y in _coords(area)) + 1e-6
+        closed_end = False
+    lay = dict(group=i, period=dtheta, inner_radius=r1, full_circle=full,
+               extent=(phi_lo, phi_hi))
+    if gap_angle <= 0:
+        msg = (f"{label(i, g)}: neighbouring grooves overlap at the inner radius {_fmt(r1)} mm: "
+               f"angular period {_fmt(math.degrees(dtheta))} deg gives r1*dtheta = "
+               f"{_fmt(r1 * dtheta)} mm <= width {_fmt(g.width)} mm")
+        return GroupLayout(grooves=(), problems=(msg,), **lay)
+    wall = design.min_wall / r1
+    if full:
+        count = g.count if g.count is not None else int(math.floor(2 * math.pi / dtheta + _EPS))
+        start = math.pi / 2 + g.offset
+        angles = [start + k * dtheta for k in range(count)]
+        closing = 2 * math.pi - (count - 1) * dtheta - g.width / r1
+        if count >= 1 and closing < wall - _EPS:
+            problems.append(f"{label(i, g)}: grooves do not fit: {count} grooves at "
+                            f"{_fmt(math.degrees(dtheta))} deg leave {_fmt(closing * r1)} mm between "
+                            f"the last and the first at r1 = {_fmt(r1)} mm, below min_wall "
+                            f"{_fmt(design.min_wall)} mm")
+    else:
+        span_avail = phi_hi - phi_lo
+        count = g.count if g.count is not None else int(math.floor((span_avail - gap_angle) / dtheta + _EPS))
+        mid = 0.5 * (phi_lo + phi_hi) + g.offset
+        angles = [mid + (k - (count - 1) / 2) * dtheta for k in range(count)]
+        if count >= 1 and (g.count is not None or g.offset != 0.0):
+            span = (count - 1) * dtheta + g.width / r1
+            if mid - span / 2 < phi_lo + wall - _EPS or mid + span / 2 > phi_hi - wall + _EPS:
+                what = f"{count} grooves" + (f" shifted by {_fmt(math.degrees(g.offset))} deg" if g.offset else "")
+                problems.append(f"{label(i, g)}: grooves do not fit: {what} span "
+                                f"{_fmt(math.degrees(span))} deg at r1 = {_fmt(r1)} mm, the outline "
+                                f"offers {_fmt(math.degrees(span_avail))} deg with min_wall "
+                                f"{_fmt(design.min_wall)} mm at each end")
+    if count < 1:
+        msg = (f"{label(i, g)}: no groove fits: the outline spans {_fmt(math.degrees(phi_hi - phi_lo))} deg "
+               f"seen from the center, one groove with its gaps needs "
+               f"{_fmt(math.degrees(dtheta + gap_angle))} deg at r1 = {_fmt(r1)} mm")
+        return GroupLayout(grooves=(), problems=(msg,), **lay)
+    t_start = g.inner_radius if g.inner_radius is not None else 0.0
+    grooves = tuple(_make(g, i, k, tuple(c), _unit(a), t_start, t_end, True, closed_end)
+                    for k, a in enumerate(angles))
+    return GroupLayout(grooves=grooves, problems=tuple(problems), **lay)
+
+
+def layout(design: Design) -> list[GroupLayout]:
+    """Placement of every group, in design order."""
+    return [layout_group(design, i) for i in range(len(design.grooves))]
+
+
+def grooves(design: Design) -> list[Groove]:
+    """All grooves of the design (groups in order), as placed by :func:`layout`."""
+    return [gr for lay in layout(design) for gr in lay.grooves]
+
+
+# ---------------------------------------------------------------- footprints
+
+
+def _strip(gr: Groove, half_lo: float, half_hi: float, extent: float):
+    """Convex quadrilateral of offsets half_lo <= s <= half_hi, over the t-range (ends that are
+    not closed pushed out by ``extent``)."""
+    t0 = gr.t_start if gr.closed_start else gr.t_start - extent
+    t1 = gr.t_end if gr.closed_end else gr.t_end + extent
+    return shapely.Polygon([gr.point(t0, half_lo), gr.point(t1, half_lo),
+                            gr.point(t1, half_hi), gr.point(t0, half_hi)])
+
+
+def footprint(design: Design, gr: Groove, tol: float = 1e-3, half_lo=None, half_hi=None):
+    """The groove's opening on its face, clipped by outline, region and caps (a shapely
+    polygon or multipolygon [mm]; arcs within ``tol``). ``half_lo``/``half_hi`` select a band
+    of offsets instead of the full opening ``-width/2 .. width/2``."""
+    lo = -gr.width / 2 if half_lo is None else half_lo
+    hi = gr.width / 2 if half_hi is None else half_hi
+    area = clipped_outline(design.sheet.outline, gr.region, tol)
+    extent = 1.0 + math.sqrt(area.envelope.area) + abs(gr.t_end - gr.t_start)
+    out = area.intersection(_strip(gr, lo, hi, extent))
+    polys = [p for p in getattr(out, "geoms", [out]) if p.geom_type == "Polygon" and not p.is_empty]
+    if not polys:
+        return shapely.Polygon()
+    return polys[0] if len(polys) == 1 else shapely.MultiPolygon(polys)
+
+
+def footprints(design: Design, tol: float = 1e-3) -> list[tuple[Groove, object]]:
+    """Every groove with its clipped opening footprint (see :func:`footprint`)."""
+    return [(gr, footprint(design, gr, tol)) for gr in grooves(design)]
+
+
+# ---------------------------------------------------------------- volumes
+
+
+def _bands(gr: Groove):
+    """(s_lo, s_hi, a, b): depth = a + b*s on the band (trapezoid cross-section)."""
+    w2, b2, d = gr.width / 2, gr.bottom_width / 2, gr.depth
+    bands = [(-b2, b2, d, 0.0)]
+    if w2 - b2 > 1e-15:
+        slope = d / (w2 - b2)
+        bands += [(-w2, -b2, slope * w2, slope), (b2, w2, slope * w2, -slope)]
+    return bands
+
+
+def groove_volume(design: Design, gr: Groove) -> float:
+    """Exact volume removed by one groove [mm^3]: ``int depth(s) L(s) ds`` over the opening,
+    with L the clipped chord along the groove. Polygonal outlines: closed form on polygon
+    pieces (area and centroid); annulus sectors: adaptive quadrature over true arcs."""
+    outline = design.sheet.outline
+    if isinstance(outline, AnnulusSector):
+        t_lo = gr.t_start if gr.closed_start else -math.inf
+        t_hi = gr.t_end if gr.closed_end else math.inf
+        return chord_integral(outline, gr.region, gr.origin, gr.direction,
+                              (-gr.width / 2, gr.width / 2), weight=gr.depth_at,
+                              t_range=(t_lo, t_hi), kinks=(-gr.bottom_width / 2, gr.bottom_width / 2))
+    n = gr.normal
+    o_n = n[0] * gr.origin[0] + n[1] * gr.origin[1]
+    total = 0.0
+    for s_lo, s_hi, a, b in _bands(gr):
+        piece = footprint(design, gr, half_lo=s_lo, half_hi=s_hi)
+        total += polygon_weighted_area(piece, n, o_n, a, b)
+    return total
+
+
+def sheet_volume(design: Design) -> float:
+    """Volume of the ungrooved sheet [mm^3] (exact outline area times thickness)."""
+    return outline_area(design.sheet.outline) * design.sheet.thickness
+
+
+def analytic_volume(design: Design) -> float:
+    """Exact volume of the grooved solid [mm^3]: sheet minus every groove (grooves of a
+    valid design do not overlap each other; top and bottom ones never meet)."""
+    return sheet_volume(design) - sum(groove_volume(design, gr) for gr in grooves(design))
+
+
+def outline_shape(design: Design, tol: float = 1e-3):
+    """The sheet outline as a shapely polygon [mm] (arcs within ``tol``)."""
+    return outline_polygon(design.sheet.outline, tol)

@@ -1,0 +1,310 @@
+"""Design rules. Each problem is one line naming the offending table/group and value, e.g.
+``grooves[1] (top, parallel): depth 2 mm >= sheet thickness 2 mm``. :func:`validate`
+returns them all (empty list = valid design); loading a file raises them all at once."""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from shapely.ops import unary_union
+from shapely.validation import explain_validity
+
+from ..units import format_quantity
+from .layout import _bands, footprint, label, layout_group
+from .model import AnnulusSector, Design, GrooveGroup, Polygon, Rectangle
+from .shapes import circle_through, outline_polygon
+
+_AREA_EPS = 1e-9
+
+
+def _mm(x):
+    return format_quantity(x, "length", digits=6)
+
+
+def _deg(x):
+    return format_quantity(x, "angle", digits=6)
+
+
+def validate(design: Design) -> list[str]:
+    """Every rule broken by ``design``, as one-line messages (empty list if valid)."""
+    return collect_problems(design)
+
+
+def collect_problems(design: Design, indices=None, sheet_ok=True, protocol_ok=True) -> list[str]:
+    """:func:`validate` for a design read from a file: ``indices`` are the file's group numbers
+    of ``design.grooves``; ``sheet_ok``/``protocol_ok`` False skip rules whose table failed."""
+    indices = list(range(len(design.grooves))) if indices is None else list(indices)
+    problems = _non_finite(design)
+    if problems:
+        return problems
+    if design.min_wall < 0:
+        problems.append(f"design.min_wall: {_mm(design.min_wall)} must not be negative")
+    if sheet_ok:
+        sheet_problems = _sheet(design)
+        problems += sheet_problems
+        sheet_ok = not sheet_problems
+    good = []
+    for i, g in zip(indices, design.grooves):
+        local = _group(design, i, g, sheet_ok)
+        problems += local
+        if not local:
+            good.append(i)
+    if sheet_ok:
+        problems += _layout(design, indices, good)
+    if protocol_ok:
+        problems += _protocol(design.protocol)
+    problems += _mesh_and_symmetry(design, sheet_ok and len(good) == len(indices), indices)
+    return problems
+
+
+# ---------------------------------------------------------------- NaN / inf
+
+
+def _non_finite(obj, where="design"):
+    out = []
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        for f in dataclasses.fields(obj):
+            if where.endswith("region") and f.name in ("xmin", "xmax", "ymin", "ymax"):
+                v = getattr(obj, f.name)
+                if isinstance(v, float) and math.isnan(v):
+                    out.append(f"{where}.{f.name}: nan is not a number")
+                continue
+            out += _non_finite(getattr(obj, f.name), f"{where}.{f.name}")
+    elif isinstance(obj, (tuple, list)):
+        for k, v in enumerate(obj):
+            out += _non_finite(v, f"{where}[{k}]")
+    elif isinstance(obj, float) and not math.isfinite(obj):
+        out.append(f"{where}: {obj} is not finite")
+    return [p.replace("design.grooves[", "grooves[").replace("design.sheet.outline.", "sheet.")
+            .replace("design.sheet.", "sheet.").replace("design.protocol.", "protocol.")
+            .replace("design.mesh.", "mesh.") for p in out]
+
+
+# ---------------------------------------------------------------- sheet
+
+
+def _sheet(design):
+    s, o, out = design.sheet, design.sheet.outline, []
+    if s.thickness <= 0:
+        out.append(f"sheet.thickness: {_mm(s.thickness)} must be positive")
+    if isinstance(o, Rectangle):
+        for key in ("length", "width"):
+            if getattr(o, key) <= 0:
+                out.append(f"sheet.{key}: {_mm(getattr(o, key))} must be positive")
+    elif isinstance(o, AnnulusSector):
+        if o.inner_radius < 0:
+            out.append(f"sheet.inner_radius: {_mm(o.inner_radius)} must not be negative")
+        if o.outer_radius <= max(o.inner_radius, 0.0):
+            out.append(f"sheet.outer_radius: {_mm(o.outer_radius)} must exceed inner_radius {_mm(o.inner_radius)}")
+        if not 0 < o.angle <= 2 * math.pi + 1e-12:
+            out.append(f"sheet.angle: {_deg(o.angle)} must lie in (0, 360] deg")
+        if o.outer_circle is not None:
+            if len(o.outer_circle) != 3:
+                out.append(f"sheet.outer_circle: needs exactly 3 points, got {len(o.outer_circle)}")
+            else:
+                try:
+                    circle_through(o.outer_circle)
+                except ValueError:
+                    out.append("sheet.outer_circle: the three points are collinear, they define no circle")
+        if not out and outline_polygon(o).area <= 0:
+            out.append("sheet.outer_circle: the circle does not overlap the annulus sector")
+    elif isinstance(o, Polygon):
+        where = f"sheet ({o.source})" if o.source else "sheet.points"
+        if len(o.points) < 3:
+            out.append(f"{where}: a polygon needs at least 3 points, got {len(o.points)}")
+        else:
+            poly = outline_polygon(o)
+            if not poly.is_valid:
+                out.append(f"{where}: the polygon is not simple: {explain_validity(poly)}")
+            elif poly.area <= 0:
+                out.append(f"{where}: the polygon has no area")
+    return out
+
+
+# ---------------------------------------------------------------- one group
+
+
+def _group(design, i, g: GrooveGroup, sheet_ok):
+    lab, out = label(i, g), []
+    if g.pattern not in ("parallel", "radial"):
+        return [f"grooves[{i}].pattern: {g.pattern!r} is not parallel or radial"]
+    if g.side not in ("top", "bottom"):
+        out.append(f"grooves[{i}].side: {g.side!r} is not top or bottom")
+    for key in ("width", "depth"):
+        if getattr(g, key) <= 0:
+            out.append(f"{lab}: {key} {_mm(getattr(g, key))} must be positive")
+    if g.gap is not None and g.gap <= 0:
+        out.append(f"{lab}: gap {_mm(g.gap)} must be positive")
+    elif g.gap is not None and g.gap < design.min_wall:
+        out.append(f"{lab}: gap {_mm(g.gap)} leaves walls thinner than min_wall {_mm(design.min_wall)}")
+    if g.pattern == "parallel" and g.gap is None:
+        out.append(f"{lab}: parallel grooves need a gap")
+    if g.pattern == "radial" and g.gap is None and g.angular_period is None:
+        out.append(f"{lab}: radial grooves need gap (at the inner radius) or angular_period")
+    if g.angular_period is not None and not 0 < g.angular_period < 2 * math.pi:
+        out.append(f"{lab}: angular_period {_deg(g.angular_period)} must lie in (0, 360) deg")
+    if g.count is not None and g.count < 1:
+        out.append(f"{lab}: count {g.count} must be at least 1")
+    if not 0 <= g.wall_tilt < math.pi / 2:
+        out.append(f"{lab}: wall_tilt {_deg(g.wall_tilt)} must lie in [0, 90) deg")
+    elif g.width > 0 and g.depth > 0 and g.bottom_width <= 0:
+        out.append(f"{lab}: wall_tilt {_deg(g.wall_tilt)} closes the groove: bottom width "
+                   f"w - 2 d tan(tilt) = {_mm(g.bottom_width)} <= 0")
+    if sheet_ok and g.depth > 0:
+        h = design.sheet.thickness
+        if g.depth >= h:
+            out.append(f"{lab}: depth {_mm(g.depth)} >= sheet thickness {_mm(h)}")
+        elif h - g.depth < design.min_wall:
+            out.append(f"{lab}: depth {_mm(g.depth)} leaves a floor of {_mm(h - g.depth)} under the "
+                       f"grooves, thinner than min_wall {_mm(design.min_wall)}")
+    if g.region is not None:
+        r = g.region
+        if not r.xmin < r.xmax or not r.ymin < r.ymax:
+            out.append(f"{lab}: region is empty (needs xmin < xmax and ymin < ymax)")
+    if g.inner_radius is not None and g.inner_radius < 0:
+        out.append(f"{lab}: inner_radius {_mm(g.inner_radius)} must not be negative")
+    if g.outer_radius is not None and g.outer_radius <= (g.inner_radius or 0.0):
+        out.append(f"{lab}: outer_radius {_mm(g.outer_radius)} must exceed inner_radius {_mm(g.inner_radius or 0.0)}")
+    return out
+
+
+# ---------------------------------------------------------------- layout
+
+
+def _layout(design, indices, good):
+    out, prints = [], {}
+    pos = {i: k for k, i in enumerate(indices)}
+    for i in good:
+        k = pos[i]
+        lay = layout_group(design, k)
+        out += [p.replace(f"grooves[{k}]", f"grooves[{i}]", 1) for p in lay.problems]
+        if lay.problems:
+            continue
+        g = design.grooves[k]
+        fps = [footprint(design, gr) for gr in lay.grooves]
+        missing = [gr.index for gr, fp in zip(lay.grooves, fps) if fp.area <= _AREA_EPS]
+        if missing:
+            out.append(f"{label(i, g)}: groove(s) {', '.join(map(str, missing))} miss the outline")
+        if g.pattern == "radial" and len(fps) > 1:
+            pairs = list(zip(fps[:-1], fps[1:])) + ([(fps[-1], fps[0])] if lay.full_circle else [])
+            wall = min(a.distance(b) for a, b in pairs)
+            if wall < design.min_wall - 1e-9:
+                out.append(f"{label(i, g)}: neighbouring grooves leave walls of only {_mm(wall)} "
+                           f"(at the inner radius {_mm(lay.inner_radius)}), thinner than min_wall "
+                           f"{_mm(design.min_wall)}")
+        prints[i] = (g, lay.grooves, fps)
+    out += _between_groups(design, prints)
+    return out
+
+
+def _between_groups(design, prints):
+    out, keys = [], sorted(prints)
+    h, wall_min = design.sheet.thickness, design.min_wall
+    for a_pos, a in enumerate(keys):
+        for b in keys[a_pos + 1:]:
+            ga, gra, fpa = prints[a]
+            gb, grb, fpb = prints[b]
+            if ga.side == gb.side:
+                ua, ub = unary_union(fpa), unary_union(fpb)
+                overlap = ua.intersection(ub).area
+                if overlap > _AREA_EPS:
+                    out.append(f"{label(a, ga)} and {label(b, gb)}: grooves overlap on the {ga.side} face "
+                               f"({format_quantity(overlap, 'dimensionless', digits=4)} mm^2)")
+                else:
+                    dist = ua.distance(ub)
+                    if dist < wall_min - 1e-9:
+                        out.append(f"{label(a, ga)} and {label(b, gb)}: grooves leave a wall of only "
+                                   f"{_mm(dist)} between them, thinner than min_wall {_mm(wall_min)}")
+                continue
+            deepest = _deepest_crossing(design, gra, fpa, grb, fpb)
+            if deepest is None:
+                continue
+            if deepest >= h - 1e-12:
+                out.append(f"{label(a, ga)} and {label(b, gb)}: top and bottom grooves cut through where "
+                           f"they cross: depths {_mm(ga.depth)} + {_mm(gb.depth)} >= sheet thickness {_mm(h)}")
+            elif h - deepest < wall_min - 1e-12:
+                out.append(f"{label(a, ga)} and {label(b, gb)}: where top and bottom grooves cross they leave "
+                           f"{_mm(h - deepest)} of material, thinner than min_wall {_mm(wall_min)}")
+    return out
+
+
+def _deepest_crossing(design, gra, fpa, grb, fpb):
+    """Largest depth_a + depth_b over points where the footprints overlap (None if nowhere)."""
+    best = None
+    for ga, fa in zip(gra, fpa):
+        for gb, fb in zip(grb, fpb):
+            if not fa.intersects(fb) or fa.intersection(fb).area <= _AREA_EPS:
+                continue
+            for lo_a, hi_a, *_ in _bands(ga):
+                pa = footprint(design, ga, half_lo=lo_a, half_hi=hi_a)
+                for lo_b, hi_b, *_ in _bands(gb):
+                    piece = pa.intersection(footprint(design, gb, half_lo=lo_b, half_hi=hi_b))
+                    if piece.area <= _AREA_EPS:
+                        continue
+                    for poly in getattr(piece, "geoms", [piece]):
+                        if poly.geom_type != "Polygon":
+                            continue
+                        for x, y in poly.exterior.coords:
+                            d = ga.depth_at(_offset(ga, x, y)) + gb.depth_at(_offset(gb, x, y))
+                            best = d if best is None else max(best, d)
+    return best
+
+
+def _offset(gr, x, y):
+    n = gr.normal
+    return n[0] * (x - gr.origin[0]) + n[1] * (y - gr.origin[1])
+
+
+# ---------------------------------------------------------------- protocol, mesh, symmetry
+
+
+def _protocol(p):
+    out = []
+    if not p.stages:
+        out.append("protocol.stages: needs at least one stage (swell or deswell)")
+    for k, s in enumerate(p.stages):
+        where = f"protocol.stages[{k}]"
+        if s.kind not in ("swell", "deswell"):
+            out.append(f"{where}.kind: {s.kind!r} is not swell or deswell")
+        if s.duration <= 0:
+            out.append(f"{where}.duration: {format_quantity(s.duration, 'time')} must be positive")
+        if s.t_d is not None and s.t_d <= 0:
+            out.append(f"{where}.t_d: {format_quantity(s.t_d, 'time')} must be positive")
+    if p.switch_width is not None and p.switch_width <= 0:
+        out.append(f"protocol.switch_width: {format_quantity(p.switch_width, 'time')} must be positive")
+    return out
+
+
+def _mesh_and_symmetry(design, layout_ok, indices):
+    out = []
+    for key in ("size", "groove_size"):
+        v = getattr(design.mesh, key)
+        if v is not None and v <= 0:
+            out.append(f"mesh.{key}: {_mm(v)} must be positive")
+    sym = design.symmetry
+    if not (sym.x or sym.y):
+        return out
+    o = design.sheet.outline
+    if not isinstance(o, Rectangle):
+        return out + [f"symmetry: mirror planes need a rectangle outline, not {o.kind}"]
+    if not layout_ok:
+        return out
+    from .layout import grooves
+
+    prints = [(gr.side, footprint(design, gr)) for gr in grooves(design)]
+    for axis, on, mid in (("x", sym.x, o.length / 2), ("y", sym.y, o.width / 2)):
+        if not on:
+            continue
+        for side in ("top", "bottom"):
+            union = unary_union([fp for s, fp in prints if s == side])
+            if union.is_empty:
+                continue
+            from shapely import affinity
+
+            mirror = affinity.scale(union, xfact=-1 if axis == "x" else 1, yfact=-1 if axis == "y" else 1,
+                                    origin=(mid, 0) if axis == "x" else (0, mid))
+            if union.symmetric_difference(mirror).area > 1e-6 * max(union.area, 1e-12):
+                out.append(f"symmetry.{axis}: the {side} grooves are not mirror-symmetric about "
+                           f"{axis} = {_mm(mid)}, so a {'half' if not (sym.x and sym.y) else 'quarter'} "
+                           f"model would be wrong")
+    return out

@@ -1,0 +1,29 @@
+"""Built-in example designs, one per shape family of the paper (see README.md here).
+
+Installed as package data; ``examples/`` at the top of the repository links to these files.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import GroovemorphError
+
+_HERE = Path(__file__).resolve().parent
+
+
+def list_examples() -> list[str]:
+    """Names of the built-in example designs (file stems), sorted."""
+    return sorted(p.stem for p in _HERE.glob("*.toml"))
+
+
+def example_path(name: str) -> Path:
+    """Path of the built-in example ``name`` (with or without ``.toml``)."""
+    stem = name[:-5] if name.endswith(".toml") else name
+    path = _HERE / f"{stem}.toml"
+    if not path.is_file():
+        import difflib
+
+        hint = difflib.get_close_matches(stem, list_examples(), n=1)
+        more = f"; did you mean {hint[0]!r}?" if hint else ""
+        raise GroovemorphError(f"no built-in example {name!r} (examples: {', '.join(list_examples())}){more}")
+    return path

@@ -1,0 +1,294 @@
+"""Moulds for making a design (Methods "Fabrication", fig. S1): a stamp for dough, a
+casting mould for PDMS. Solids are built with manifold3d booleans, which guarantee a
+closed, oriented 2-manifold; the result is a :class:`trimesh.Trimesh` in mm, written as
+STL or 3MF by :func:`save_mould`.
+
+Ridges. Every groove of :func:`groovemorph.design.layout.grooves` becomes a ridge, its
+negative: the groove's trapezoid cross-section (``width`` at the face, ``bottom_width`` at
+``depth``; tilted walls make a trapezoid ridge, Fig. 2C) swept along the centre line and
+clipped by the same vertical walls as the groove (outline, region, radial caps). A
+ridge's volume therefore equals the groove's, :func:`groovemorph.design.layout.groove_volume`.
+
+Stamp (:func:`stamp_mould`). A plate ``plate_thickness`` thick whose face carries the
+ridges (height = groove depth d) over the outline, and two stopper bars, one each side in
+y, ``margin`` clear of the outline's bounding box, running the plate's length. Stopper
+height: the dough sheet (thickness h) lies on a table and the stamp is pressed face down
+until the stoppers rest on the table. The plate face is then at height s (the stopper
+height) and the ridge tips at s - d; the groove depth in the sheet is h - (s - d), which
+equals d for every press exactly when s = h. So the stoppers stand h (the sheet thickness)
+above the plate face, and at full press the face just meets the top of the sheet.
+
+Cast (:func:`cast_mould`). An open box: a floor ``floor`` thick and walls ``wall`` thick
+around a cavity of the sheet outline, h deep, with the ridges standing on the cavity floor.
+PDMS poured level with the rim is a sheet of thickness h whose grooves are on the face
+that lay on the floor, i.e. its *bottom* as cast. A design's top-face grooves are made by
+turning the cured sheet over; its bottom-face grooves come out as they are. A sheet with
+grooves on both faces needs a two-part mould (not made here).
+
+Orientation of the files: ready to print, plate/floor on z = 0, ridges pointing +z, the
+bounding box starting at the origin. For grooves on the design's *top* face the layout is
+mirrored in y (y -> -y), because a stamp is turned face down to press and a cast is turned
+over after demoulding; pressing/turning then puts every groove at its design position
+(x, y), with the same handedness (this matters for inclined grooves, Fig. 3). For
+*bottom*-face grooves nothing is mirrored: the dough is laid on the stamp (ridges up) and
+pressed down with a flat board until the board rests on the stoppers.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import DesignError, GroovemorphError
+
+#: how far ridges and stoppers reach into the plate below its face [mm], at most half the
+#: plate/floor thickness (so unions never meet on coplanar faces)
+_EMBED = 0.5
+
+
+def _manifold():
+    try:
+        import manifold3d
+    except ImportError:  # pragma: no cover - dependency missing
+        raise GroovemorphError("moulds need the manifold3d package: pip install manifold3d") from None
+    return manifold3d
+
+
+def _cross_section(geom):
+    """shapely (multi)polygon -> manifold3d CrossSection (holes kept, even-odd filling)."""
+    m3d = _manifold()
+    contours = []
+    for poly in getattr(geom, "geoms", [geom]):
+        if poly.geom_type != "Polygon" or poly.is_empty:
+            continue
+        for ring in [poly.exterior, *poly.interiors]:
+            contours.append(np.asarray(ring.coords, float)[:-1])
+    return m3d.CrossSection(contours, m3d.FillRule.EvenOdd)
+
+
+def _prism(geom, z0, z1):
+    """Vertical prism over a shapely polygon from z0 to z1."""
+    return _manifold().Manifold.extrude(_cross_section(geom), z1 - z0).translate((0.0, 0.0, z0))
+
+
+def _box(x0, y0, z0, x1, y1, z1):
+    return _manifold().Manifold.cube((x1 - x0, y1 - y0, z1 - z0)).translate((x0, y0, z0))
+
+
+def _grooves_on(design, side):
+    from ..design.layout import grooves
+
+    return [g for g in grooves(design) if g.side == side]
+
+
+def _ridge(groove, extent, embed):
+    """Convex ridge of one groove: face at z = 0, tip at z = depth, reaching ``embed`` below."""
+    t0 = groove.t_start if groove.closed_start else groove.t_start - extent
+    t1 = groove.t_end if groove.closed_end else groove.t_end + extent
+    w, b, d = groove.width / 2, groove.bottom_width / 2, groove.depth
+    pts = []
+    for t in (t0, t1):
+        for s, z in ((-w, -embed), (w, -embed), (-w, 0.0), (w, 0.0), (-b, d), (b, d)):
+            x, y = groove.point(t, s)
+            pts.append((x, y, z))
+    return _manifold().Manifold.hull_points(np.array(pts))
+
+
+def _ridges(design, side, tol, base):
+    """Union of the ridges of every groove on ``side``, clipped like the grooves (vertical
+    walls of outline and region); face at z = 0, pointing +z, on a base ``base`` mm thick."""
+    from ..design.shapes import clipped_outline
+
+    m3d = _manifold()
+    grooves = _grooves_on(design, side)
+    if not grooves:
+        raise DesignError(f"design {design.name!r}: no {side}-face groove fits in the outline")
+    top = max(g.depth for g in grooves) + 1.0
+    by_region = {}
+    for g in grooves:
+        by_region.setdefault(g.region, []).append(g)
+    parts = []
+    for region, group in by_region.items():
+        area = clipped_outline(design.sheet.outline, region, tol)
+        x0, y0, x1, y1 = area.bounds
+        extent = 1.0 + math.hypot(x1 - x0, y1 - y0)
+        embed = min(_EMBED, 0.5 * base)
+        ridges = m3d.Manifold.batch_boolean([_ridge(g, extent, embed) for g in group], m3d.OpType.Add)
+        parts.append(ridges ^ _prism(area, -2 * embed, top))
+    return m3d.Manifold.batch_boolean(parts, m3d.OpType.Add)
+
+
+def _sides(design):
+    sides = sorted({g.side for g in design.grooves})
+    if not sides:
+        raise DesignError(f"design {design.name!r} has no grooves: a mould would be a flat plate")
+    return sides
+
+
+def _stamp_side(design, side):
+    """The face a stamp is for: ``side`` if grooved, else the only grooved face."""
+    sides = _sides(design)
+    side = side or (sides[0] if len(sides) == 1 else None)
+    if side is None:
+        raise DesignError(f"design {design.name!r} has grooves on both faces: make one stamp per face "
+                          "(side='top' and side='bottom')")
+    if side not in sides:
+        raise DesignError(f"design {design.name!r} has no grooves on the {side} face")
+    return side
+
+
+def _check_depths(design, side):
+    h = design.sheet.thickness
+    bad = [f"grooves[{i}]: depth {g.depth:g} mm must be less than the sheet thickness {h:g} mm"
+           for i, g in enumerate(design.grooves) if g.side == side and not g.depth < h]
+    if bad:
+        raise DesignError(bad)
+
+
+def _finish(solid, side, kind, info):
+    """Mirror top-face layouts (see module docstring), put the box at the origin, -> Trimesh."""
+    import trimesh
+
+    if side == "top":
+        solid = solid.mirror((0.0, 1.0, 0.0))
+    (x0, y0, z0, _, _, _) = solid.bounding_box()
+    solid = solid.translate((-x0, -y0, -z0))
+    if solid.status().name != "NoError" or solid.is_empty():
+        raise GroovemorphError(f"{kind} mould: the geometry kernel failed ({solid.status().name})")
+    mesh = solid.to_mesh64()
+    out = trimesh.Trimesh(np.asarray(mesh.vert_properties, float)[:, :3], np.asarray(mesh.tri_verts),
+                          process=True)
+    out.metadata.update({"kind": kind, "side": side, "mirrored_y": side == "top", **info})
+    return out
+
+
+def stamp_mould(design, plate_thickness: float = 3.0, margin: float = 2.0, stopper_width: float = 3.0,
+                side: str | None = None, tol: float = 1e-3):
+    """Stamping mould for the grooves on one face (``side``; default: the only grooved face).
+
+    Plate ``plate_thickness`` [mm] under the outline's bounding box grown by ``margin`` [mm]
+    in x and by ``margin + stopper_width`` in y; ridges of groove depth; two stoppers
+    ``stopper_width`` wide and sheet-thickness high (see module docstring). Arcs of curved
+    outlines are polygons within ``tol`` [mm]. Returns a watertight trimesh [mm].
+    """
+    from ..design.shapes import outline_polygon
+
+    side = _stamp_side(design, side)
+    for name, v in (("plate_thickness", plate_thickness), ("stopper_width", stopper_width)):
+        if not v > 0:
+            raise GroovemorphError(f"stamp mould: {name} = {v!r} mm must be positive")
+    if not margin >= 0:
+        raise GroovemorphError(f"stamp mould: margin = {margin!r} mm must not be negative")
+    _check_depths(design, side)
+    h = design.sheet.thickness
+    x0, y0, x1, y1 = outline_polygon(design.sheet.outline, tol).bounds
+    X0, X1 = x0 - margin, x1 + margin
+    Y0, Y1 = y0 - margin - stopper_width, y1 + margin + stopper_width
+    plate = _box(X0, Y0, -plate_thickness, X1, Y1, 0.0)
+    embed = min(_EMBED, 0.5 * plate_thickness)
+    stoppers = (_box(X0, Y0, -embed, X1, Y0 + stopper_width, h)
+                + _box(X0, Y1 - stopper_width, -embed, X1, Y1, h))
+    solid = plate + stoppers + _ridges(design, side, tol, plate_thickness)
+    return _finish(solid, side, "stamp", {"plate_thickness": plate_thickness, "margin": margin,
+                                          "stopper_width": stopper_width, "stopper_height": h})
+
+
+def cast_mould(design, wall: float = 3.0, floor: float | None = None, tol: float = 1e-3):
+    """Open casting mould: the outline's bounding box grown by ``wall`` [mm], a floor
+    ``floor`` [mm] thick (default ``wall``), a cavity of the outline as deep as the sheet is
+    thick, ridges on the cavity floor (see module docstring for the orientation)."""
+    from ..design.shapes import outline_polygon
+
+    sides = _sides(design)
+    if len(sides) > 1:
+        raise DesignError(f"design {design.name!r} has grooves on both faces: a one-part casting mould "
+                          "makes one face only (stamp each face, or make a two-part mould)")
+    side = sides[0]
+    floor = wall if floor is None else floor
+    for name, v in (("wall", wall), ("floor", floor)):
+        if not v > 0:
+            raise GroovemorphError(f"cast mould: {name} = {v!r} mm must be positive")
+    _check_depths(design, side)
+    h = design.sheet.thickness
+    poly = outline_polygon(design.sheet.outline, tol)
+    x0, y0, x1, y1 = poly.bounds
+    block = _box(x0 - wall, y0 - wall, -floor, x1 + wall, y1 + wall, h)
+    solid = block - _prism(poly, 0.0, h + 1.0) + _ridges(design, side, tol, floor)
+    return _finish(solid, side, "cast", {"wall": wall, "floor": floor, "cavity_depth": h})
+
+
+# --- analytic volumes (for checks and for the material estimate) --------------------------
+
+def _ridge_volume(design, side):
+    from ..design.layout import groove_volume
+
+    return sum(groove_volume(design, g) for g in _grooves_on(design, side))
+
+
+def stamp_volume(design, plate_thickness: float = 3.0, margin: float = 2.0, stopper_width: float = 3.0,
+                 side: str | None = None, tol: float = 1e-3) -> float:
+    """Exact volume [mm^3] of :func:`stamp_mould` with the same arguments: plate + 2 stoppers
+    + ridges (each equal to its groove's volume)."""
+    from ..design.shapes import outline_polygon
+
+    side = _stamp_side(design, side)
+    x0, y0, x1, y1 = outline_polygon(design.sheet.outline, tol).bounds
+    lx, ly = x1 - x0 + 2 * margin, y1 - y0 + 2 * (margin + stopper_width)
+    return (lx * ly * plate_thickness + 2 * lx * stopper_width * design.sheet.thickness
+            + _ridge_volume(design, side))
+
+
+def cast_volume(design, wall: float = 3.0, floor: float | None = None, tol: float = 1e-3) -> float:
+    """Exact volume [mm^3] of :func:`cast_mould`: block - cavity + ridges (for curved
+    outlines the cavity is the arc polygon of the mould and the ridges use true arcs, which
+    differ by O(tol))."""
+    from ..design.shapes import outline_polygon
+
+    floor = wall if floor is None else floor
+    poly = outline_polygon(design.sheet.outline, tol)
+    x0, y0, x1, y1 = poly.bounds
+    h = design.sheet.thickness
+    block = (x1 - x0 + 2 * wall) * (y1 - y0 + 2 * wall) * (floor + h)
+    return block - poly.area * h + _ridge_volume(design, _sides(design)[0])
+
+
+# --- files ------------------------------------------------------------------------------------
+
+def save_mould(mesh, path) -> None:
+    """Write ``mesh`` [mm] as binary STL (``.stl``) or 3MF (``.3mf``, unit millimetre)."""
+    import os
+
+    ext = os.path.splitext(os.fspath(path))[1].lower()
+    if ext == ".stl":
+        mesh.export(path, file_type="stl")
+    elif ext == ".3mf":
+        _write_3mf(mesh, path)
+    else:
+        raise GroovemorphError(f"{path}: unknown mould format {ext!r} (use .stl or .3mf)")
+
+
+def _write_3mf(mesh, path) -> None:
+    """Minimal 3MF core package: one object, one build item, millimetres."""
+    import zipfile
+
+    verts = "".join(f'<vertex x="{x:.9g}" y="{y:.9g}" z="{z:.9g}"/>' for x, y, z in mesh.vertices)
+    tris = "".join(f'<triangle v1="{a}" v2="{b}" v3="{c}"/>' for a, b, c in mesh.faces)
+    model = ('<?xml version="1.0" encoding="UTF-8"?>\n'
+             '<model unit="millimeter" xml:lang="en-US" '
+             'xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02">'
+             '<resources><object id="1" type="model"><mesh>'
+             f'<vertices>{verts}</vertices><triangles>{tris}</triangles>'
+             '</mesh></object></resources><build><item objectid="1"/></build></model>')
+    types = ('<?xml version="1.0" encoding="UTF-8"?>\n'
+             '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
+             '<Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
+             '<Default Extension="model" ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/>'
+             '</Types>')
+    rels = ('<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
+            '<Relationship Target="/3D/3dmodel.model" Id="rel0" '
+            'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/></Relationships>')
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("[Content_Types].xml", types)
+        z.writestr("_rels/.rels", rels)
+        z.writestr("3D/3dmodel.model", model)

@@ -1,0 +1,213 @@
+"""Flat-pack savings (Applications: "59 to 86 %" space saved, "up to 60 %" for a helix).
+
+The packing volume of a piece is measured three ways, all in mm^3:
+
+- ``aabb``: the axis-aligned bounding box in the results' frame;
+- ``obb``:  the minimum-volume oriented bounding box (trimesh's search over the convex
+  hull's face directions, exact whenever a box face lies on a hull face -- true for plates
+  and prisms; never reported larger than the aabb);
+- ``hull``: the convex hull (the tightest a rigid piece can claim; no box packs it so well).
+
+The saving of packing the flat (as-made) sheet instead of the morphed shape is, for each
+measure, ``saving = 1 - V_flat / V_morphed`` (a fraction; x100 for %): 0.8 means the flat
+pieces need 80 % less space than the morphed ones. It is negative if the morphed shape
+packs tighter than the flat one.
+"""
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import GroovemorphError
+
+MEASURES = ("aabb", "obb", "hull")
+
+
+@dataclass(frozen=True)
+class PackingVolumes:
+    """Packing volumes [mm^3] of one point cloud and the box extents [mm] (sorted, largest first)."""
+
+    aabb: float
+    obb: float
+    hull: float
+    aabb_extents: tuple[float, float, float]
+    obb_extents: tuple[float, float, float]
+
+    def to_dict(self) -> dict:
+        return {"aabb_mm3": self.aabb, "obb_mm3": self.obb, "hull_mm3": self.hull,
+                "aabb_extents_mm": list(self.aabb_extents), "obb_extents_mm": list(self.obb_extents)}
+
+
+@dataclass(frozen=True)
+class PackSaving:
+    """Flat vs morphed packing volumes and ``saving[m] = 1 - flat.m / morphed.m`` per measure."""
+
+    flat: PackingVolumes
+    morphed: PackingVolumes
+    saving: dict
+    #: where the shapes came from (results folder, frame files and times, width used)
+    source: dict
+
+    def to_dict(self) -> dict:
+        return {"flat": self.flat.to_dict(), "morphed": self.morphed.to_dict(),
+                "saving": dict(self.saving),
+                "saving_percent": {m: 100.0 * v for m, v in self.saving.items()},
+                **self.source}
+
+
+def packing_volumes(points) -> PackingVolumes:
+    """Packing volumes of a 3D point cloud ``points`` (n, 3) [mm]."""
+    from scipy.spatial import ConvexHull, QhullError
+    from trimesh.bounds import oriented_bounds
+
+    pts = np.asarray(points, float)
+    if pts.ndim != 2 or pts.shape[1] != 3 or len(pts) < 4 or not np.all(np.isfinite(pts)):
+        raise GroovemorphError(f"packing volume needs at least 4 finite 3D points, got shape {pts.shape}")
+    ext = np.ptp(pts, axis=0)
+    aabb = float(np.prod(ext))
+    try:
+        hull = ConvexHull(pts)
+    except QhullError:
+        raise GroovemorphError("packing volume: the points are flat (no thickness); cannot make a 3D hull") from None
+    corners = pts[hull.vertices]
+    _, obb_ext = oriented_bounds(corners, angle_digits=6)
+    obb = float(np.prod(obb_ext))
+    if obb > aabb:
+        obb, obb_ext = aabb, ext
+    return PackingVolumes(aabb=aabb, obb=obb, hull=float(hull.volume),
+                          aabb_extents=tuple(sorted(map(float, ext), reverse=True)),
+                          obb_extents=tuple(sorted(map(float, obb_ext), reverse=True)))
+
+
+def pack_saving(flat_points, morphed_points, source: dict | None = None) -> PackSaving:
+    """Packing volumes of the flat and the morphed point clouds (n, 3) [mm] and the savings."""
+    flat = packing_volumes(flat_points)
+    morphed = packing_volumes(morphed_points)
+    saving = {m: 1.0 - getattr(flat, m) / getattr(morphed, m) for m in MEASURES}
+    return PackSaving(flat=flat, morphed=morphed, saving=saving, source=dict(source or {}))
+
+
+# --- results folders --------------------------------------------------------------------
+
+def _frames(results_dir):
+    from ..io.frames import read_pvd
+
+    pvd = os.path.join(results_dir, "fields.pvd")
+    if os.path.exists(pvd):
+        frames = sorted(read_pvd(pvd))
+    else:
+        names = sorted(f for f in os.listdir(results_dir) if f.startswith("fields_") and f.endswith(".vtu"))
+        frames = [(float("nan"), f) for f in names]
+    if not frames:
+        raise GroovemorphError(f"{results_dir}: no VTU frames (fields.pvd / fields_NNNNN.vtu)")
+    return frames
+
+
+def _summary(results_dir) -> dict:
+    path = os.path.join(results_dir, "summary.json")
+    if not os.path.exists(path):
+        return {}
+    with open(path, encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+def _sheet_size(results_dir, summary):
+    """(length, width) [mm] of a rectangular sheet (None otherwise) and the symmetry flags
+    (x, y) of the model, from design.toml, else summary.json's "design" tables."""
+    from ..design.io import from_dict, load
+
+    path = os.path.join(results_dir, "design.toml")
+    if os.path.exists(path):
+        design = load(path)
+    elif summary.get("design"):
+        design = from_dict(summary["design"])
+    else:
+        return None, None, (False, False)
+    outline = design.sheet.outline
+    return (getattr(outline, "length", None), getattr(outline, "width", None),
+            (bool(design.symmetry.x), bool(design.symmetry.y)))
+
+
+def _mirror(points, axis, plane):
+    """``points`` and their mirror images in the plane x_axis = ``plane``."""
+    mirrored = points.copy()
+    mirrored[:, axis] = 2.0 * plane - mirrored[:, axis]
+    return np.vstack([points, mirrored])
+
+
+def _extrude(section_points, width):
+    """2D plane-strain section points (x, z, 0) -> 3D (x, y, z) at y = 0 and y = width."""
+    x, z = section_points[:, 0], section_points[:, 1]
+    zero = np.zeros_like(x)
+    return np.vstack([np.column_stack([x, zero, z]), np.column_stack([x, zero + width, z])])
+
+
+def _frame_index(frames, frame, summary, results_dir) -> int:
+    """Index into ``frames`` of "last", "first", "peak" (nearest to time_of_peak_s) or an int."""
+    if frame == "last":
+        return len(frames) - 1
+    if frame == "first":
+        return 0
+    if frame == "peak":
+        t_peak = summary.get("time_of_peak_s")
+        if t_peak is None:
+            raise GroovemorphError(f"{results_dir}: summary.json has no time_of_peak_s for --frame peak")
+        return int(np.argmin([abs(t - t_peak) for t, _ in frames]))
+    try:
+        index = int(frame)
+    except (TypeError, ValueError):
+        index = None
+    if index is None or not -len(frames) <= index < len(frames):
+        raise GroovemorphError(f"frame {frame!r}: expected last, first, peak or an index "
+                               f"in [-{len(frames)}, {len(frames) - 1}]")
+    return index % len(frames)
+
+
+def pack_results(results_dir, frame="last", width: float | None = None) -> PackSaving:
+    """Flat-pack saving of a results folder (format: see the results-folder docs).
+
+    Flat shape: the reference (as-made) points of the first VTU frame. Morphed shape: the
+    deformed points (points + displacement) of ``frame``: "last" (default), "first",
+    "peak" (the frame nearest summary.json's time_of_peak_s) or an integer index.
+    A 2D plane-strain section is extruded by the sheet ``width`` [mm] (default: from
+    design.toml / summary.json; the out-of-plane stretch of plane strain is 1). Half or
+    quarter models (design symmetry x/y) are mirrored about x = L/2, y = W/2 first.
+    """
+    import meshio
+
+    results_dir = os.fspath(results_dir)
+    if not os.path.isdir(results_dir):
+        raise GroovemorphError(f"{results_dir}: not a results folder")
+    frames = _frames(results_dir)
+    summary = _summary(results_dir)
+    index = _frame_index(frames, frame, summary, results_dir)
+    first = meshio.read(os.path.join(results_dir, frames[0][1]))
+    chosen = meshio.read(os.path.join(results_dir, frames[index][1]))
+    if "displacement" not in chosen.point_data:
+        raise GroovemorphError(f"{frames[index][1]}: no 'displacement' point data")
+    flat = np.asarray(first.points, float)
+    morphed = np.asarray(chosen.points, float) + np.asarray(chosen.point_data["displacement"], float)[:, :3]
+    dim = summary.get("dim") or (2 if "triangle" in chosen.cells_dict and "tetra" not in chosen.cells_dict else 3)
+    length, sheet_width, (sym_x, sym_y) = _sheet_size(results_dir, summary)
+    if dim == 2:
+        width = width if width is not None else sheet_width
+        if width is None:
+            raise GroovemorphError(f"{results_dir}: a 2D section needs the sheet width to extrude "
+                                   "(none in design.toml/summary.json; pass it)")
+        flat, morphed = _extrude(flat, width), _extrude(morphed, width)
+    mirror_y = sym_y and dim == 3          # a 2D section has no y
+    for on, axis, size in ((sym_x, 0, length), (mirror_y, 1, sheet_width)):
+        if not on:
+            continue
+        if size is None:
+            raise GroovemorphError(f"{results_dir}: a half/quarter model needs a rectangular sheet to mirror")
+        flat, morphed = _mirror(flat, axis, 0.5 * size), _mirror(morphed, axis, 0.5 * size)
+    t = frames[index][0]
+    source = {"results_dir": os.path.abspath(results_dir), "dim": int(dim),
+              "flat_frame": frames[0][1], "morphed_frame": frames[index][1],
+              "morphed_time_s": t if np.isfinite(t) else None, "width_mm": width if dim == 2 else None,
+              "mirrored": {"x": bool(sym_x), "y": bool(mirror_y)}}
+    return pack_saving(flat, morphed, source)

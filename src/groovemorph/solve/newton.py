@@ -1,0 +1,87 @@
+"""Damped Newton for one time step, with an exact (automatically differentiated) Jacobian.
+
+Convergence is judged on a full (undamped) step whose largest scaled increment is below
+``tol`` (dofs scaled by their typical magnitude: sheet thickness, R theta/Omega, 1), or whose
+residual dropped below ``rtol`` times the first one; with quadratic convergence the error
+left is then far below either. The update is damped by
+backtracking whenever the residual is not finite or grows by more than ``growth_allowed``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class NewtonSettings:
+    tol: float = 1e-9          #: scaled increment tolerance
+    rtol: float = 1e-10        #: residual reduction
+    max_iterations: int = 12
+    max_backtracks: int = 6
+    #: a full step may raise the residual norm by this factor before it is damped (the norm
+    #: mixes forces and fluxes, so a right step can raise it transiently)
+    growth_allowed: float = 10.0
+
+
+@dataclass(frozen=True)
+class NewtonReport:
+    converged: bool
+    iterations: int
+    residuals: tuple[float, ...] = field(default=())
+    reason: str = ""
+
+
+class NewtonFailed(Exception):
+    pass
+
+
+def newton(problem, x: np.ndarray, scales: np.ndarray, settings: NewtonSettings = NewtonSettings()):
+    """Solve the step equations starting from ``x`` (boundary values already set).
+
+    Returns (x_new, NewtonReport); ``scales`` holds a typical magnitude per dof for the
+    increment test. ``x`` is not modified.
+    """
+    X, form, fd = problem.X, problem.form, problem.freedofs
+    gvec = problem.gf.vec
+    res = gvec.CreateVector()
+    free = np.array(fd, dtype=bool)
+    x = x.copy()
+
+    def residual_norm(xv):
+        gvec.FV().NumPy()[:] = xv
+        form.Apply(gvec, res)
+        r = res.FV().NumPy()[free]
+        return float(np.linalg.norm(r)) if np.all(np.isfinite(r)) else np.inf
+
+    r0 = residual_norm(x)
+    if not np.isfinite(r0):
+        return x, NewtonReport(False, 0, (r0,), "residual of the initial guess is not finite")
+    history = [r0]
+    for it in range(1, settings.max_iterations + 1):
+        gvec.FV().NumPy()[:] = x
+        form.AssembleLinearization(gvec)
+        form.Apply(gvec, res)
+        try:
+            inv = form.mat.Inverse(fd, inverse=problem.disc.linear_solver)
+        except Exception as exc:  # factorization breakdown
+            return x, NewtonReport(False, it, tuple(history), f"linear solver failed: {exc}")
+        dx = (inv * res).Evaluate().FV().NumPy().copy()
+        if not np.all(np.isfinite(dx)):
+            return x, NewtonReport(False, it, tuple(history), "Newton increment is not finite (singular Jacobian)")
+        alpha, r_new = 1.0, np.inf
+        for _ in range(settings.max_backtracks + 1):
+            r_new = residual_norm(x - alpha * dx)
+            if np.isfinite(r_new) and (r_new < settings.growth_allowed * history[-1]
+                                       or alpha * np.max(np.abs(dx) / scales) < settings.tol * 10):
+                break
+            alpha *= 0.5
+        if not np.isfinite(r_new):
+            return x, NewtonReport(False, it, tuple(history), "line search found no finite residual")
+        x = x - alpha * dx
+        history.append(r_new)
+        inc = alpha * np.max(np.abs(dx) / scales)
+        if alpha == 1.0 and (inc < settings.tol or r_new <= settings.rtol * r0):
+            return x, NewtonReport(True, it, tuple(history))
+    return x, NewtonReport(False, settings.max_iterations, tuple(history),
+                           f"no convergence in {settings.max_iterations} iterations (residual {history[-1]:.3g}, started {r0:.3g})")

@@ -1,0 +1,150 @@
+"""Set-up of one gel problem on a mesh: spaces, boundary conditions, rigid-motion removal.
+
+The reference configuration is the flat as-made sheet (phi = phi0, stress free); exposed faces
+(boundary name "exposed") get the prescribed boundary potential (Eq. 6); symmetry planes
+("symmetry_x", "symmetry_y") get zero normal displacement; the remaining rigid motions are
+removed by fixing single vertex displacement components where the exact solution has no
+reaction (a free body), so the deformed shape is unaffected.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import ngsolve as ngs
+import numpy as np
+
+from ..materials import Material
+from ..physics.gel import as_made_potential
+from .forms import gel_forms, vertex_masses
+
+
+@dataclass(frozen=True)
+class Discretization:
+    order: int = 2              #: polynomial order of u (mu~, w are P1)
+    compile: bool = False       #: compile coefficient functions (NGSolve Compile)
+    linear_solver: str = "umfpack"
+
+
+class GelProblem:
+    """NGSolve objects for a gel problem. ``vec`` methods move numpy copies in and out."""
+
+    def __init__(self, mesh: ngs.Mesh, material: Material, disc: Discretization = Discretization()):
+        self.mesh, self.material, self.disc = mesh, material, disc
+        self.dim = mesh.dim
+        bnds = set(mesh.GetBoundaries())
+        self.has_exposed = "exposed" in bnds
+        sym = [name for name in ("symmetry_x", "symmetry_y") if name in bnds]
+        U = ngs.VectorH1(mesh, order=disc.order, dirichletx="symmetry_x" if "symmetry_x" in sym else "",
+                         dirichlety="symmetry_y" if "symmetry_y" in sym and self.dim == 3 else "")
+        M = ngs.H1(mesh, order=1, dirichlet="exposed")
+        W = ngs.H1(mesh, order=1)
+        self.X = ngs.FESpace([U, M, W])
+        self.gf = ngs.GridFunction(self.X)
+        self.gf_old = ngs.GridFunction(self.X)
+        self.dt = ngs.Parameter(1.0)
+        self.form = gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=disc.compile)
+        self.freedofs = self._freedofs(sym)
+        self.masses = vertex_masses(self.X)
+        self.nv = mesh.nv
+        self.range_u, self.range_mu, self.range_w = (self.X.Range(i) for i in range(3))
+        self.exposed_vertices = self._boundary_vertices("exposed")
+
+    @property
+    def ndof(self) -> int:
+        return self.X.ndof
+
+    def _boundary_vertices(self, name):
+        verts = set()
+        for el in self.mesh.Boundaries(name).Elements():
+            verts.update(v.nr for v in el.vertices)
+        return np.array(sorted(verts), dtype=int)
+
+    def _freedofs(self, sym):
+        """Free dofs: the space's (mu~ fixed on exposed, u_n = 0 on symmetry planes) minus a
+        statically determinate set of vertex components (the 3-2-1 rule) that removes the
+        remaining rigid motions without constraining any deformation: all supports lie on the
+        bottom face z = min, with a -> b along a coordinate axis."""
+        fd = self.X.FreeDofs()
+        pts = np.array([v.point for v in self.mesh.vertices])
+        d = self.dim
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        tol = 1e-9 * max(1.0, float(np.ptp(pts)))
+        zc = d - 1
+        bottom = np.abs(pts[:, zc] - lo[zc]) < tol
+
+        def fix(vertex, comp):
+            fd[self.X.GetDofNrs(ngs.NodeId(ngs.VERTEX, vertex))[comp]] = False
+
+        def line(axis_free):
+            """Bottom vertices on the line where the other in-plane coordinate is extreme."""
+            sel = bottom.copy()
+            if d == 3:
+                other = 1 - axis_free
+                on_plane = {0: "symmetry_x", 1: "symmetry_y"}[other] in sym
+                ref = hi[other] if on_plane else lo[other]
+                sel &= np.abs(pts[:, other] - ref) < tol
+            idx = np.where(sel)[0]
+            if len(idx) < 2:
+                raise ValueError("cannot place the rigid-motion supports: too few vertices on the bottom edge")
+            return idx
+
+        sx, sy = "symmetry_x" in sym, "symmetry_y" in sym and d == 3
+        if d == 2:
+            idx = line(0)
+            a = idx[np.argmin(pts[idx, 0])]
+            b = idx[np.argmax(pts[idx, 0])]
+            fix(a, 1)
+            if not sx:
+                fix(a, 0)
+                fix(b, 1)
+            return fd
+        if sx and sy:
+            fix(int(np.where(bottom)[0][0]), 2)
+            return fd
+        axis = 1 if sx else 0  # the direction a -> b
+        idx = line(axis)
+        a = idx[np.argmin(pts[idx, axis])]
+        b = idx[np.argmax(pts[idx, axis])]
+        other = 1 - axis
+        for comp in range(3):
+            if not ((comp == 0 and sx) or (comp == 1 and sy)):
+                fix(a, comp)
+        fix(b, 2)
+        if not (sx or sy):
+            fix(b, other)
+            # c: a bottom vertex off the line a-b; fix its normal (z) component
+            off = np.abs(pts[:, other] - pts[a, other])
+            off[~bottom] = -1.0
+            fix(int(np.argmax(off)), 2)
+        return fd
+
+    # --- state in and out -------------------------------------------------------------
+    def initial_vector(self) -> np.ndarray:
+        """The as-made state: u = 0, J^s = 1 (w = ln(1 - phi0)), mu~ = as-made value."""
+        x = np.zeros(self.X.ndof)
+        x[self.range_mu.start:self.range_mu.stop] = as_made_potential(self.material)
+        x[self.range_w.start:self.range_w.stop] = np.log(1.0 - self.material.phi0)
+        return x
+
+    def set_boundary_potential(self, vec: np.ndarray, value: float) -> None:
+        """Write the Dirichlet value of mu~ at exposed vertices into ``vec`` (in place)."""
+        vec[self.range_mu.start + self.exposed_vertices] = value
+
+    def split(self, vec: np.ndarray):
+        """(u at vertices (nv, dim), mu~ (nv,), w (nv,)) from a full vector."""
+        u = np.empty((self.nv, self.dim))
+        ndof_comp = (self.range_u.stop - self.range_u.start) // self.dim
+        for k in range(self.dim):
+            s = self.range_u.start + k * ndof_comp
+            u[:, k] = vec[s:s + self.nv]
+        return u, vec[self.range_mu.start:self.range_mu.stop], vec[self.range_w.start:self.range_w.stop]
+
+    def swelling_ratio(self, vec):
+        return self.material.phi0 + np.exp(vec[self.range_w.start:self.range_w.stop])
+
+    def solvent_volume(self, vec) -> float:
+        """Lumped int J^s dX over the reference body: its change is the solvent taken up."""
+        return float(self.masses @ self.swelling_ratio(vec))
+
+    def vertex_points(self) -> np.ndarray:
+        return np.array([v.point for v in self.mesh.vertices])

@@ -1,0 +1,177 @@
+"""simulate(design) -> Result: mesh the design, run the transient gel model, record measures.
+
+This is the Python API behind ``groovemorph simulate``. The time-stepping generator does the
+physics; this module only iterates it and hands each (t, state) to observers (curvature log,
+VTU frames, checkpoints, progress bar). A solver failure keeps everything computed until then:
+the results folder is complete up to the failure and summary.json says where and why.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import platform
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from ..design.model import Design
+from ..errors import ConvergenceError, GroovemorphError
+from ..physics.protocol import boundary_potential
+from .measure import MeasureLine
+from .problem import Discretization, GelProblem
+from .stepping import StepSettings, run
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    dim: int = 2
+    size: float | None = None        #: bulk element size [mm]; None = mesher default
+    min_size: float | None = None    #: element size at exposed faces (2D grading) [mm]
+    discretization: Discretization = Discretization()
+    stepping: StepSettings = StepSettings()
+    frames: int = 60                 #: about this many VTU frames over the run
+    checkpoint_every: int = 10       #: steps between checkpoints (0 = none)
+
+
+@dataclass(frozen=True)
+class Result:
+    """What a run produced (also written to the results folder)."""
+
+    times: np.ndarray                #: s
+    curvature: np.ndarray            #: end-tangent curvature [1/mm]
+    curvature_fit: np.ndarray        #: circle-fit curvature [1/mm]
+    summary: dict
+    out: Path | None
+    final_state: object = field(repr=False, default=None)
+    problem: object = field(repr=False, default=None)
+
+    @property
+    def ok(self) -> bool:
+        return self.summary["status"] == "ok"
+
+
+def grooved_side(design: Design) -> int:
+    sides = {g.side for g in design.grooves}
+    return -1 if sides == {"bottom"} else +1
+
+
+def build_mesh(design: Design, settings: SolverSettings):
+    from .. import mesh as meshing
+
+    if settings.dim == 2:
+        return meshing.mesh_2d(design, size=settings.size, min_size=settings.min_size)
+    return meshing.mesh_3d(design, size=settings.size)
+
+
+def settings_dict(settings: SolverSettings) -> dict:
+    return json.loads(json.dumps(dataclasses.asdict(settings), default=str))
+
+
+def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=None, resume: bool = False,
+             quiet: bool = True, mesh=None) -> Result:
+    """Run the design's protocol and return the Result; with ``out``, write the results folder
+    (summary.json, design.toml, curvature.csv, fields.pvd + VTU frames, checkpoint.npz)."""
+    from ..io import checkpoint as ckpt
+    from ..io.frames import FrameWriter
+    from ..io.results import CurvatureLog, write_design, write_summary
+
+    wall0 = time.perf_counter()
+    out = Path(out) if out is not None else None
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        write_design(out, design)
+    mesh = mesh if mesh is not None else build_mesh(design, settings)
+    problem = GelProblem(mesh, design.material, settings.discretization)
+    if not problem.has_exposed:
+        raise GroovemorphError("the mesh has no boundary named 'exposed': nothing is in contact with solvent")
+    bc = boundary_potential(design.material, design.protocol)
+    end = design.protocol.end_time
+    stops = bc.stage_starts()[1:]
+    line = MeasureLine(problem, design.sheet.thickness, grooved_side(design))
+
+    history, start, previous, frames = [], None, None, []
+    if resume and out is not None:
+        loaded = ckpt.load(out)
+        if loaded is not None:
+            start, previous, history, ndof, frames = loaded
+            if ndof != problem.ndof:
+                raise GroovemorphError(f"cannot resume from {out}: checkpoint has {ndof} dofs, the mesh now has {problem.ndof}")
+    writer = FrameWriter(out, problem, every=end / max(settings.frames, 1), frames=frames) if out is not None else None
+    log = CurvatureLog(history)
+    bar = None
+    if not quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(total=round(end, 6), unit="s", desc=design.name, bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} s {postfix}")
+        if start is not None:
+            bar.update(start.t)
+    status, error, state, prev = "ok", None, start, previous
+    try:
+        for t, st in run(problem, bc, end, settings.stepping, start=start, previous=previous, stops=stops,
+                         thickness=design.sheet.thickness):
+            if start is not None and st is start:
+                continue
+            prev, state = state, st
+            k, kfit = line.curvatures(st.x)
+            if not (math.isfinite(k) and math.isfinite(kfit)):
+                raise ConvergenceError(f"curvature is not finite at t = {t:.6g} s", time=t, reason="NaN")
+            log.append(t, k, kfit, st)
+            if writer is not None:
+                writer(t, st, force=(t >= end * (1 - 1e-12)))
+                if settings.checkpoint_every and st.step % settings.checkpoint_every == 0:
+                    ckpt.save(out, st, prev, log.rows, problem.ndof, writer.frames)
+            if bar is not None:
+                bar.update(round(t - bar.n, 6))
+                bar.set_postfix_str(f"dt={st.dt:.3g}s newton={st.newton_iterations} kappa={k:.4f}/mm")
+    except ConvergenceError as exc:
+        status, error = "failed", str(exc)
+        if writer is not None and state is not None:
+            writer(state.t, state, force=True)
+    finally:
+        if bar is not None:
+            bar.close()
+    if out is not None and state is not None and status == "ok":
+        ckpt.save(out, state, prev, log.rows, problem.ndof, writer.frames)
+    summary = {
+        "status": status, "error": error, "dim": problem.dim,
+        **log.measures(),
+        "dofs": problem.ndof, "vertices": mesh.nv, "elements": mesh.ne,
+        "steps": state.step if state else 0,
+        "newton_iterations": state.total_newton_iterations if state else 0,
+        "rejected_steps": state.rejected if state else 0,
+        "end_time_s": end, "reached_time_s": state.t if state else 0.0,
+        "wall_time_s": time.perf_counter() - wall0,
+        "design": _design_dict(design),
+        "material": _material_dict(design.material),
+        "solver": settings_dict(settings),
+        "version": __version__,
+        "provenance": {"python": platform.python_version(), "ngsolve": _ngsolve_version(), "machine": platform.machine(),
+                       "node": platform.node()},
+    }
+    if out is not None:
+        log.write(out)
+        write_summary(out, summary)
+    t_arr, k_arr, kf_arr = log.arrays()
+    return Result(t_arr, k_arr, kf_arr, summary, out, state, problem)
+
+
+def _design_dict(design):
+    from ..design.io import to_dict
+
+    return to_dict(design)
+
+
+def _material_dict(material):
+    from ..materials import to_dict
+
+    return to_dict(material)
+
+
+def _ngsolve_version():
+    import ngsolve
+
+    return ngsolve.__version__

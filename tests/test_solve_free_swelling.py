@@ -1,0 +1,50 @@
+"""FE free swelling of a block converges to the analytic equilibrium (physics.gel.free_swelling)."""
+import ngsolve as ngs
+import numpy as np
+import pytest
+from netgen.occ import Box, OCCGeometry, Pnt
+
+from groovemorph.design.model import Protocol, Stage
+from groovemorph.materials import PRESETS
+from groovemorph.physics.gel import free_swelling
+from groovemorph.physics.protocol import boundary_potential
+from groovemorph.solve.balance import step_balance
+from groovemorph.solve.problem import GelProblem
+from groovemorph.solve.stepping import StepSettings, run
+
+
+@pytest.fixture(scope="module")
+def cube():
+    box = Box(Pnt(0, 0, 0), Pnt(1, 1, 1))
+    box.faces.name = "exposed"
+    return ngs.Mesh(OCCGeometry(box).GenerateMesh(maxh=0.6))
+
+
+@pytest.mark.parametrize("name,end", [("pdms", 2e5), ("pasta", 2e6)])
+def test_block_reaches_free_swelling_equilibrium(cube, name, end):
+    """Reference: analytic free swelling (T = 0, mu = mu0); tolerance 1e-6 relative on J^s and
+    on the stretch (the exact field u = (lambda - 1) X lies in the P2 space). Along the way every
+    step conserves solvent: uptake = dt * consistent boundary inflow to 1e-8 relative."""
+    mat = PRESETS[name]
+    prob = GelProblem(cube, mat)
+    bc = boundary_potential(mat, Protocol((Stage("swell", end),)))
+    prev, balance = None, []
+    for _, st in run(prob, bc, end, StepSettings(dt_max=end / 10), thickness=1.0):
+        if prev is not None:
+            balance.append(step_balance(prob, prev.x, st.x, st.dt))
+        prev = st
+    uptake, inflow = np.array(balance).T
+    total = uptake.sum()
+    # per step, relative to the step's uptake; steps taking < 1e-4 of the total (late, nearly
+    # saturated) are held to 1e-12 of the total instead: their uptake is near round-off
+    big = np.abs(uptake) > 1e-4 * total
+    worst = np.max(np.abs(uptake - inflow)[big] / np.abs(uptake[big]))
+    assert np.all(np.abs(uptake - inflow)[~big] < 1e-12 * total)
+    eq = free_swelling(mat)
+    js = prob.swelling_ratio(st.x)
+    assert np.abs(js / eq.swelling_ratio - 1).max() < 1e-6
+    u, _, _ = prob.split(st.x)
+    deformed = prob.vertex_points() + u
+    stretch = np.ptp(deformed, axis=0)  # unit cube -> edge lengths
+    assert np.abs(stretch / eq.stretch - 1).max() < 1e-6
+    assert worst < 1e-8, f"solvent balance violated by {worst:.2e} relative"
