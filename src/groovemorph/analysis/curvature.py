@@ -88,28 +88,41 @@ def _clean(points, plane):
 
 
 def _window_tangent(p, s):
-    """Unit least-squares direction of the points (oriented first -> last) and the arc-length
-    centre of the window: for a symmetric window on a circle it is the tangent there."""
+    """Unit least-squares direction of the window points (oriented first -> last) and the
+    arc length where the curve is parallel to it: mean(s) + mu3 / (2 var(s)) (exact for a
+    parabola, hence for a circle to high order whatever the spacing; the centre of a
+    symmetric window)."""
     c = p - p.mean(axis=0)
     if len(p) == 2:
         d = c[1] - c[0]
+        sc = 0.5 * (s[0] + s[1])
     else:
         d = np.linalg.svd(c, full_matrices=False)[2][0]
         if d @ (p[-1] - p[0]) < 0:
             d = -d
-    return d / np.linalg.norm(d), 0.5 * (s[0] + s[-1])
+        ds = s - s.mean()
+        var = float(ds @ ds)
+        sc = float(s.mean() + (0.5 * float((ds ** 3).sum()) / var if var > 0 else 0.0))
+    return d / np.linalg.norm(d), sc
 
 
-def _unwrapped_turning(p, s, sa, sb):
-    """Tangent turning between arc lengths sa and sb from <= 64 chords, unwrapped: a coarse
-    but wrap-free estimate used to pick the 2 pi branch of the exact end-tangent angle."""
+def _coarse(p, s):
+    """Unwrapped chord angles, chord mid arc lengths and smoothed length from <= 64 chords
+    between evenly spaced points. Chord lengths get the circular-arc correction
+    (a/2)/sin(a/2), a the turning across the chord, so the length is that of the smooth
+    curve to O(a^4); point noise inflates these long chords far less than the fine polyline."""
     idx = np.unique(np.round(np.linspace(0, len(p) - 1, min(len(p) - 1, 64) + 1)).astype(int))
     ch = p[idx[1:]] - p[idx[:-1]]
+    c = np.hypot(ch[:, 0], ch[:, 1])
     ang = np.unwrap(np.arctan2(ch[:, 1], ch[:, 0]))
     smid = 0.5 * (s[idx[1:]] + s[idx[:-1]])
     if len(ang) == 1:
-        return 0.0
-    return float(np.interp(sb, smid, ang) - np.interp(sa, smid, ang))
+        return ang, smid, float(c.sum())
+    kj = np.diff(ang) / (0.5 * (c[:-1] + c[1:]))        # curvature at the chord joints
+    kj = np.concatenate([[kj[0]], kj, [kj[-1]]])
+    half = np.minimum(0.25 * c * np.abs(kj[:-1] + kj[1:]), 1.5)  # half the turning per chord
+    corr = np.where(half > 1e-8, half / np.sin(np.maximum(half, 1e-8)), 1.0)
+    return ang, smid, float((c * corr).sum())
 
 
 def end_tangent_measure(points, side: int = +1, end_fraction: float = 0.05,
@@ -119,13 +132,16 @@ def end_tangent_measure(points, side: int = +1, end_fraction: float = 0.05,
 
     Each end tangent is the least-squares line through the points of the first/last
     ``end_fraction`` of the arc length (at least 2 points). That line is parallel to the
-    tangent at the centre of its window, so the turning angle is divided by the arc length
+    tangent near the centre of its window, so the turning angle is divided by the arc length
     between the two window centres: exact for a circular arc, and for a non-uniform
     curvature the mean curvature between the window centres (= the paper's angle / length
-    up to O(end_fraction)). The angle is unwrapped (cumulative turning, may exceed pi and
-    2 pi for a planar curve that coils, e.g. a ring closing on itself) as long as the
-    outline resolves it: 64 chords, each turning less than pi. A 3D helix projected on its
-    best plane is not a planar curve: use :func:`groovemorph.analysis.helix.fit_helix`.
+    up to O(end_fraction); exactly so for a linearly varying curvature). Lengths are those
+    of the smooth curve through the points (coarse chords with a circular-arc correction:
+    robust to point noise, no polyline shortening). The angle is unwrapped (cumulative
+    turning, may exceed pi and 2 pi for a planar curve that coils, e.g. a ring closing on
+    itself) as long as the outline resolves it: 64 chords, each turning less than pi. A 3D
+    helix projected on its best plane is not a planar curve: use
+    :func:`groovemorph.analysis.helix.fit_helix`.
 
     points: (N, 2) section (x, z) or (N, 3) [mm], ordered along the strip. side: +1 top
     grooves, -1 bottom. plane: see :func:`planar_coordinates`. Returns curvature in 1/mm.
@@ -135,18 +151,19 @@ def end_tangent_measure(points, side: int = +1, end_fraction: float = 0.05,
     if not 0.0 < end_fraction <= 0.5:
         raise ValueError(f"end_fraction must lie in (0, 0.5], got {end_fraction}")
     p, s = _clean(points, plane)
-    length = float(s[-1])
+    fine_length = float(s[-1])
     if len(p) < 3:
-        return EndTangentMeasure(0.0, 0.0, 0.0, 0.0, length)
-    k0 = max(2, int(np.count_nonzero(s <= end_fraction * length)))
-    k1 = max(2, int(np.count_nonzero(s >= (1.0 - end_fraction) * length)))
+        return EndTangentMeasure(0.0, 0.0, 0.0, 0.0, fine_length)
+    k0 = max(2, int(np.count_nonzero(s <= end_fraction * fine_length)))
+    k1 = max(2, int(np.count_nonzero(s >= (1.0 - end_fraction) * fine_length)))
     ta, sa = _window_tangent(p[:k0], s[:k0])
     tb, sb = _window_tangent(p[-k1:], s[-k1:])
-    dist = sb - sa
+    ang, smid, length = _coarse(p, s)
+    dist = (sb - sa) * length / fine_length   # fine arc lengths locate; the smooth one measures
     if dist <= 0.0:
         return EndTangentMeasure(0.0, 0.0, 0.0, 0.0, length)
     wrapped = math.atan2(ta[0] * tb[1] - ta[1] * tb[0], ta @ tb)
-    coarse = _unwrapped_turning(p, s, sa, sb)
+    coarse = float(np.interp(sb, smid, ang) - np.interp(sa, smid, ang)) if len(ang) > 1 else 0.0
     turning = wrapped + _TWO_PI * round((coarse - wrapped) / _TWO_PI)
     kappa = side * turning / dist
     return EndTangentMeasure(kappa, kappa * length, side * turning, dist, length)

@@ -1,13 +1,23 @@
 """Gaussian and mean curvature maps of a triangulated surface (Fig. 6), and the deformed
 mid-surface of a thin sheet.
 
-Default method: a local quadratic height fit per vertex over its 2-ring (3-ring where the
-2-ring has fewer than 9 vertices, e.g. at boundary corners), in the frame of the
-area-weighted vertex normal, refitted once in the frame of the fitted normal. It also works
-at boundary vertices, where the discrete operators of Meyer et al. (2003; angle deficit for
-K, cotangent Laplacian for H, also provided) are undefined -- and a sheet's mid-surface is
-mostly boundary on coarse meshes; on the test meshes (tests/test_analysis_surface.py) the
-fit is also the more accurate of the two in the interior.
+Default method ``"fit"``, two local least-squares fits per vertex (vectorised):
+
+1. normal: a cubic height jet zeta(xi, eta) (linear + quadratic + cubic terms, through the
+   vertex, Gaussian weights of width 1.5 x the mean distance to the 6 nearest neighbours)
+   over the 2-ring in the frame of the area-weighted normal, done twice (second time in
+   the frame of the fitted normal); the cubic terms keep it unbiased on one-sided
+   (boundary) neighbourhoods;
+2. shape operator: the symmetric 2x2 map G with (n_j - n_i)_t = G (x_j - x_i)_t over the
+   2-ring (3-ring where the 2-ring has fewer than 9 vertices), in the tangent plane;
+   K = det G, H = tr G / 2 (exact for spheres and cylinders whatever the neighbourhood).
+
+Chosen over the discrete operators of Meyer et al. (2003; angle deficit for K, cotangent
+Laplacian for H, available as ``method="meyer"``) and over a plain quadratic height fit
+because it was the most accurate on coarse and irregular test meshes (sphere of 100
+vertices: K within 2 % vs 7 % Meyer, 40 % quadratic; random 300-vertex sphere: 5 % vs 190 %
+Meyer) and it works at boundary vertices, where Meyer's operators are undefined -- and a
+sheet's mid-surface is mostly boundary on coarse meshes (tests/test_analysis_surface.py).
 
 Sign of H: H = (k1 + k2)/2 = div(n)/2 with n the normal given by the triangle winding
 (counter-clockwise seen from n): a sphere with outward normals has H = +1/R. K is
@@ -16,7 +26,6 @@ the top face (+z of the as-made sheet), so H < 0 where the top face became conca
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,7 +88,7 @@ def boundary_vertices(triangles, n: int) -> np.ndarray:
     return mask
 
 
-def _rings(t, n, rings):
+def _rings(t, n, rings, min_count=9):
     from scipy import sparse
 
     e = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
@@ -88,10 +97,10 @@ def _rings(t, n, rings):
     B = A.copy()
     for _ in range(rings - 1):
         B = ((B + B @ A) > 0).astype(np.int8)
-    few = np.diff(B.indptr) < 10            # includes the vertex itself in most rows
+    few = np.diff(B.indptr) < min_count + 1  # rows include the vertex itself
     if np.any(few):
         B3 = ((B + B @ A) > 0).astype(np.int8)
-        D = sparse.diags(few.astype(np.int8))
+        D = sparse.diags_array(few.astype(np.int8), dtype=np.int8)
         B = (((sparse.identity(n, dtype=np.int8) - D) @ B + D @ B3) > 0).astype(np.int8)
     B = B.tolil()
     B.setdiag(0)
@@ -113,51 +122,78 @@ def _tangent_frames(n):
     return u, np.cross(n, u)
 
 
-def _quadratic_fit(p, idx, n):
-    """Least-squares zeta = a xi^2 + b xi eta + c eta^2 + d xi + e eta per vertex (batched)."""
+_JET_RIDGE = np.diag([1e-12, 1e-12, 1e-8, 1e-8, 1e-8, 1e-3, 1e-3, 1e-3, 1e-3])
+
+
+def _jet_normals(p, idx, n0):
+    """Normals from weighted cubic height jets over the neighbourhoods ``idx`` (step 1)."""
     valid = idx >= 0
     d = p[np.where(valid, idx, 0)] - p[:, None, :]
+    n = n0
+    for _ in range(2):
+        u, v = _tangent_frames(n)
+        xi = np.einsum("nkc,nc->nk", d, u)
+        eta = np.einsum("nkc,nc->nk", d, v)
+        zeta = np.einsum("nkc,nc->nk", d, n)
+        r2 = xi * xi + eta * eta
+        dist = np.sort(np.where(valid, np.sqrt(r2), np.inf), axis=1)[:, :6]
+        sig = 1.5 * np.where(np.isfinite(dist), dist, 0).sum(axis=1) / np.maximum(np.isfinite(dist).sum(axis=1), 1)
+        sig = np.maximum(sig, 1e-300)[:, None]
+        x, y = xi / sig, eta / sig                          # dimensionless for conditioning
+        M = np.stack([x, y, x * x, x * y, y * y, x ** 3, x * x * y, x * y * y, y ** 3], axis=-1)
+        w = np.sqrt(valid * np.exp(-0.5 * (x * x + y * y)))[..., None]
+        Mw = M * w
+        A = np.einsum("nki,nkj->nij", Mw, Mw)
+        # ridge on the cubic (and, far weaker, quadratic) terms: on structured grids neighbours
+        # are collinear in threes and x^3 ~ x there; the slope must not leak into them
+        diag = np.trace(A, axis1=1, axis2=2)[:, None, None] / 9.0
+        A = A + diag * _JET_RIDGE
+        rhs = np.einsum("nki,nk->ni", Mw, (zeta / sig) * w[..., 0])
+        g = np.linalg.solve(A, rhs[..., None])[:, :2, 0]    # slopes d zeta / d xi, d eta
+        nn = n - g[:, [0]] * u - g[:, [1]] * v
+        n = nn / np.linalg.norm(nn, axis=1)[:, None]
+    return n
+
+
+def _shape_operator(p, idx, n):
+    """Least-squares symmetric G with (n_j - n_i)_t = G (x_j - x_i)_t (step 2): returns
+    (g11, g12, g22) in the tangent frame of each vertex."""
+    valid = idx >= 0
+    j = np.where(valid, idx, 0)
     u, v = _tangent_frames(n)
-    xi = np.einsum("nkc,nc->nk", d, u)
-    eta = np.einsum("nkc,nc->nk", d, v)
-    zeta = np.einsum("nkc,nc->nk", d, n)
-    M = np.stack([xi * xi, xi * eta, eta * eta, xi, eta], axis=-1) * valid[..., None]
-    # scale columns by the neighbourhood size for conditioning
-    h2 = np.maximum((xi * xi + eta * eta).sum(axis=1) / np.maximum(valid.sum(axis=1), 1), 1e-300)
-    sc = np.stack([1 / h2, 1 / h2, 1 / h2, 1 / np.sqrt(h2), 1 / np.sqrt(h2)], axis=-1)
-    Ms = M * sc[:, None, :]
-    A = np.einsum("nki,nkj->nij", Ms, Ms) + 1e-12 * np.eye(5)
-    rhs = np.einsum("nki,nk->ni", Ms, zeta * valid)
-    ok = valid.sum(axis=1) >= 5
-    coef = np.full((len(p), 5), np.nan)
-    if np.any(ok):
-        coef[ok] = np.linalg.solve(A[ok], rhs[ok][..., None])[..., 0] * sc[ok]
-    return coef, u, v
+    dx = p[j] - p[:, None, :]
+    dn = n[j] - n[:, None, :]
+    x1 = np.einsum("nkc,nc->nk", dx, u) * valid
+    x2 = np.einsum("nkc,nc->nk", dx, v) * valid
+    n1 = np.einsum("nkc,nc->nk", dn, u) * valid
+    n2 = np.einsum("nkc,nc->nk", dn, v) * valid
+    z = np.zeros_like(x1)
+    A = np.concatenate([np.stack([x1, x2, z], -1), np.stack([z, x1, x2], -1)], axis=1)
+    b = np.concatenate([n1, n2], axis=1)
+    scale = np.maximum((x1 * x1 + x2 * x2).sum(axis=1), 1e-300)[:, None, None]
+    M = np.einsum("nki,nkj->nij", A, A) / scale + 1e-12 * np.eye(3)
+    r = np.einsum("nki,nk->ni", A, b) / scale[..., 0]
+    g = np.linalg.solve(M, r[..., None])[..., 0]
+    g[valid.sum(axis=1) < 3] = np.nan
+    return g
 
 
-def surface_curvatures(points, triangles, *, method: str = "quadratic", rings: int = 2) -> SurfaceCurvature:
+def surface_curvatures(points, triangles, *, method: str = "fit") -> SurfaceCurvature:
     """Per-vertex Gaussian K [1/mm^2], mean H, principal k1 >= k2 [1/mm] of a triangulated
-    surface ``points`` (N, 3) [mm], ``triangles`` (M, 3). method "quadratic" (default,
-    module docstring) or "meyer" (interior vertices only, NaN on the boundary)."""
+    surface ``points`` (N, 3) [mm], ``triangles`` (M, 3). method "fit" (default, module
+    docstring) or "meyer" (interior vertices only, NaN on the boundary)."""
     p, t = _check(points, triangles)
     normals = vertex_normals(p, t)
     if method == "meyer":
         K, H = meyer_curvatures(p, t)
-    elif method == "quadratic":
-        idx = _rings(t, len(p), rings)
-        n = normals.copy()
-        for _ in range(2):  # second pass in the frame of the fitted normal
-            coef, u, v = _quadratic_fit(p, idx, n)
-            g = np.nan_to_num(coef[:, 3:5])
-            nn = n - g[:, [0]] * u - g[:, [1]] * v
-            n = nn / np.linalg.norm(nn, axis=1)[:, None]
-        a, b, c, d, e = coef.T
-        w = 1.0 + d * d + e * e
-        K = (4 * a * c - b * b) / w ** 2
-        H = -((1 + e * e) * 2 * a - 2 * d * e * b + (1 + d * d) * 2 * c) / (2 * w ** 1.5)
-        normals = n
+    elif method == "fit":
+        idx = _rings(t, len(p), 2)
+        normals = _jet_normals(p, idx, normals)
+        g11, g12, g22 = _shape_operator(p, idx, normals).T
+        K = g11 * g22 - g12 * g12
+        H = 0.5 * (g11 + g22)
     else:
-        raise ValueError(f"method must be 'quadratic' or 'meyer', got {method!r}")
+        raise ValueError(f"method must be 'fit' or 'meyer', got {method!r}")
     disc = np.sqrt(np.maximum(H * H - K, 0.0))
     return SurfaceCurvature(K, H, H + disc, H - disc, normals)
 

@@ -4,9 +4,9 @@ from .model import (AnnulusSector, Design, GrooveGroup, MeshSettings, Outline, P
                     Rectangle, Region, Sheet, Stage, Symmetry)
 from .io import dumps, from_dict, load, loads, save, to_dict
 from .validate import validate
-from .layout import Groove, analytic_volume, footprints, grooves, layout
+from .layout import Groove, analytic_volume, footprints, grooves
 
 __all__ = ["AnnulusSector", "Design", "GrooveGroup", "MeshSettings", "Outline", "Polygon", "Protocol",
            "Rectangle", "Region", "Sheet", "Stage", "Symmetry",
            "load", "loads", "from_dict", "to_dict", "dumps", "save", "validate",
-           "Groove", "grooves", "layout", "footprints", "analytic_volume"]
+           "Groove", "grooves", "footprints", "analytic_volume"]

@@ -17,7 +17,7 @@ import tomli_w
 
 from .. import materials
 from ..errors import DesignError, GroovemorphError
-from ..units import format_quantity, parse
+from ..units import INTERNAL, format_quantity, parse
 from .model import AnnulusSector, Design, Polygon, Rectangle, Sheet
 from .reader import Reader
 from .sections import (TOP_KEYS, read_groove, read_mesh, read_protocol, read_sheet, read_symmetry)
@@ -56,26 +56,26 @@ def from_dict(data: dict, base_dir=None) -> Design:
     min_wall = r.quantity(data, "min_wall", "length", "design", default=0.1)
     material = _read_material(r, data)
     sheet_t = r.table(data, "sheet", required=True)
-    sheet = read_sheet(r, sheet_t, base_dir) if sheet_t is not None else None
+    sheet, thickness = read_sheet(r, sheet_t, base_dir) if sheet_t is not None else (None, None)
     raw_grooves = data.get("grooves", [])
     if not isinstance(raw_grooves, list):
         r.add("grooves: expected [[grooves]] tables")
         raw_grooves = []
     groups = [(i, read_groove(r, t, i)) for i, t in enumerate(raw_grooves)]
-    protocol = read_protocol(r, r.table(data, "protocol"))
+    protocol, protocol_ok = read_protocol(r, r.table(data, "protocol"))
     symmetry = read_symmetry(r, r.table(data, "symmetry"))
     mesh = read_mesh(r, r.table(data, "mesh"))
     ok = [(i, g) for i, g in groups if g is not None]
     design = Design(material=material or materials.preset("pdms"),
                     sheet=sheet or Sheet(Rectangle(1.0, 1.0), 1.0),
                     grooves=tuple(g for _, g in ok),
-                    protocol=protocol or _default("protocol"),
+                    protocol=protocol,
                     symmetry=symmetry or _default("symmetry"),
                     mesh=mesh or _default("mesh"),
                     name=name if name is not None else "design",
                     min_wall=min_wall if min_wall is not None else 0.1)
     problems = r.problems + collect_problems(design, indices=[i for i, _ in ok], sheet_ok=sheet is not None,
-                                             protocol_ok=protocol is not None)
+                                             thickness=thickness, protocol_ok=protocol_ok)
     if problems:
         raise DesignError(problems)
     return design
@@ -106,12 +106,18 @@ def _read_material(r: Reader, data):
 
 
 def fmt(x: float, kind: str, unit: str | None = None) -> str:
-    """``x`` (internal units) as a quantity string that parses back to exactly ``x``."""
+    """``x`` (internal units) as a quantity string that parses back to exactly ``x``
+    (12 significant digits when they suffice, more when not)."""
+    same_unit = (unit or {"angle": "deg"}.get(kind, INTERNAL[kind])) == INTERNAL[kind]
     for digits in (12, 15, 16, 17):
+        if same_unit:   # no conversion: exact as soon as the digits carry the float
+            if float(f"{x:.{digits}g}") == x:
+                return format_quantity(x, kind, unit, digits=digits)
+            continue
         text = format_quantity(x, kind, unit, digits=digits)
         if parse(text, kind) == x:
             return text
-    return text
+    return format_quantity(x, kind, unit, digits=17)
 
 
 def _point(p):

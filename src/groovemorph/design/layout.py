@@ -155,6 +155,9 @@ def _layout_parallel(design, i, g, area):
     ts = [d[0] * x + d[1] * y for x, y in pts]
     smin, smax = min(ss), max(ss)
     tmin, tmax = min(ts), max(ts)
+    # walls are needed against the outline's edges, not against the region's (a clip only)
+    whole = [n[0] * x + n[1] * y for x, y in _coords(outline_polygon(design.sheet.outline, PLACEMENT_TOL))]
+    omin, omax = min(whole), max(whole)
     w, gap = g.width, g.gap
     period = w + gap
     across = smax - smin
@@ -172,11 +175,15 @@ def _layout_parallel(design, i, g, area):
     span = count * period - gap
     lo, hi = mid - span / 2, mid + span / 2
     wall = design.min_wall
-    if (g.count is not None or g.offset != 0.0) and (lo < smin + wall - _EPS or hi > smax - wall + _EPS):
+    off = lo < max(smin, omin + wall) - _EPS or hi > min(smax, omax - wall) + _EPS
+    if (g.count is not None or g.offset != 0.0) and off:
         what = f"{count} grooves" + (f" shifted by {_fmt(g.offset)} mm" if g.offset else "")
+        where = "outline within the region" if g.region else "outline"
         problems.append(f"{label(i, g)}: grooves do not fit: {what} span {_fmt(span)} mm across the "
-                        f"lines, the outline offers {_fmt(across)} mm with a wall of at least "
-                        f"min_wall {_fmt(wall)} mm at each end")
+                        f"lines, the {where} offers {_fmt(across)} mm with a wall of at least "
+                        f"min_wall {_fmt(wall)} mm at the outline's edges")
+    if problems:   # do not build grooves that do not fit (count may be huge)
+        return GroupLayout(grooves=(), problems=tuple(problems), **lay)
     grooves = []
     for k in range(count):
         s_k = mid + (k - (count - 1) / 2) * period
@@ -268,17 +275,24 @@ def _layout_radial(design, i, g, area):
         angles = [mid + (k - (count - 1) / 2) * dtheta for k in range(count)]
         if count >= 1 and (g.count is not None or g.offset != 0.0):
             span = (count - 1) * dtheta + g.width / r1
-            if mid - span / 2 < phi_lo + wall - _EPS or mid + span / 2 > phi_hi - wall + _EPS:
+            lo_ok, hi_ok = phi_lo, phi_hi
+            o_full, o_lo, o_hi = _angular_extent(outline_polygon(outline, PLACEMENT_TOL), c)
+            if not o_full:   # walls against the outline's edges, not the region's (a clip only)
+                shift = 2 * math.pi * round((0.5 * (phi_lo + phi_hi) - 0.5 * (o_lo + o_hi)) / (2 * math.pi))
+                lo_ok, hi_ok = max(phi_lo, o_lo + shift + wall), min(phi_hi, o_hi + shift - wall)
+            if mid - span / 2 < lo_ok - _EPS or mid + span / 2 > hi_ok + _EPS:
                 what = f"{count} grooves" + (f" shifted by {_fmt(math.degrees(g.offset))} deg" if g.offset else "")
                 problems.append(f"{label(i, g)}: grooves do not fit: {what} span "
                                 f"{_fmt(math.degrees(span))} deg at r1 = {_fmt(r1)} mm, the outline "
                                 f"offers {_fmt(math.degrees(span_avail))} deg with min_wall "
-                                f"{_fmt(design.min_wall)} mm at each end")
+                                f"{_fmt(design.min_wall)} mm at the outline's edges")
     if count < 1:
         msg = (f"{label(i, g)}: no groove fits: the outline spans {_fmt(math.degrees(phi_hi - phi_lo))} deg "
                f"seen from the center, one groove with its gaps needs "
                f"{_fmt(math.degrees(dtheta + gap_angle))} deg at r1 = {_fmt(r1)} mm")
         return GroupLayout(grooves=(), problems=(msg,), **lay)
+    if problems:
+        return GroupLayout(grooves=(), problems=tuple(problems), **lay)
     t_start = g.inner_radius if g.inner_radius is not None else 0.0
     grooves = tuple(_make(g, i, k, tuple(c), _unit(a), t_start, t_end, True, closed_end)
                     for k, a in enumerate(angles))

@@ -35,8 +35,10 @@ _IDENTITY = (1.0, 0.0, 0.0, 1.0, 0.0, 0.0)
 def read_outline(path, scale: float = 1.0) -> tuple[tuple[float, float], ...]:
     """Points (mm) of the largest closed shape in an SVG or DXF file, times ``scale``."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise OutlineFileError(f"{path}: no such file")
+    if not path.is_file():
+        raise OutlineFileError(f"{path}: is not a file")
     suffix = path.suffix.lower()
     if suffix == ".svg":
         rings = _svg_rings(path)
@@ -180,7 +182,9 @@ def _path_rings(d, path, tol):
 
     try:
         return flatten_path(_TOKEN.findall(d), tol)
-    except (ValueError, IndexError) as exc:
+    except IndexError:
+        raise OutlineFileError(f"{path}: cannot read path data (it ends in the middle of a command)") from None
+    except ValueError as exc:
         raise OutlineFileError(f"{path}: cannot read path data ({exc})") from None
 
 

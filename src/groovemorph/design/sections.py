@@ -31,7 +31,8 @@ def _count(r: Reader) -> int:
     return len(r.problems)
 
 
-def read_sheet(r: Reader, t: dict, base_dir) -> Sheet | None:
+def read_sheet(r: Reader, t: dict, base_dir) -> tuple[Sheet | None, float | None]:
+    """The sheet (None if any problem) and its thickness (None if unreadable)."""
     before = _count(r)
     kind = r.choice(t, "outline", tuple(OUTLINE_KEYS), "sheet", default="rectangle")
     allowed = SHEET_KEYS + (OUTLINE_KEYS[kind] if kind else sum(OUTLINE_KEYS.values(), ()))
@@ -75,8 +76,8 @@ def read_sheet(r: Reader, t: dict, base_dir) -> Sheet | None:
     elif kind == "file":
         outline = _read_file_outline(r, t, base_dir)
     if _count(r) > before or outline is None or thickness is None:
-        return None
-    return Sheet(outline, thickness)
+        return None, thickness
+    return Sheet(outline, thickness), thickness
 
 
 def _read_file_outline(r: Reader, t: dict, base_dir):
@@ -158,9 +159,11 @@ def read_groove(r: Reader, t: dict, i: int) -> GrooveGroup | None:
     return GrooveGroup(**kw)
 
 
-def read_protocol(r: Reader, t: dict | None) -> Protocol | None:
+def read_protocol(r: Reader, t: dict | None) -> tuple[Protocol, bool]:
+    """The protocol and whether it was read without problems (if not, stages hold None
+    where a value could not be read, so value rules can still check the rest)."""
     if t is None:
-        return Protocol()
+        return Protocol(), True
     before = _count(r)
     r.keys(t, PROTOCOL_KEYS, "protocol")
     raw = t.get("stages")
@@ -174,6 +177,7 @@ def read_protocol(r: Reader, t: dict | None) -> Protocol | None:
             where = f"protocol.stages[{k}]"
             if not isinstance(st, dict):
                 r.add(f"{where}: expected a table {{ kind = \"swell\", duration = \"600 s\" }}, got {st!r}")
+                stages.append(Stage(None, None))   # placeholder: keeps the stage count for the rules
                 continue
             r.keys(st, STAGE_KEYS, where)
             kind = r.choice(st, "kind", ("swell", "deswell"), where)
@@ -181,9 +185,7 @@ def read_protocol(r: Reader, t: dict | None) -> Protocol | None:
             t_d = r.quantity(st, "t_d", "time", where)
             stages.append(Stage(kind, dur, t_d))
     switch = r.quantity(t, "switch_width", "time", "protocol")
-    if _count(r) > before:
-        return None
-    return Protocol(tuple(stages), switch)
+    return Protocol(tuple(stages), switch), _count(r) == before
 
 
 def read_symmetry(r: Reader, t: dict | None) -> Symmetry | None:

@@ -30,13 +30,18 @@ def validate(design: Design) -> list[str]:
     return collect_problems(design)
 
 
-def collect_problems(design: Design, indices=None, sheet_ok=True, protocol_ok=True) -> list[str]:
+def collect_problems(design: Design, indices=None, sheet_ok=True, thickness=None,
+                     protocol_ok=True) -> list[str]:
     """:func:`validate` for a design read from a file: ``indices`` are the file's group numbers
-    of ``design.grooves``; ``sheet_ok``/``protocol_ok`` False skip rules whose table failed."""
+    of ``design.grooves``; ``sheet_ok`` False skips rules that need the outline (``thickness``,
+    if it could be read, still serves the depth rules); ``protocol_ok`` False: the protocol
+    table had problems already reported, its unreadable values are None."""
     indices = list(range(len(design.grooves))) if indices is None else list(indices)
-    problems = _non_finite(design)
+    problems = _non_finite(design) if sheet_ok and protocol_ok else []
     if problems:
         return problems
+    if sheet_ok:
+        thickness = design.sheet.thickness
     if design.min_wall < 0:
         problems.append(f"design.min_wall: {_mm(design.min_wall)} must not be negative")
     if sheet_ok:
@@ -45,14 +50,13 @@ def collect_problems(design: Design, indices=None, sheet_ok=True, protocol_ok=Tr
         sheet_ok = not sheet_problems
     good = []
     for i, g in zip(indices, design.grooves):
-        local = _group(design, i, g, sheet_ok)
+        local = _group(design, i, g, thickness if thickness is not None and thickness > 0 else None)
         problems += local
         if not local:
             good.append(i)
     if sheet_ok:
         problems += _layout(design, indices, good)
-    if protocol_ok:
-        problems += _protocol(design.protocol)
+    problems += _protocol(design.protocol)
     problems += _mesh_and_symmetry(design, sheet_ok and len(good) == len(indices), indices)
     return problems
 
@@ -124,7 +128,7 @@ def _sheet(design):
 # ---------------------------------------------------------------- one group
 
 
-def _group(design, i, g: GrooveGroup, sheet_ok):
+def _group(design, i, g: GrooveGroup, thickness):
     lab, out = label(i, g), []
     if g.pattern not in ("parallel", "radial"):
         return [f"grooves[{i}].pattern: {g.pattern!r} is not parallel or radial"]
@@ -150,8 +154,8 @@ def _group(design, i, g: GrooveGroup, sheet_ok):
     elif g.width > 0 and g.depth > 0 and g.bottom_width <= 0:
         out.append(f"{lab}: wall_tilt {_deg(g.wall_tilt)} closes the groove: bottom width "
                    f"w - 2 d tan(tilt) = {_mm(g.bottom_width)} <= 0")
-    if sheet_ok and g.depth > 0:
-        h = design.sheet.thickness
+    if thickness is not None and g.depth > 0:
+        h = thickness
         if g.depth >= h:
             out.append(f"{lab}: depth {_mm(g.depth)} >= sheet thickness {_mm(h)}")
         elif h - g.depth < design.min_wall:
@@ -264,9 +268,9 @@ def _protocol(p):
         out.append("protocol.stages: needs at least one stage (swell or deswell)")
     for k, s in enumerate(p.stages):
         where = f"protocol.stages[{k}]"
-        if s.kind not in ("swell", "deswell"):
+        if s.kind is not None and s.kind not in ("swell", "deswell"):
             out.append(f"{where}.kind: {s.kind!r} is not swell or deswell")
-        if s.duration <= 0:
+        if s.duration is not None and s.duration <= 0:
             out.append(f"{where}.duration: {format_quantity(s.duration, 'time')} must be positive")
         if s.t_d is not None and s.t_d <= 0:
             out.append(f"{where}.t_d: {format_quantity(s.t_d, 'time')} must be positive")

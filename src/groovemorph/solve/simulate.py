@@ -11,6 +11,7 @@ import dataclasses
 import json
 import math
 import platform
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -63,6 +64,10 @@ def build_mesh(design: Design, settings: SolverSettings):
     from .. import mesh as meshing
 
     if settings.dim == 2:
+        if not hasattr(meshing, "mesh_2d"):  # until the mesh stage provides its graded section mesher
+            from ._fallback_mesh import section_mesh
+
+            return section_mesh(design, size=settings.size, min_size=settings.min_size)
         return meshing.mesh_2d(design, size=settings.size, min_size=settings.min_size)
     return meshing.mesh_3d(design, size=settings.size)
 
@@ -103,10 +108,10 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     writer = FrameWriter(out, problem, every=end / max(settings.frames, 1), frames=frames) if out is not None else None
     log = CurvatureLog(history)
     bar = None
-    if not quiet:
+    if not quiet and sys.stderr.isatty():
         from tqdm import tqdm
 
-        bar = tqdm(total=round(end, 6), unit="s", desc=design.name, bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} s {postfix}")
+        bar = tqdm(total=round(end, 6), unit="s", desc=design.name, mininterval=1.0, bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} s {postfix}")
         if start is not None:
             bar.update(start.t)
     status, error, state, prev = "ok", None, start, previous

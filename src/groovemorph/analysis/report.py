@@ -1,0 +1,339 @@
+"""``groovemorph analyze``'s engine: the measures that apply to a result's design, as a
+JSON-ready dict, plus PNG plots. Pure functions of an opened results folder."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .cone import frustum_measures, sector_polar
+from .curvature import bottom_outline_indices, circle_fit_curvature, end_tangent_measure
+from .design_info import describe
+from .helix import fit_helix, strip_centreline
+from .regions import region_averages, strip_regions
+from .results import Results, ResultsError, read_curvature_csv
+from .surface import curvature_stats, mid_surface, surface_curvatures, vertex_areas
+from .swelling import diffusion_time, disk_radii
+
+__all__ = ["analyze_results", "write_plots", "json_safe"]
+
+_MAX_FIT_FRAMES = 40   # helix/cone fits per series (evenly subsampled beyond)
+
+
+def json_safe(obj):
+    """Recursively turn numpy values into Python ones and non-finite floats into None."""
+    if isinstance(obj, dict):
+        return {str(k): json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_safe(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return json_safe(obj.tolist())
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if math.isfinite(obj) else None
+    return obj
+
+
+class _Frames:
+    """Frames of a results folder, read on demand (one kept): large 3D results need not fit
+    in memory all at once."""
+
+    def __init__(self, res: Results):
+        self.res = res
+        self._cache = (None, None)
+
+    def __len__(self):
+        return len(self.res.frames)
+
+    def __getitem__(self, i):
+        i = range(len(self))[i]
+        if self._cache[0] != i:
+            self._cache = (i, self.res.frame(i))
+        return self._cache[1]
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self)))
+
+
+def _subsample(n, k=_MAX_FIT_FRAMES):
+    return list(range(n)) if n <= k else sorted(set(np.linspace(0, n - 1, k).round().astype(int).tolist()))
+
+
+def _cells(frame):
+    if "tetra" in frame.cells:
+        return 3, frame.cells["tetra"]
+    if "triangle" in frame.cells:
+        return 2, frame.cells["triangle"]
+    raise ResultsError(f"{frame.path.name}: no triangle or tetra cells")
+
+
+def _peak(times, values):
+    v = np.asarray(values, dtype=float)
+    if not np.any(np.isfinite(v)):
+        return None, None
+    i = int(np.nanargmax(np.abs(v)))
+    return float(v[i]), float(times[i])
+
+
+def _strip_series(res, frames, dim, info, notes):
+    """Bending curvature of every frame: 2D from the flat-face outline, 3D from the x-binned
+    centre line of the flat face (projected on its best plane)."""
+    side = info.side
+    face = "bottom" if side == 1 else "top"
+    f0 = frames[0]
+    pts = f0.points if dim == 3 else f0.points[:, :2]
+    if dim == 2:
+        idx = bottom_outline_indices(pts, face=face)
+    else:
+        z = f0.points[:, 2]
+        tol = 1e-6 * float(np.ptp(f0.points, axis=0).max())
+        idx = np.flatnonzero(z <= z.min() + tol) if face == "bottom" else np.flatnonzero(z >= z.max() - tol)
+    times, k_end, k_fit, angle = [], [], [], []
+    for fr in frames:
+        if len(fr.points) != len(f0.points):
+            raise ResultsError(f"{fr.path.name}: the mesh changes between frames")
+        u = fr.displacement
+        if dim == 2:
+            line = fr.points[idx, :2] + u[idx, :2]
+        else:
+            line = strip_centreline(fr.points[idx], u[idx])
+        m = end_tangent_measure(line, side)
+        times.append(fr.time)
+        k_end.append(m.curvature)
+        angle.append(m.bending_angle)
+        k_fit.append(circle_fit_curvature(line, side))
+    out = {"side": side, "outline_face": face, "time_s": times, "curvature_per_mm": k_end,
+           "curvature_fit_per_mm": k_fit, "bending_angle_rad": angle}
+    out["peak_curvature_per_mm"], out["time_of_peak_s"] = _peak(times, k_end)
+    out["peak_curvature_fit_per_mm"], _ = _peak(times, k_fit)
+    out["final_curvature_per_mm"] = k_end[-1]
+    csv = None
+    try:
+        csv = read_curvature_csv(res.path)
+    except ResultsError as exc:
+        notes.append(str(exc))
+    if csv and "time_s" in csv and "curvature_per_mm" in csv and len(csv["time_s"]):
+        ref = np.interp(times, csv["time_s"], csv["curvature_per_mm"])
+        out["max_abs_diff_vs_curvature_csv_per_mm"] = float(np.max(np.abs(ref - np.array(k_end))))
+    return out
+
+
+def _helix_series(frames, sel):
+    out = {"time_s": [], "pitch_mm": [], "radius_mm": [], "gamma_rad": [], "loops": [], "kappa_b_per_mm": []}
+    for i in _subsample(len(frames)):
+        fr = frames[i]
+        h = fit_helix(strip_centreline(fr.points, fr.displacement))
+        for key, val in (("time_s", fr.time), ("pitch_mm", h.pitch), ("radius_mm", h.radius),
+                         ("gamma_rad", h.gamma), ("loops", h.loops), ("kappa_b_per_mm", h.kappa_b)):
+            out[key].append(val)
+    h = fit_helix(strip_centreline(sel.points, sel.displacement))
+    return out, h
+
+
+def _helix_block(frames, sel, info):
+    series, h = _helix_series(frames, sel)
+    block = {"time_s": sel.time, "fit": h.to_dict(), "series": series}
+    betas = [g.angle for g in info.grooves if g.pattern == "parallel"]
+    if betas and math.isfinite(h.radius):
+        beta = betas[0]
+        gbar = math.pi / 2 - beta
+        k = h.kappa_b
+        L = h.arc_length
+        # Eq. 1 with the fitted developed curvature: ideal angle, the pitch it implies, loops
+        block["eq1"] = {"beta_rad": beta, "gamma_bar_rad": gbar, "gamma_fit_rad": h.gamma,
+                        "kappa_b_per_mm": k, "centreline_length_mm": L,
+                        "loops_eq1": L * k / (2 * math.pi), "loops_fit": h.loops,
+                        "pitch_eq1_gamma_bar_mm": 2 * math.pi / k * math.sin(gbar) if k else None,
+                        "pitch_eq1_gamma_fit_mm": 2 * math.pi / k * math.sin(h.gamma) if k else None,
+                        "pitch_fit_mm": h.pitch}
+    return block
+
+
+def _face_nodes(points, face):
+    z = points[:, 2]
+    tol = 1e-6 * float(np.ptp(points, axis=0).max())
+    return np.flatnonzero(z <= z.min() + tol) if face == "bottom" else np.flatnonzero(z >= z.max() - tol)
+
+
+def _cone_block(frames, sel, info):
+    face = "bottom" if info.side == 1 else "top"
+    idx = _face_nodes(sel.points, face)
+    s, th = sector_polar(sel.points[idx], info.angle)
+    series = {"time_s": [], "height_centre_mm": [], "height_edge_mm": [], "alpha_fit_rad": []}
+    for i in _subsample(len(frames)):
+        fr = frames[i]
+        m = frustum_measures(fr.deformed[idx], s, th, info.angle)
+        series["time_s"].append(fr.time)
+        series["height_centre_mm"].append(m.height_centre)
+        series["height_edge_mm"].append(m.height_edge)
+        series["alpha_fit_rad"].append(m.cone.alpha)
+    m = frustum_measures(sel.deformed[idx], s, th, info.angle)
+    return {"time_s": sel.time, "face": face, "measures": m.to_dict(), "series": series}
+
+
+def _surface_block(sel, info, outdir):
+    tet = sel.cells["tetra"]
+    z_mid = None
+    if info.thickness and info.grooves:
+        lo, hi = info.max_depth["bottom"], info.thickness - info.max_depth["top"]
+        if hi > lo:
+            z_mid = float(sel.points[:, 2].min()) + 0.5 * (lo + hi)
+    ms = mid_surface(sel.points, sel.displacement, tet, z_mid=z_mid)
+    c = surface_curvatures(ms.points, ms.triangles)
+    w = vertex_areas(ms.points, ms.triangles)
+    block = {"time_s": sel.time, "z_mid_mm": ms.z_mid, "face": ms.face, "vertices": len(ms.points),
+             "gaussian_curvature_per_mm2": curvature_stats(c.K, w),
+             "mean_curvature_per_mm": curvature_stats(c.H, w),
+             "note": "H sign: normals towards the as-made top face, H < 0 where the top face is concave"}
+    if outdir is not None:
+        import meshio
+
+        f = Path(outdir) / "analysis_surface.vtu"
+        meshio.write(f, meshio.Mesh(ms.points, [("triangle", ms.triangles)],
+                                    point_data={"gaussian_curvature": c.K, "mean_curvature": c.H,
+                                                "reference": ms.reference}))
+        block["file"] = f.name
+    return block
+
+
+def _disk_block(frames, info):
+    c = info.disk_centre
+    out = {"time_s": [], "R_over_R0": []}
+    for fr in frames:
+        R0, R = disk_radii(fr.points, fr.displacement, c)
+        out["time_s"].append(fr.time)
+        out["R_over_R0"].append(R / R0)
+    if info.thickness and info.diffusivity:
+        tau = diffusion_time(info.thickness, info.diffusivity)
+        out["tau_s"] = tau
+        out["t_over_tau"] = [t / tau for t in out["time_s"]]
+    return out
+
+
+def _regions_block(frames, info, dim):
+    f0 = frames[0]
+    cells = _cells(f0)[1]
+    side = "bottom" if info.side == -1 else "top"
+    depth = max(info.max_depth.values()) if info.grooves else 0.0
+    pts = f0.points[:, :2] if dim == 2 else f0.points
+    regions = strip_regions(pts, cells, groove_depth=depth, side=side) if depth > 0 else \
+        strip_regions(pts, cells, groove_depth=1e-9, side=side)
+    if depth <= 0:
+        regions.pop("protrusion_centre", None)
+    out = {"time_s": [fr.time for fr in frames]}
+    for field in ("polymer_fraction", "swelling_ratio"):
+        if field not in f0.point_data:
+            continue
+        vals = {name: [] for name in regions}
+        for fr in frames:
+            avg = region_averages(pts, np.asarray(fr.point_data[field], dtype=float).ravel(), regions, cells)
+            for name, v in avg.items():
+                vals[name].append(v)
+        out[field] = vals
+    return out if len(out) > 1 else None
+
+
+def analyze_results(res: Results, time: float | None = None, outdir=None) -> dict:
+    """All measures that apply to the design of the opened results folder ``res``:
+    strips (2D, or 3D rectangles without inclined grooves): curvature vs time and its peak;
+    3D strips with inclined grooves on one face: helix fit (at ``time`` [s] or the last
+    frame) and vs time (at most 40 frames); annulus sectors (3D): cone heights; any 3D: K/H statistics of the mid-surface
+    (written to ``outdir``/analysis_surface.vtu if outdir is given); disks: R/R0 vs t and
+    t/tau; strips with grooves: polymer fraction in the Fig. 1E regions."""
+    if not res.frames:
+        raise ResultsError(f"{res.path}: no frames (fields.pvd missing or empty)")
+    info = describe(res.design)
+    frames = _Frames(res)
+    sel = res.frame(time=time) if time is not None else res.frame()
+    dim = res.dim or _cells(frames[0])[0]
+    notes = list(res.notes)
+    out = {"results": str(res.path), "dim": dim, "frames": len(frames), "selected_time_s": sel.time,
+           "design": {"outline": info.outline, "grooves": len(info.grooves), "side": info.side,
+                      "inclined": info.inclined, "double_sided": info.double_sided},
+           "measures": {}, "notes": notes}
+    if res.summary and res.summary.get("status") == "failed":
+        notes.append(f"simulation failed: {res.summary.get('error')}; analysing the frames written")
+    meas = out["measures"]
+    is_strip = info.outline in ("rectangle", "unknown") and not info.is_disk
+    if is_strip and (dim == 2 or not info.inclined):
+        meas["strip_curvature"] = _strip_series(res, frames, dim, info, notes)
+    if dim == 3 and info.outline == "rectangle" and info.inclined and not info.double_sided:
+        meas["helix"] = _helix_block(frames, sel, info)
+    if dim == 3 and info.outline == "annulus_sector" and info.angle and not info.is_disk:
+        meas["cone"] = _cone_block(frames, sel, info)
+    if info.is_disk and dim == 3:
+        meas["disk_swelling"] = _disk_block(frames, info)
+    if is_strip and info.grooves:
+        reg = _regions_block(frames, info, dim)
+        if reg:
+            meas["regions"] = reg
+    if dim == 3:
+        meas["surface"] = _surface_block(sel, info, outdir)
+    return json_safe(out)
+
+
+def write_plots(report: dict, outdir) -> list[str]:
+    """PNG plots of the time series in ``report`` into ``outdir``; returns the file names."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    outdir = Path(outdir)
+    files = []
+    meas = report.get("measures", {})
+
+    def save(fig, name):
+        fig.tight_layout()
+        fig.savefig(outdir / name, dpi=110)
+        plt.close(fig)
+        files.append(name)
+
+    sc = meas.get("strip_curvature")
+    if sc:
+        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        ax.plot(sc["time_s"], sc["curvature_per_mm"], "o-", ms=3, label="end tangents (paper)")
+        ax.plot(sc["time_s"], sc["curvature_fit_per_mm"], "--", label="circle fit")
+        ax.axhline(0, color="0.7", lw=0.8)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(r"$\kappa_b$ [1/mm] (> 0: grooved face concave)")
+        ax.legend()
+        save(fig, "curvature_vs_time.png")
+    hx = meas.get("helix")
+    if hx and hx["series"]["time_s"]:
+        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        ax.plot(hx["series"]["time_s"], hx["series"]["pitch_mm"], "o-", ms=3)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("helix pitch p [mm]")
+        save(fig, "helix_pitch_vs_time.png")
+    cn = meas.get("cone")
+    if cn:
+        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        ax.plot(cn["series"]["time_s"], cn["series"]["height_centre_mm"], "o-", ms=3, label=r"centre $\theta_a/2$")
+        ax.plot(cn["series"]["time_s"], cn["series"]["height_edge_mm"], "s-", ms=3, label=r"edge $\theta=0$")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("frustum height [mm]")
+        ax.legend()
+        save(fig, "cone_height_vs_time.png")
+    dk = meas.get("disk_swelling")
+    if dk:
+        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        x = dk.get("t_over_tau") or dk["time_s"]
+        ax.plot(x, dk["R_over_R0"], "o-", ms=3)
+        ax.set_xlabel(r"$t/\tau$" if "t_over_tau" in dk else "t [s]")
+        ax.set_ylabel(r"$R/R_0$")
+        save(fig, "disk_swelling.png")
+    rg = meas.get("regions")
+    if rg and "polymer_fraction" in rg:
+        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        for name, vals in rg["polymer_fraction"].items():
+            ax.plot(rg["time_s"], vals, label=name.replace("_", " "))
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(r"polymer fraction $\phi$")
+        ax.legend()
+        save(fig, "regions_polymer_fraction.png")
+    return files

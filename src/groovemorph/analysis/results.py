@@ -1,0 +1,186 @@
+"""Read a results folder written by ``groovemorph simulate`` (format: HELPERS.md): pure
+reading, no solver. Frames come from fields.pvd + fields_NNNNN.vtu (meshio)."""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import GroovemorphError
+
+__all__ = ["ResultsError", "Frame", "Results", "open_results", "read_pvd", "load_frame",
+           "read_curvature_csv", "read_summary", "read_design"]
+
+
+class ResultsError(GroovemorphError):
+    """A results folder that is missing, incomplete or unreadable."""
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One time of a result: reference ``points`` (N, 3) [mm] (2D: (x, z, 0)), ``cells``
+    {"triangle"|"tetra": (M, k) int}, ``point_data`` {name: (N,) or (N, 3)}, time [s]."""
+
+    time: float
+    points: np.ndarray
+    cells: dict
+    point_data: dict
+    path: Path
+
+    @property
+    def displacement(self) -> np.ndarray:
+        u = self.point_data.get("displacement")
+        if u is None:
+            raise ResultsError(f"{self.path.name}: no 'displacement' point data")
+        return np.asarray(u, dtype=float).reshape(len(self.points), -1)
+
+    @property
+    def deformed(self) -> np.ndarray:
+        u = self.displacement
+        return self.points + np.pad(u, ((0, 0), (0, self.points.shape[1] - u.shape[1])))
+
+
+@dataclass(frozen=True)
+class Results:
+    """An opened results folder: ``frames`` [(time s, vtu path)] sorted by time, ``summary``
+    (dict or None), ``design`` (a Design if groovemorph.design.load reads it, else the TOML
+    dict, or None), ``dim`` (2, 3 or None)."""
+
+    path: Path
+    frames: list
+    summary: dict | None
+    design: object | None
+    dim: int | None = None
+    notes: list = field(default_factory=list)
+
+    def frame(self, index: int | None = None, time: float | None = None) -> Frame:
+        """Frame by index (default: last) or the one nearest ``time`` [s]."""
+        if not self.frames:
+            raise ResultsError(f"{self.path}: no frames in fields.pvd")
+        if time is not None:
+            index = int(np.argmin([abs(t - time) for t, _ in self.frames]))
+        elif index is None:
+            index = len(self.frames) - 1
+        t, p = self.frames[index]
+        return load_frame(p, t)
+
+    @property
+    def times(self) -> np.ndarray:
+        return np.array([t for t, _ in self.frames], dtype=float)
+
+
+def read_pvd(path) -> list[tuple[float, Path]]:
+    """[(time [s], vtu path)] of a ParaView collection file, sorted by time."""
+    path = Path(path)
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as exc:
+        raise ResultsError(f"{path}: cannot read ({exc})") from None
+    out = []
+    for ds in root.iter("DataSet"):
+        f = ds.get("file")
+        if f is None:
+            continue
+        try:
+            t = float(ds.get("timestep", "nan"))
+        except ValueError:
+            raise ResultsError(f"{path}: bad timestep {ds.get('timestep')!r} for {f}") from None
+        out.append((t, (path.parent / f)))
+    out.sort(key=lambda x: x[0])
+    return out
+
+
+def load_frame(vtu_path, time: float = math.nan) -> Frame:
+    """Read one VTU frame with meshio."""
+    import meshio
+
+    vtu_path = Path(vtu_path)
+    try:
+        m = meshio.read(vtu_path)
+    except Exception as exc:  # meshio raises many types
+        raise ResultsError(f"{vtu_path}: cannot read ({type(exc).__name__}: {exc})") from None
+    cells = {}
+    for block in m.cells:
+        cells[block.type] = np.concatenate([cells[block.type], block.data]) if block.type in cells else block.data
+    pts = np.asarray(m.points, dtype=float)
+    if pts.shape[1] == 2:
+        pts = np.column_stack([pts, np.zeros(len(pts))])
+    return Frame(float(time), pts, cells, {k: np.asarray(v) for k, v in m.point_data.items()}, vtu_path)
+
+
+def read_summary(path) -> dict | None:
+    """summary.json as a dict (None if absent)."""
+    f = Path(path) / "summary.json"
+    if not f.exists():
+        return None
+    try:
+        return json.loads(f.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ResultsError(f"{f}: cannot read ({exc})") from None
+
+
+def read_curvature_csv(path) -> dict | None:
+    """curvature.csv as {column: float array} (None if absent)."""
+    f = Path(path) / "curvature.csv"
+    if not f.exists():
+        return None
+    with open(f, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows:
+        return {}
+    out = {}
+    for key in rows[0]:
+        try:
+            out[key] = np.array([float(r[key]) if r[key] not in ("", None) else math.nan for r in rows])
+        except ValueError:
+            raise ResultsError(f"{f}: column {key!r} is not numeric") from None
+    return out
+
+
+def read_design(path):
+    """design.toml via groovemorph.design.load if that exists and accepts it, else the raw
+    TOML dict (None if absent). Returns (design, note) where note says why it fell back."""
+    import tomllib
+
+    f = Path(path) / "design.toml"
+    if not f.exists():
+        return None, None
+    try:
+        from ..design import load  # provided by the design stage once it lands
+    except ImportError:
+        load = None
+    if load is not None:
+        try:
+            return load(f), None
+        except GroovemorphError as exc:
+            note = f"design.toml not loadable as a Design ({exc}); using the raw table"
+        except Exception as exc:  # pragma: no cover - defensive
+            note = f"design.toml: {type(exc).__name__}: {exc}; using the raw table"
+    else:
+        note = None
+    try:
+        with open(f, "rb") as fh:
+            return tomllib.load(fh), note
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise ResultsError(f"{f}: cannot read ({exc})") from None
+
+
+def open_results(path) -> Results:
+    """Open a results folder: frames from fields.pvd (if present), summary.json, design.toml."""
+    path = Path(path)
+    if not path.is_dir():
+        raise ResultsError(f"{path}: not a results folder (no such directory)")
+    pvd = path / "fields.pvd"
+    frames = read_pvd(pvd) if pvd.exists() else []
+    missing = [str(p.name) for _, p in frames if not p.exists()]
+    if missing:
+        raise ResultsError(f"{pvd}: lists missing frame files: {', '.join(missing[:3])}")
+    summary = read_summary(path)
+    design, note = read_design(path)
+    dim = summary.get("dim") if isinstance(summary, dict) else None
+    return Results(path, frames, summary, design, dim, [note] if note else [])

@@ -1,0 +1,105 @@
+"""``groovemorph analyze RESULTS_DIR [--time T] [--json]``: measure a result as the lab does."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+NAME = "analyze"
+HELP = "measure a results folder (curvature, helix, cone, curvature maps, regions, disk swelling)"
+DESCRIPTION = ("Compute the shape measures that apply to the design of a results folder written by "
+               "'groovemorph simulate', print them, and save DIR/analysis.json and PNG plots.")
+
+
+def add_args(parser):
+    parser.add_argument("results", metavar="RESULTS_DIR", help="folder written by 'groovemorph simulate'")
+    parser.add_argument("--time", default=None,
+                        help="time of the frame for the single-frame measures (helix, cone, surface), "
+                             "e.g. '56 s' or '2 min' (a bare number is seconds); default: the last frame")
+    parser.add_argument("--json", action="store_true", help="print the analysis as JSON")
+    parser.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
+
+
+def _time(value):
+    if value is None:
+        return None
+    from ..errors import UnitError
+    from ..units import parse
+
+    try:
+        return float(value)
+    except ValueError:
+        pass
+    t = parse(value, "time", "--time")
+    if not math.isfinite(t):
+        raise UnitError(f"--time: {value!r} is not finite")
+    return t
+
+
+def _fmt(x, unit="", digits=4):
+    return "n/a" if x is None else f"{x:.{digits}g}{(' ' + unit) if unit else ''}"
+
+
+def _print_text(rep):
+    print(f"{rep['results']}: {rep['dim']}D, {rep['frames']} frames, outline {rep['design']['outline']}, "
+          f"{rep['design']['grooves']} groove group(s)")
+    m = rep["measures"]
+    sc = m.get("strip_curvature")
+    if sc:
+        print(f"  bending curvature (end tangents, > 0 = grooved face concave): peak "
+              f"{_fmt(sc['peak_curvature_per_mm'], '1/mm')} at {_fmt(sc['time_of_peak_s'], 's')}, final "
+              f"{_fmt(sc['final_curvature_per_mm'], '1/mm')}; circle-fit peak {_fmt(sc['peak_curvature_fit_per_mm'], '1/mm')}")
+        if "max_abs_diff_vs_curvature_csv_per_mm" in sc:
+            print(f"  vs curvature.csv: max |difference| {_fmt(sc['max_abs_diff_vs_curvature_csv_per_mm'], '1/mm')}")
+    hx = m.get("helix")
+    if hx:
+        f = hx["fit"]
+        print(f"  helix at t = {_fmt(hx['time_s'], 's')}: radius {_fmt(f['radius'], 'mm')}, pitch {_fmt(f['pitch'], 'mm')}, "
+              f"gamma {_fmt(None if f['gamma'] is None else math.degrees(f['gamma']), 'deg')}, loops {_fmt(f['loops'])}, "
+              f"kappa_b {_fmt(f['kappa_b'], '1/mm')}, rms {_fmt(f['rms'], 'mm')}")
+        if "eq1" in hx:
+            e = hx["eq1"]
+            print(f"  Eq. 1: gamma_bar {_fmt(math.degrees(e['gamma_bar_rad']), 'deg')}, pitch with gamma_bar "
+                  f"{_fmt(e['pitch_eq1_gamma_bar_mm'], 'mm')}, loops L kappa_b / 2 pi {_fmt(e['loops_eq1'])}")
+    cn = m.get("cone")
+    if cn:
+        c = cn["measures"]
+        print(f"  cone at t = {_fmt(cn['time_s'], 's')}: height centre {_fmt(c['height_centre'], 'mm')}, edge "
+              f"{_fmt(c['height_edge'], 'mm')}, cone angle (fit) "
+              f"{_fmt(None if not c['cone'] else math.degrees(c['cone']['alpha']), 'deg')}")
+    dk = m.get("disk_swelling")
+    if dk:
+        print(f"  disk: final R/R0 {_fmt(dk['R_over_R0'][-1])}" + (f", tau = H^2/D = {_fmt(dk['tau_s'], 's')}" if "tau_s" in dk else ""))
+    rg = m.get("regions")
+    if rg and "polymer_fraction" in rg:
+        last = {k: v[-1] for k, v in rg["polymer_fraction"].items()}
+        print("  polymer fraction at the last frame: " + ", ".join(f"{k} {_fmt(v)}" for k, v in last.items()))
+    sf = m.get("surface")
+    if sf:
+        K, H = sf["gaussian_curvature_per_mm2"], sf["mean_curvature_per_mm"]
+        print(f"  mid-surface (z = {_fmt(sf['z_mid_mm'], 'mm')}) at t = {_fmt(sf['time_s'], 's')}: K mean "
+              f"{_fmt(K.get('mean'), '1/mm^2')} [p05 {_fmt(K.get('p05'))}, p95 {_fmt(K.get('p95'))}], "
+              f"K < 0 on {_fmt(K.get('negative_fraction'))} of the area; H mean {_fmt(H.get('mean'), '1/mm')}")
+    for n in rep.get("notes", []):
+        print(f"  note: {n}")
+    if rep.get("files"):
+        print("  wrote " + ", ".join(rep["files"]))
+
+
+def run(args) -> int:
+    from ..analysis.report import analyze_results, write_plots
+    from ..analysis.results import open_results
+
+    outdir = Path(args.results)
+    res = open_results(outdir)
+    rep = analyze_results(res, time=_time(args.time), outdir=outdir)
+    files = ["analysis.json"] + ([rep["measures"]["surface"]["file"]] if "file" in rep["measures"].get("surface", {}) else [])
+    if not args.no_plots:
+        files += write_plots(rep, outdir)
+    rep["files"] = files
+    (outdir / "analysis.json").write_text(json.dumps(rep, indent=2))
+    if args.json:
+        print(json.dumps(rep, indent=2))
+    else:
+        _print_text(rep)
+    return 0

@@ -1,0 +1,258 @@
+"""``groovemorph analyze`` and the results reader on synthetic results folders (format of
+HELPERS.md) that this test writes itself, with exactly known shapes: a 2D strip bent into
+circular arcs of known curvature over time, a 3D strip wrapped helically (known pitch and
+loops), an annulus sector wrapped onto cones of known angle."""
+import json
+import math
+
+import meshio
+import numpy as np
+import pytest
+
+from groovemorph.analysis.results import open_results
+from groovemorph.cli import main
+
+PERMS = [(0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)]
+
+
+def grid_tets(nx, ny, nz):
+    """Index grid (i, j, k) of (nx+1)(ny+1)(nz+1) nodes split into 6 Kuhn tetrahedra per cell."""
+    nid = lambda i, j, k: (i * (ny + 1) + j) * (nz + 1) + k  # noqa: E731
+    tets = []
+    for i in range(nx):
+        for j in range(ny):
+            for k in range(nz):
+                for perm in PERMS:
+                    c = [0, 0, 0]
+                    tet = [nid(i, j, k)]
+                    for a in perm:
+                        c[a] += 1
+                        tet.append(nid(i + c[0], j + c[1], k + c[2]))
+                    tets.append(tet)
+    ijk = np.stack(np.meshgrid(np.arange(nx + 1), np.arange(ny + 1), np.arange(nz + 1), indexing="ij"), -1)
+    return ijk.reshape(-1, 3), np.array(tets)
+
+
+def write_results(d, points, cell_type, cells, frames, *, dim, design, curvature=None):
+    """frames: [(time, displacement (N, 3), extra point_data)]"""
+    d.mkdir(parents=True, exist_ok=True)
+    entries = []
+    for n, (t, u, extra) in enumerate(frames):
+        name = f"fields_{n:05d}.vtu"
+        data = {"displacement": u, **extra}
+        meshio.write(d / name, meshio.Mesh(points, [(cell_type, cells)], point_data=data))
+        entries.append(f'    <DataSet timestep="{t!r}" part="0" file="{name}"/>')
+    (d / "fields.pvd").write_text('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
+                                  "  <Collection>\n" + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
+    (d / "summary.json").write_text(json.dumps({"status": "ok", "error": None, "dim": dim, "version": "0.1.0"}))
+    (d / "design.toml").write_text(design)
+    if curvature is not None:
+        rows = ["time_s,curvature_per_mm,curvature_fit_per_mm"] + [f"{t!r},{k!r},{k!r}" for t, k in curvature]
+        (d / "curvature.csv").write_text("\n".join(rows) + "\n")
+
+
+STRIP_TOML = """
+[material]
+name = "pdms"
+[sheet]
+outline = "rectangle"
+length = "20 mm"
+width = "5 mm"
+thickness = "2 mm"
+[[grooves]]
+pattern = "parallel"
+side = "top"
+width = "1 mm"
+gap = "1 mm"
+depth = "1 mm"
+angle = "{angle}"
+"""
+
+L2, T2 = 20.0, 2.0
+
+
+def bend_section(pts, kappa):
+    """Bottom line -> arc of curvature kappa about its middle, z along the inward normal."""
+    x, z = pts[:, 0], pts[:, 1]
+    if kappa == 0:
+        return np.zeros((len(x), 3))
+    phi = (x - L2 / 2) * kappa
+    X = L2 / 2 + np.sin(phi) / kappa - z * np.sin(phi)
+    Z = 2 * np.sin(phi / 2) ** 2 / kappa + z * np.cos(phi)     # stable for tiny kappa
+    return np.column_stack([X - x, Z - z, np.zeros(len(x))])
+
+
+def kappa_of(t):
+    return 0.12 * math.sin(2 * math.pi * t / 150.0)   # rises, returns, reverses (Fig. 1D shape)
+
+
+@pytest.fixture
+def strip2d(tmp_path):
+    nx, nz = 80, 4
+    X, Z = np.meshgrid(np.linspace(0, L2, nx + 1), np.linspace(0, T2, nz + 1), indexing="ij")
+    pts = np.column_stack([X.ravel(), Z.ravel(), np.zeros(X.size)])
+    nid = lambda i, k: i * (nz + 1) + k  # noqa: E731
+    tri = np.array([t for i in range(nx) for k in range(nz) for t in
+                    ([nid(i, k), nid(i + 1, k), nid(i + 1, k + 1)], [nid(i, k), nid(i + 1, k + 1), nid(i, k + 1)])])
+    times = [7.5 * n for n in range(21)]
+    phi = 0.9 + 0.01 * pts[:, 1]
+    frames = [(t, bend_section(pts, kappa_of(t)), {"polymer_fraction": phi}) for t in times]
+    d = tmp_path / "strip2d"
+    write_results(d, pts, "triangle", tri, frames, dim=2, design=STRIP_TOML.format(angle="90 deg"),
+                  curvature=[(t, kappa_of(t)) for t in times])
+    return d, times
+
+
+def test_results_reader(strip2d):
+    d, times = strip2d
+    res = open_results(d)
+    assert res.dim == 2 and len(res.frames) == 21
+    assert np.allclose(res.times, times)
+    fr = res.frame(time=40.0)                       # nearest frame
+    assert fr.time == 37.5 and fr.points.shape == (405, 3) and fr.cells["triangle"].shape == (640, 3)
+    assert fr.displacement.shape == (405, 3)
+
+
+def test_analyze_2d_strip(strip2d, capsys):
+    # Reference: kappa(t) = 0.12 sin(2 pi t / 150) /mm imposed exactly (circular arcs), 81 evenly
+    # spaced outline nodes: both measures within 1e-9 /mm; peak 0.12 at t = 37.5 s, reversal
+    # -0.12 at 112.5 s; agreement with curvature.csv (same definitions) 1e-9.
+    d, times = strip2d
+    assert main(["analyze", str(d)]) == 0
+    text = capsys.readouterr().out
+    assert "peak 0.12 1/mm at 37.5 s" in text
+    rep = json.loads((d / "analysis.json").read_text())
+    sc = rep["measures"]["strip_curvature"]
+    assert np.allclose(sc["curvature_per_mm"], [kappa_of(t) for t in times], atol=1e-9)
+    assert np.allclose(sc["curvature_fit_per_mm"], [kappa_of(t) for t in times], atol=1e-9)
+    assert sc["peak_curvature_per_mm"] == pytest.approx(0.12, abs=1e-9)
+    assert sc["time_of_peak_s"] in (37.5, 112.5) and min(sc["curvature_per_mm"]) == pytest.approx(-0.12, abs=1e-9)
+    assert sc["max_abs_diff_vs_curvature_csv_per_mm"] < 1e-9
+    # Fig. 1E regions of a linear field phi = 0.9 + 0.01 z: top 0.92, bottom 0.90 (exact)
+    rg = rep["measures"]["regions"]["polymer_fraction"]
+    assert rg["top"][-1] == pytest.approx(0.92) and rg["bottom"][-1] == pytest.approx(0.90)
+    assert rg["protrusion_centre"][-1] == pytest.approx(0.915)   # z = T - d/2 = 1.5 mm
+    assert (d / "curvature_vs_time.png").stat().st_size > 1000
+    assert (d / "regions_polymer_fraction.png").exists()
+    assert "surface" not in rep["measures"] and "helix" not in rep["measures"]
+
+
+def test_analyze_json_output(strip2d, capsys):
+    d, _ = strip2d
+    assert main(["analyze", str(d), "--json", "--time", "0.5 min", "--no-plots"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["selected_time_s"] == 30.0 and rep["dim"] == 2
+
+
+HELIX_TOML = STRIP_TOML.replace('length = "20 mm"', 'length = "40 mm"').replace('width = "5 mm"', 'width = "4 mm"') \
+    .replace('thickness = "2 mm"', 'thickness = "1 mm"').replace('depth = "1 mm"', 'depth = "0.5 mm"')
+
+
+def test_analyze_3d_helix_strip(tmp_path, capsys):
+    # Strip 40 x 4 x 1 mm, grooves at beta = 60 deg, wrapped isometrically (bottom face) around a
+    # cylinder of radius R(t) with generators along the grooves: exact helix, pitch
+    # 2 pi R cot(beta), loops L sin(beta) / (2 pi R) (rel 1e-6, screw-motion argument, see
+    # test_analysis_helix). The mid-surface at the base-layer middle z = (T - d)/2 = 0.25 mm lies
+    # on the cylinder of radius R - 0.25: K = 0 (|mean| < 1e-4 /mm^2), H = -1/(2 (R - 0.25))
+    # (normals to the concave top face) within 2 %.
+    beta, Lh, W, T = math.radians(60), 40.0, 4.0, 1.0
+    ijk, tets = grid_tets(40, 2, 4)
+    pts = ijk * np.array([Lh / 40, W / 2, T / 4])
+
+    def wrap(R):
+        if R is None:
+            return np.zeros_like(pts)
+        a = pts[:, 0] * math.cos(beta) + pts[:, 1] * math.sin(beta)
+        b = -pts[:, 0] * math.sin(beta) + pts[:, 1] * math.cos(beta)
+        rho = R - pts[:, 2]
+        return np.column_stack([rho * np.cos(b / R), rho * np.sin(b / R), a]) - pts
+
+    radii = {0.0: None, 50.0: 16.0, 100.0: 8.0}
+    d = tmp_path / "helix"
+    write_results(d, pts, "tetra", tets, [(t, wrap(R), {}) for t, R in radii.items()], dim=3,
+                  design=HELIX_TOML.format(angle="60 deg"))
+    assert main(["analyze", str(d)]) == 0
+    out = capsys.readouterr().out
+    assert "helix at t = 100 s" in out
+    rep = json.loads((d / "analysis.json").read_text())
+    hx = rep["measures"]["helix"]
+    assert hx["fit"]["pitch"] == pytest.approx(2 * math.pi * 8 / math.tan(beta), rel=1e-6)
+    assert hx["fit"]["loops"] == pytest.approx(Lh * math.sin(beta) / (2 * math.pi * 8), rel=1e-6)
+    assert hx["eq1"]["gamma_bar_rad"] == pytest.approx(math.pi / 2 - beta)
+    assert hx["series"]["pitch_mm"][0] is None                 # flat at t = 0: no helix
+    assert hx["series"]["pitch_mm"][1] == pytest.approx(2 * math.pi * 16 / math.tan(beta), rel=1e-6)
+    sf = rep["measures"]["surface"]
+    assert sf["z_mid_mm"] == pytest.approx(0.25)
+    assert abs(sf["gaussian_curvature_per_mm2"]["mean"]) < 1e-4
+    assert sf["mean_curvature_per_mm"]["mean"] == pytest.approx(-1 / (2 * 7.75), rel=0.02)
+    assert (d / "analysis_surface.vtu").exists() and (d / "helix_pitch_vs_time.png").exists()
+    assert "strip_curvature" not in rep["measures"]
+    # --time picks the frame of the single-frame measures
+    assert main(["analyze", str(d), "--time", "50", "--no-plots"]) == 0
+    rep = json.loads((d / "analysis.json").read_text())
+    assert rep["measures"]["helix"]["fit"]["pitch"] == pytest.approx(2 * math.pi * 16 / math.tan(beta), rel=1e-6)
+
+
+CONE_TOML = """
+[material]
+name = "pdms"
+[sheet]
+outline = "annulus_sector"
+inner_radius = "10 mm"
+outer_radius = "25 mm"
+angle = "90 deg"
+thickness = "1 mm"
+[[grooves]]
+pattern = "radial"
+side = "top"
+width = "1 mm"
+depth = "0.5 mm"
+angular_period = "10 deg"
+"""
+
+
+def test_analyze_annulus_sector_cone(tmp_path, capsys):
+    # Sector s in [10, 25] mm over 90 deg wrapped isometrically (bottom face) onto a cone of
+    # angle alpha(t); thickness along the cone normal. Eq. 6: heights at the centre and the edge
+    # (s2 - s1) sin(alpha) = 15 sin(alpha) (rel 1e-9); fitted cone angle alpha (1e-9); K ~ 0.
+    ta = math.pi / 2
+    ijk, tets = grid_tets(6, 12, 2)
+    s = 10 + 15 * ijk[:, 0] / 6
+    th = ta * ijk[:, 1] / 12
+    z = ijk[:, 2] / 2.0
+    psi = math.pi / 2 - ta / 2 + th
+    pts = np.column_stack([s * np.cos(psi), s * np.sin(psi), z])
+
+    def wrap(alpha):
+        phi = (th - ta / 2) / math.cos(alpha)
+        P = np.column_stack([s * math.cos(alpha) * np.sin(phi), s * math.cos(alpha) * np.cos(phi), s * math.sin(alpha)])
+        n = np.column_stack([-math.sin(alpha) * np.sin(phi), -math.sin(alpha) * np.cos(phi),
+                             np.full(len(s), math.cos(alpha))])
+        return P + z[:, None] * n - pts
+
+    alphas = {0.0: 0.0, 50.0: 0.15, 100.0: 0.3}
+    d = tmp_path / "cone"
+    write_results(d, pts, "tetra", tets, [(t, wrap(a), {}) for t, a in alphas.items()], dim=3, design=CONE_TOML)
+    assert main(["analyze", str(d)]) == 0
+    assert "cone at t = 100 s" in capsys.readouterr().out
+    rep = json.loads((d / "analysis.json").read_text())
+    cn = rep["measures"]["cone"]
+    assert cn["measures"]["height_centre"] == pytest.approx(15 * math.sin(0.3), rel=1e-9)
+    assert cn["measures"]["height_edge"] == pytest.approx(15 * math.sin(0.3), rel=1e-9)
+    assert cn["measures"]["cone"]["alpha"] == pytest.approx(0.3, rel=1e-9)
+    assert np.allclose(cn["series"]["height_centre_mm"], [15 * math.sin(a) for a in alphas.values()], atol=1e-9)
+    assert abs(rep["measures"]["surface"]["gaussian_curvature_per_mm2"]["mean"]) < 1e-4
+    assert (d / "cone_height_vs_time.png").exists()
+
+
+def test_analyze_errors_are_one_line(tmp_path, capsys):
+    assert main(["analyze", str(tmp_path / "nope")]) == 2
+    assert "error:" in capsys.readouterr().err
+    (tmp_path / "empty").mkdir()
+    assert main(["analyze", str(tmp_path / "empty")]) == 2
+    assert "no frames" in capsys.readouterr().err
+    (tmp_path / "bad").mkdir()
+    (tmp_path / "bad" / "fields.pvd").write_text('<VTKFile><Collection><DataSet timestep="0" file="x.vtu"/>'
+                                                 "</Collection></VTKFile>")
+    assert main(["analyze", str(tmp_path / "bad")]) == 2
+    assert "missing frame" in capsys.readouterr().err

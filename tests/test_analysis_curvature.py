@@ -1,0 +1,196 @@
+"""Strip bending curvature (Supplementary Text measurement method) on synthetic outlines with
+known curvature: circular arcs (both signs, partial, > pi, > 2 pi, noisy, uneven spacing),
+a clothoid (paper's angle / length), straight lines, 3D outlines, outline selection."""
+import math
+
+import numpy as np
+import pytest
+
+from groovemorph.analysis.curvature import (bottom_outline, bottom_outline_indices, circle_fit_curvature,
+                                            end_tangent_curvature, end_tangent_measure, strip_curvatures)
+
+
+def arc(kappa, span, n=400, start=(0.0, 0.0), theta=None):
+    """Points (x, z) of a circular arc of signed curvature kappa starting at ``start`` with
+    tangent +x and turning angle ``span`` (counter-clockwise if kappa > 0)."""
+    R = 1.0 / abs(kappa)
+    th = np.linspace(0.0, span, n) if theta is None else theta
+    x = R * np.sin(th)
+    z = math.copysign(1.0, kappa) * R * (1.0 - np.cos(th))
+    return np.column_stack([x + start[0], z + start[1]])
+
+
+@pytest.mark.parametrize("kappa", [0.2, -0.2])
+@pytest.mark.parametrize("span", [0.5, 3.0, 4.5, 8.0])   # partial, < pi, > pi, > 2 pi
+def test_circular_arcs_both_measures(kappa, span):
+    # Reference: exact circle of curvature kappa, 400 points. End tangents: rel 1e-5 (lengths
+    # from 64 chords with the circular-arc correction; a plain polyline would be short by
+    # (d theta)^2 / 24); circle fit: rel 1e-9.
+    p = arc(kappa, span)
+    assert end_tangent_curvature(p) == pytest.approx(kappa, rel=1e-5)
+    assert circle_fit_curvature(p) == pytest.approx(kappa, rel=1e-9)
+    # the unwrapped bending angle equals the turning of the arc (> pi and > 2 pi included)
+    m = end_tangent_measure(p)
+    assert m.bending_angle == pytest.approx(math.copysign(span, kappa), rel=1e-9)
+
+
+@pytest.mark.parametrize("kappa", [0.2, -0.2])
+def test_side_flips_sign_so_positive_means_grooved_face_concave(kappa):
+    # side=+1 (top grooves): ends rising (kappa > 0) = top face concave -> positive.
+    # side=-1 (bottom grooves): the same shape has its grooved (bottom) face convex -> negative.
+    p = arc(kappa, 2.0)
+    assert end_tangent_curvature(p, side=-1) == pytest.approx(-end_tangent_curvature(p, side=+1), rel=1e-12)
+    assert circle_fit_curvature(p, side=-1) == pytest.approx(-circle_fit_curvature(p, side=+1), rel=1e-12)
+    assert np.sign(end_tangent_curvature(p, side=+1)) == np.sign(kappa)
+
+
+def test_sign_is_intrinsic_to_the_walking_direction_not_to_position():
+    # rotating/translating an arc in its plane does not change the curvature (rigid motion)
+    p = arc(0.15, 2.5)
+    a = 1.1
+    rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+    q = p @ rot.T + [3.0, -7.0]
+    assert end_tangent_curvature(q) == pytest.approx(0.15, rel=1e-4)
+    assert circle_fit_curvature(q) == pytest.approx(0.15, rel=1e-9)
+    # walking the other way (reversed order) turns the other way: sign flips
+    assert end_tangent_curvature(p[::-1]) == pytest.approx(-0.15, rel=1e-4)
+
+
+def test_end_tangent_is_exact_for_a_circle_whatever_the_end_window():
+    # LS tangent of a symmetric window is the tangent at the window centre: exact for circles
+    p = arc(0.3, 2.0, n=600)
+    for f in (0.02, 0.05, 0.2):
+        assert end_tangent_curvature(p, end_fraction=f) == pytest.approx(0.3, rel=1e-4)
+
+
+def test_noisy_arc():
+    # kappa = 0.2 /mm over 10 mm (2 rad), Gaussian noise sigma = 5 um (0.1 % of R), 500 points.
+    # Tolerances: end tangents 2 % (end windows of 0.5 mm, ~25 points; the noise would inflate
+    # a fine polyline's length by ~5 %, the coarse chords by < 0.1 %), circle fit 0.5 %.
+    for seed in range(4):
+        rng = np.random.default_rng(seed)
+        p = arc(0.2, 2.0, n=500) + rng.normal(scale=0.005, size=(500, 2))
+        assert end_tangent_curvature(p) == pytest.approx(0.2, rel=0.02)
+        assert circle_fit_curvature(p) == pytest.approx(0.2, rel=0.005)
+
+
+def test_uneven_spacing():
+    # random arc-length sampling (as on an unstructured mesh): exact circle; end tangents rel
+    # 2e-4 (window tangent point mean(s) + mu3 / 2 var), circle fit 1e-9
+    rng = np.random.default_rng(3)
+    th = np.sort(np.concatenate([[0, 2.2], rng.uniform(0, 2.2, 150)]))
+    p = arc(-0.25, 2.2, theta=th)
+    assert end_tangent_curvature(p) == pytest.approx(-0.25, rel=2e-4)
+    assert circle_fit_curvature(p) == pytest.approx(-0.25, rel=1e-9)
+
+
+def test_clothoid_gives_angle_over_length():
+    # Paper: bending curvature = angle between the end tangents / length. For a clothoid with
+    # kappa(s) = a + b s on [0, L] that is a + b L / 2, which our window-centre estimate
+    # reproduces exactly by symmetry (rel 1e-4, polyline resolution).
+    a, b, L, n = 0.05, 0.02, 12.0, 4001
+    s = np.linspace(0, L, n)
+    ang = a * s + 0.5 * b * s * s
+    ds = s[1]
+    # midpoint rule integration of the unit tangent
+    mid = a * (s[:-1] + ds / 2) + 0.5 * b * (s[:-1] + ds / 2) ** 2
+    p = np.vstack([[0, 0], np.cumsum(np.column_stack([np.cos(mid), np.sin(mid)]) * ds, axis=0)])
+    expected = ang[-1] / L
+    assert end_tangent_curvature(p) == pytest.approx(expected, rel=1e-4)
+
+
+def test_coarse_outline_of_almost_a_full_loop():
+    # 12 nodes over 0.9 of a loop (a coarse mesh): both measures exact to 1e-9 for a circle
+    p = arc(0.3, 2 * math.pi * 0.9, n=12)
+    assert end_tangent_curvature(p) == pytest.approx(0.3, rel=1e-9)
+    assert circle_fit_curvature(p) == pytest.approx(0.3, rel=1e-9)
+
+
+def test_straight_lines_give_zero_without_division_by_zero():
+    x = np.linspace(0, 20, 50)
+    p = np.column_stack([x, 0.3 * x + 1])
+    assert end_tangent_curvature(p) == pytest.approx(0.0, abs=1e-12)
+    assert circle_fit_curvature(p) == pytest.approx(0.0, abs=1e-12)
+    rng = np.random.default_rng(1)
+    noisy = p + rng.normal(scale=1e-3, size=p.shape)
+    # noise-level curvature: sigma / L^2 scale ~ 1e-5 /mm; bound 1e-3 /mm
+    assert abs(circle_fit_curvature(noisy)) < 1e-3
+    assert abs(end_tangent_curvature(noisy)) < 1e-2
+    # degenerate inputs
+    assert end_tangent_curvature([[0, 0], [1, 0]]) == 0.0
+    assert circle_fit_curvature([[0, 0], [1, 0]]) == 0.0
+    assert end_tangent_curvature([[0, 0], [0, 0], [1, 0], [1, 0], [2, 0]]) == 0.0  # duplicate points
+
+
+def test_3d_outlines_plane_fit_and_xz():
+    # an arc in the x-z plane at y = 2: both planes give the 2D answer (rel 1e-4 / 1e-9)
+    p2 = arc(0.2, 2.0)
+    p3 = np.column_stack([p2[:, 0], np.full(len(p2), 2.0), p2[:, 1]])
+    for plane in ("fit", "xz"):
+        assert end_tangent_curvature(p3, plane=plane) == pytest.approx(0.2, rel=1e-4)
+        assert circle_fit_curvature(p3, plane=plane) == pytest.approx(0.2, rel=1e-9)
+    # bending plane tilted 30 deg about x: "fit" still measures the curvature, same sign
+    a = math.radians(30)
+    rot = np.array([[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
+    q = p3 @ rot.T
+    assert end_tangent_curvature(q) == pytest.approx(0.2, rel=1e-4)
+    assert circle_fit_curvature(q) == pytest.approx(0.2, rel=1e-9)
+
+
+def test_bad_input_is_a_clear_error():
+    with pytest.raises(ValueError, match="side"):
+        end_tangent_curvature(arc(0.1, 1.0), side=0)
+    with pytest.raises(ValueError, match="NaN"):
+        end_tangent_curvature([[0, 0], [1, math.nan], [2, 0]])
+    with pytest.raises(ValueError, match="end_fraction"):
+        end_tangent_curvature(arc(0.1, 1.0), end_fraction=0.7)
+
+
+def _section_mesh(L=20.0, T=2.0, nx=41, nz=5):
+    x, z = np.meshgrid(np.linspace(0, L, nx), np.linspace(0, T, nz), indexing="ij")
+    return np.column_stack([x.ravel(), z.ravel(), np.zeros(x.size)])
+
+
+def _bend(points, kappa, L):
+    """Exact bending of a section (x, z[, 0]) into arcs: bottom line z = 0 -> arc of
+    curvature kappa (centre above for kappa > 0), arc length preserved."""
+    x, z = points[:, 0], points[:, 1]
+    phi = (x - L / 2) * kappa
+    R = 1.0 / kappa
+    X = L / 2 + (R - z) * np.sin(phi)
+    Z = R - (R - z) * np.cos(phi)
+    return np.column_stack([X - x, Z - z, np.zeros(len(x))])
+
+
+def test_bottom_outline_of_a_bent_section():
+    # section nodes shuffled; the outline is the z = 0 row sorted by x; bent exactly to
+    # kappa = 0.1: end tangents rel 1e-6 (41 evenly spaced nodes), circle fit 1e-9
+    rng = np.random.default_rng(0)
+    pts = _section_mesh()
+    perm = rng.permutation(len(pts))
+    pts = pts[perm]
+    u = _bend(pts, 0.1, 20.0)
+    idx = bottom_outline_indices(pts)
+    assert len(idx) == 41 and np.all(np.diff(pts[idx, 0]) > 0) and np.all(pts[idx, 1] == 0)
+    line = bottom_outline(pts, u)
+    assert line.shape == (41, 2)
+    k_end, k_fit = strip_curvatures(line, side=+1)
+    assert k_end == pytest.approx(0.1, rel=1e-6)
+    assert k_fit == pytest.approx(0.1, rel=1e-9)
+    # the top face (the flat face of a bottom-grooved strip) is an arc of curvature 1/(R - T)
+    top = bottom_outline(pts, u, face="top")
+    assert circle_fit_curvature(top) == pytest.approx(1.0 / (10.0 - 2.0), rel=1e-9)
+
+
+def test_bottom_outline_in_3d_takes_a_face_line():
+    sec = _section_mesh(nx=21, nz=3)
+    pts = np.vstack([np.column_stack([sec[:, 0], np.full(len(sec), y), sec[:, 1]]) for y in (0.0, 2.5, 5.0)])
+    u2 = _bend(np.column_stack([pts[:, 0], pts[:, 2]]), -0.08, 20.0)
+    u = np.column_stack([u2[:, 0], np.zeros(len(pts)), u2[:, 1]])
+    line = bottom_outline(pts, u)              # default: the edge y = min
+    assert line.shape == (21, 3) and np.allclose(line[:, 1], 0.0)
+    assert circle_fit_curvature(line) == pytest.approx(-0.08, rel=1e-9)
+    mid = bottom_outline(pts, u, line_y=2.5)
+    assert np.allclose(mid[:, 1], 2.5)
+    with pytest.raises(ValueError, match="outline node"):
+        bottom_outline_indices(pts, line_y=1.0)

@@ -1,0 +1,150 @@
+"""The Movie S2 strip in 2D (coarse mesh): transient bending, Newton's quadratic convergence,
+resume after a kill, and the CLI around it."""
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from groovemorph.cli import main
+from groovemorph.design import load
+from groovemorph.design.model import Protocol, Stage
+from groovemorph.examples import example_path
+from groovemorph.physics.protocol import boundary_potential
+from groovemorph.solve import newton as newton_mod
+from groovemorph.solve.simulate import SolverSettings, build_mesh, simulate
+from groovemorph.solve.problem import GelProblem
+from groovemorph.solve.stepping import run
+
+COARSE = SolverSettings(dim=2, size=0.5)
+
+
+def strip(material="pdms", stages=(("swell", 300.0),)):
+    d = load(example_path("movie_s2_strip"))
+    d = dataclasses.replace(d, protocol=Protocol(tuple(Stage(k, t) for k, t in stages)))
+    if material != "pdms":
+        from groovemorph.materials import preset
+
+        d = dataclasses.replace(d, material=preset(material))
+    return d
+
+
+@pytest.fixture(scope="module")
+def pdms_swell():
+    return simulate(strip("pdms"), COARSE)
+
+
+@pytest.fixture(scope="module")
+def pasta_swell():
+    return simulate(strip("pasta", (("swell", 700.0),)), COARSE)
+
+
+def test_pdms_strip_bends_transiently(pdms_swell):
+    """Fig. 1A/1D: curvature rises from 0, peaks, then relaxes toward flat as swelling completes
+    (reference: the paper's qualitative history; thresholds are 10 % of the peak)."""
+    r = pdms_swell
+    assert r.ok, r.summary["error"]
+    k, t = r.curvature, r.times
+    i = int(np.argmax(k))
+    assert k[0] == 0.0
+    assert k[i] > 0.02  # bends toward the grooved face while swelling
+    assert 0 < i < len(k) - 1
+    assert k[-1] < 0.9 * k[i]  # relaxing after the peak
+    # the two measures (end tangents, circle fit) tell the same story: peaks within 25 %
+    assert abs(r.summary["peak_curvature_fit_per_mm"] / k[i] - 1) < 0.25
+
+
+def test_pasta_bends_later_than_pdms(pdms_swell, pasta_swell):
+    """Pasta (softer, more mobile as made, slower t_d) peaks later than PDMS (Figs. 1D, 2B)."""
+    assert pasta_swell.ok, pasta_swell.summary["error"]
+    assert pasta_swell.summary["time_of_peak_s"] > 2 * pdms_swell.summary["time_of_peak_s"]
+    assert pasta_swell.summary["peak_curvature_per_mm"] > 0
+
+
+def test_newton_converges_quadratically(monkeypatch):
+    """Tangent consistency: the observed order p = log(r_{k+1}/r_k) / log(r_k/r_{k-1}) of the
+    residual reduction over iteration triples inside the convergence basin (r < 1e-2 r_0) and above
+    round-off (r > 1e-11 r_0) is about 2
+    (median >= 1.7); an inconsistent Jacobian gives p ~ 1."""
+    design = strip("pdms", (("swell", 40.0),))
+    problem = GelProblem(build_mesh(design, COARSE), design.material)
+    bc = boundary_potential(design.material, design.protocol)
+    histories = []
+    orig = newton_mod.newton
+
+    def spy(*a, **k):
+        x, rep = orig(*a, **k)
+        histories.append(rep.residuals)
+        return x, rep
+
+    monkeypatch.setattr("groovemorph.solve.stepping.newton", spy)
+    for _ in run(problem, bc, 40.0, thickness=2.0):
+        pass
+    rates = []
+    for h in histories:
+        h = np.array(h) / h[0]
+        for a, b, c in zip(h, h[1:], h[2:]):
+            if a < 1e-2 and c > 1e-11 and b < a and c < b:
+                rates.append(np.log(c / b) / np.log(b / a))
+    assert len(rates) >= 5
+    assert np.median(rates) >= 1.7, f"median convergence order {np.median(rates):.2f}"
+
+
+def test_resume_after_kill_matches_uninterrupted_run(tmp_path, monkeypatch):
+    """A run killed after a checkpoint and resumed with --resume ends with the same state as an
+    uninterrupted run, to solver tolerance (same step sequence: 1e-8 relative)."""
+    design = strip("pdms", (("swell", 60.0),))
+    settings = dataclasses.replace(COARSE, checkpoint_every=5)
+    full = simulate(design, settings, out=tmp_path / "full")
+
+    from groovemorph.io import results as results_mod
+
+    calls = {"n": 0}
+    orig_append = results_mod.CurvatureLog.append
+
+    def killer(self, *a, **k):
+        calls["n"] += 1
+        if calls["n"] == 13:
+            raise KeyboardInterrupt("killed")
+        return orig_append(self, *a, **k)
+
+    monkeypatch.setattr(results_mod.CurvatureLog, "append", killer)
+    with pytest.raises(KeyboardInterrupt):
+        simulate(design, settings, out=tmp_path / "cut")
+    monkeypatch.setattr(results_mod.CurvatureLog, "append", orig_append)
+    resumed = simulate(design, settings, out=tmp_path / "cut", resume=True)
+    assert resumed.summary["steps"] == full.summary["steps"]
+    a, b = full.final_state.x, resumed.final_state.x
+    assert np.linalg.norm(a - b) <= 1e-8 * np.linalg.norm(a)
+    assert np.allclose(resumed.curvature, full.curvature, rtol=1e-8, atol=1e-12)
+
+
+def test_cli_simulate_writes_results_folder(tmp_path, capsys):
+    """simulate writes summary.json with the documented keys, curvature.csv, frames and plot."""
+    out = tmp_path / "run"
+    rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm",
+               "--end", "30s", "--quiet", "--json"])
+    assert rc == 0
+    s = json.loads((out / "summary.json").read_text())
+    for key in ("peak_curvature_per_mm", "time_of_peak_s", "final_curvature_per_mm", "peak_curvature_fit_per_mm",
+                "dofs", "steps", "newton_iterations", "wall_time_s", "design", "material", "solver", "version"):
+        assert key in s
+    assert s["reached_time_s"] == pytest.approx(30.0)
+    header = (out / "curvature.csv").read_text().splitlines()[0]
+    assert header.startswith("time_s,curvature_per_mm,curvature_fit_per_mm")
+    assert (out / "fields.pvd").exists() and (out / "curvature.png").exists()
+    assert load(out / "design.toml").sheet == load(example_path("movie_s2_strip")).sheet
+
+
+def test_cli_equilibrium_json(capsys):
+    """equilibrium --json prints the analytic free swelling (keys of the interface)."""
+    assert main(["equilibrium", "--material", "pasta", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["volume_ratio"] == pytest.approx(out["stretch"] ** 3, rel=1e-12)
+    assert 0 < out["polymer_fraction"] < 0.9
+
+
+def test_cli_bad_material_is_one_line_error(capsys):
+    assert main(["equilibrium", "--material", "pdmz"]) == 2
+    err = capsys.readouterr().err
+    assert "did you mean 'pdms'" in err and "Traceback" not in err

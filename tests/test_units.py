@@ -1,0 +1,51 @@
+"""units.parse / format_quantity: the one place units are read; errors name the key."""
+import math
+
+import pytest
+
+from groovemorph.errors import UnitError
+from groovemorph.units import GAS_CONSTANT, format_quantity, parse
+
+
+@pytest.mark.parametrize("text, kind, value", [
+    ("1.5 mm", "length", 1.5), ("0.15 cm", "length", 1.5), ("1 inch", "length", 25.4),
+    ("90 deg", "angle", math.pi / 2), ("1 rad", "angle", 1.0), ("10 min", "time", 600.0),
+    ("2e-9 m^2/s", "diffusivity", 2e-3), ("45 kPa", "stress", 0.045), ("1e-4 m^3/mol", "molar_volume", 1e5),
+    ("25 degC", "temperature", 298.15), ("0.078 1/mm", "curvature", 0.078),
+])
+def test_parse_to_internal_units(text, kind, value):
+    # internal system mm, s, MPa, mol, K, rad (exact conversions, tolerance 1e-12 relative)
+    assert parse(text, kind, "k") == pytest.approx(value, rel=1e-12)
+
+
+def test_dimensionless_accepts_numbers():
+    assert parse(0.5, "dimensionless", "chi") == 0.5
+    assert parse("0.9", "dimensionless", "phi0") == 0.9
+
+
+@pytest.mark.parametrize("value, kind, message", [
+    (1.5, "length", "sheet.width: 1.5 has no unit; write it with one, e.g. \"1.5 mm\""),
+    ("1.5", "length", "sheet.width: '1.5' has no unit"),
+    ("1.5 furlongz", "length", "sheet.width: cannot read '1.5 furlongz' as a quantity"),
+    ("90 deg", "length", "sheet.width: '90 deg' is not a length (expected a unit like mm)"),
+    ("2 mm", "angle", "sheet.width: '2 mm' is not an angle (expected a unit like deg)"),
+    ("nan mm", "length", "sheet.width: value 'nan mm' is not finite"),
+    (True, "length", "sheet.width: True has no unit"),
+    ([1, "mm"], "length", "sheet.width: expected a quantity with a unit as a string"),
+])
+def test_errors_name_the_key(value, kind, message):
+    with pytest.raises(UnitError) as info:
+        parse(value, kind, "sheet.width")
+    assert str(info.value).startswith(message)
+
+
+def test_format_is_inverse_of_parse():
+    for x, kind in ((1.5, "length"), (math.pi / 2, "angle"), (600.0, "time"), (0.045, "stress")):
+        assert parse(format_quantity(x, kind), kind) == pytest.approx(x, rel=1e-12)
+    assert format_quantity(math.pi / 2, "angle") == "90 deg"          # angles written in degrees
+    assert format_quantity(2e-3, "diffusivity", "m**2/s") == "2e-09 m**2/s"
+
+
+def test_gas_constant_in_internal_units():
+    # R = 8.314462618 J/(mol K) = 8314.462618 mJ/(mol K) (CODATA 2018 exact)
+    assert GAS_CONSTANT == pytest.approx(8.314462618e3, rel=1e-15)
