@@ -256,3 +256,22 @@ def test_analyze_errors_are_one_line(tmp_path, capsys):
                                                  "</Collection></VTKFile>")
     assert main(["analyze", str(tmp_path / "bad")]) == 2
     assert "missing frame" in capsys.readouterr().err
+
+
+def test_analyze_disk_swelling(tmp_path, capsys):
+    # Fig. 2A disk (PDMS, H = 0.9 mm, a 24-gon outline of radius 9 mm), uniform swelling
+    # lambda(t) = 1 + 0.2 t / 810: R/R0 = lambda (exact, shape-independent, so a square mesh
+    # centred on the axis serves); tau = H^2 / D = 405 s (Eq. 7), t/tau = 0, 1, 2.
+    ijk, tets = grid_tets(6, 6, 1)
+    pts = ijk * np.array([3.0, 3.0, 0.9]) - np.array([9.0, 9.0, 0.0])
+    ring = ", ".join(f"[{9 * math.cos(a)!r}, {9 * math.sin(a)!r}]" for a in np.linspace(0, 2 * math.pi, 24, endpoint=False))
+    toml = f'[material]\nname = "pdms"\n[sheet]\noutline = "polygon"\nthickness = "0.9 mm"\npoints = [{ring}]\n'
+    times = [0.0, 405.0, 810.0]
+    d = tmp_path / "disk"
+    write_results(d, pts, "tetra", tets, [(t, 0.2 * t / 810 * pts, {}) for t in times], dim=3, design=toml)
+    assert main(["analyze", str(d)]) == 0
+    assert "tau = H^2/D = 405 s" in capsys.readouterr().out
+    dk = json.loads((d / "analysis.json").read_text())["measures"]["disk_swelling"]
+    assert dk["tau_s"] == pytest.approx(405.0, rel=1e-12)
+    assert np.allclose(dk["t_over_tau"], [0, 1, 2]) and np.allclose(dk["R_over_R0"], [1.0, 1.1, 1.2], rtol=1e-12)
+    assert (d / "disk_swelling.png").exists()

@@ -148,9 +148,13 @@ def fit_helix(points) -> HelixFit:
 
     Minimises, over axis direction and position, radius, pitch and phase, the radial
     residuals |rho_i - r| and the axial residuals at the same angle times cos(gamma)
-    (together ~ the distance of each point from the helix). Several starts (best-fit plane
-    normal, normal of the principal normals, normal of the tangent cone) cover rings,
-    partial loops and steep helices; the best is kept. Units: mm, rad (see HelixFit)."""
+    (together ~ the distance of each point from the helix), by Levenberg-Marquardt from
+    several axis starts (best-fit plane normal, normal of the principal normals and of the
+    tangent cone of a smoothed copy, 64 directions over the half sphere), ranked by their
+    initial cost; the best 5 are refined and the lowest minimum kept, so partial loops
+    (n < 1) and noisy lines reach the global minimum. Conditioning degrades as n -> 0: with
+    noise of 0.4 % of r, r and p come within ~1 % for n >= 1 and ~5 % for n = 0.5.
+    Units: mm, rad (see HelixFit)."""
     from scipy.optimize import least_squares
 
     p = as_points(points)
@@ -166,7 +170,8 @@ def fit_helix(points) -> HelixFit:
     sv, vt = np.linalg.svd(q, full_matrices=False)[1:]
     if sv[1] <= 1e-9 * sv[0]:
         d = vt[0] if vt[0] @ (q[-1] - q[0]) >= 0 else -vt[0]
-        return HelixFit(tuple(d), tuple(p[0]), math.inf, math.nan, math.pi / 2, 0.0, 1, 0.0, arc)
+        return HelixFit(tuple(float(v) for v in d), tuple(float(v) for v in p[0]), math.inf, math.nan,
+                        math.pi / 2, 0.0, 1, 0.0, arc)
     starts = []
     for a0 in _candidate_axes(q):
         init = _initial(q, a0)
@@ -185,7 +190,8 @@ def fit_helix(points) -> HelixFit:
             best = (sol, a0, e1, e2, c0)
     if best is None:  # every projection looked straight: a planar, nearly straight curve
         d = vt[0] if vt[0] @ (q[-1] - q[0]) >= 0 else -vt[0]
-        return HelixFit(tuple(d), tuple(p[0]), math.inf, math.nan, math.pi / 2, 0.0, 1, 0.0, arc)
+        return HelixFit(tuple(float(v) for v in d), tuple(float(v) for v in p[0]), math.inf, math.nan,
+                        math.pi / 2, 0.0, 1, 0.0, arc)
     sol, a0, e1, e2, c0 = best
     x = sol.x
     a = a0 + x[0] * e1 + x[1] * e2

@@ -237,8 +237,9 @@ def build_solid(design: Design, groove_maxh: float | None = None):
     return solid
 
 
-def name_faces(solid, design: Design, tol: float = 1e-7) -> None:
-    """Name every face: on a symmetry plane -> symmetry_x/_y, otherwise exposed."""
+def name_faces(solid, design: Design, tol: float = 1e-5) -> None:
+    """Name every face: on a symmetry plane -> symmetry_x/_y, otherwise exposed (``tol``
+    [mm] absorbs the kernel's bounding-box enlargement, ~1e-7)."""
     planes = symmetry_planes(design)
     for f in solid.faces:
         name = EXPOSED

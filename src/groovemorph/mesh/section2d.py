@@ -175,6 +175,6 @@ def build_section(design: Design):
     face.name = "sheet"
     for edge in face.edges:
         bb = edge.bounding_box
-        on_cut = design.symmetry.x and abs(bb[0][0] - L / 2) < 1e-7 and abs(bb[1][0] - L / 2) < 1e-7
+        on_cut = design.symmetry.x and abs(bb[0][0] - L / 2) < 1e-5 and abs(bb[1][0] - L / 2) < 1e-5
         edge.name = SYMMETRY_X if on_cut else EXPOSED
     return face

@@ -64,10 +64,6 @@ def build_mesh(design: Design, settings: SolverSettings):
     from .. import mesh as meshing
 
     if settings.dim == 2:
-        if not hasattr(meshing, "mesh_2d"):  # until the mesh stage provides its graded section mesher
-            from ._fallback_mesh import section_mesh
-
-            return section_mesh(design, size=settings.size, min_size=settings.min_size)
         return meshing.mesh_2d(design, size=settings.size, min_size=settings.min_size)
     return meshing.mesh_3d(design, size=settings.size)
 
