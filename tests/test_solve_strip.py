@@ -16,7 +16,8 @@ from groovemorph.solve.simulate import SolverSettings, build_mesh, simulate
 from groovemorph.solve.problem import GelProblem
 from groovemorph.solve.stepping import run
 
-COARSE = SolverSettings(dim=2, size=0.5)
+# a uniform coarse section (min_size = size: no boundary layers), fast enough for CI
+COARSE = SolverSettings(dim=2, size=0.5, min_size=0.5)
 
 
 def strip(material="pdms", stages=(("swell", 300.0),)):
@@ -122,7 +123,7 @@ def test_resume_after_kill_matches_uninterrupted_run(tmp_path, monkeypatch):
 def test_cli_simulate_writes_results_folder(tmp_path, capsys):
     """simulate writes summary.json with the documented keys, curvature.csv, frames and plot."""
     out = tmp_path / "run"
-    rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm",
+    rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
                "--end", "30s", "--quiet", "--json"])
     assert rc == 0
     s = json.loads((out / "summary.json").read_text())

@@ -20,5 +20,7 @@ def run(args) -> int:
     if not args.quiet:
         print(f"groovemorph demo: {design.name}: PDMS strip 25.5 x 5 x 2 mm, grooves 1.5 mm wide, 1.5 mm apart, "
               f"1 mm deep; {' then '.join(f'{s.kind} {s.duration:.0f} s' for s in design.protocol.stages)}")
-    result = run_design(design, args.out, dim=2, quiet=args.quiet)
+    # a coarse uniform section (0.5 mm, ~2k dofs) so the demo takes about a minute; `simulate`
+    # uses the graded boundary-layer mesh by default
+    result = run_design(design, args.out, dim=2, size=0.5, min_size=0.5, quiet=args.quiet)
     return report(result, as_json=args.json)
