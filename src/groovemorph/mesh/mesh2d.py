@@ -10,9 +10,9 @@ trapezoids (angles 45/135 deg), so corners stay well shaped. The layer quads are
 into two triangles each, along the diagonal that gives the smaller maximum angle, so the
 result is a pure triangle mesh (``quads=True`` keeps the quads).
 
-Measured (Movie S2 strip, 2 cores) against Netgen's isotropic grading (edge maxh
-min_size, grading 0.3): 1/128 mm needs 306k P2/P1/P1 DOFs and 12 s there, 31k DOFs and
-0.1 s here (see docs and the mesh helper's report).
+Measured on the Movie S2 strip (size 0.25 mm, growth 1.35, 2 cores): min_size 1/64,
+1/128, 1/256 mm give 23k, 30k, 37k P2/P1/P1 DOFs in < 0.2 s; Netgen's isotropic grading
+(edge maxh = min_size, grading 0.3) needs 155k, 306k, 575k DOFs and 5, 12, 31 s.
 """
 from __future__ import annotations
 
@@ -143,6 +143,10 @@ def clean_mesh_2d(ngmesh, quads: bool = False, keep=(EXPOSED, SYMMETRY_X, SYMMET
     if not quads and len(quad_arr):
         trigs = np.concatenate([trigs, split_quads(pts, quad_arr)])
         quad_arr = quad_arr[:0]
+    trigs = _counter_clockwise(pts, trigs)
+    quad_arr = _counter_clockwise(pts, quad_arr)
+    segs = {name: _orient_segments(pts, np.array(s, dtype=np.int32), trigs, quad_arr)
+            for name, s in segs.items()}
     new = nm.Mesh(dim=2)
     new.AddPoints(pts)
     idx = new.AddRegion("sheet", dim=2)
@@ -153,5 +157,34 @@ def clean_mesh_2d(ngmesh, quads: bool = False, keep=(EXPOSED, SYMMETRY_X, SYMMET
     for name in keep:
         if name in segs:
             bi = new.AddRegion(name, dim=1)
-            new.AddElements(dim=1, index=bi, data=np.array(segs[name], dtype=np.int32), base=0)
+            new.AddElements(dim=1, index=bi, data=segs[name], base=0)
     return ng.Mesh(new)
+
+
+def _counter_clockwise(pts, cells):
+    """Cells (n, 3 or 4) reordered to positive (counter-clockwise) orientation."""
+    if len(cells) == 0:
+        return cells
+    p = pts[cells]
+    q = np.roll(p, -1, axis=1)
+    signed = np.sum(p[:, :, 0] * q[:, :, 1] - q[:, :, 0] * p[:, :, 1], axis=1)  # shoelace
+    out = cells.copy()
+    flip = signed < 0
+    out[flip] = out[flip][:, ::-1]
+    return out
+
+
+def _orient_segments(pts, segs, trigs, quads):
+    """Orient boundary segments with the domain on their left (outward normal), as Netgen
+    does; the rebuild would otherwise keep the direction of the cutting tool's edges."""
+    inside = {}
+    for cells in (trigs, quads):
+        n = cells.shape[1] if len(cells) else 0
+        for c in cells:
+            for i in range(n):
+                inside[(int(c[i]), int(c[(i + 1) % n]))] = True  # CCW cells: domain on the left
+    out = segs.copy()
+    for k, (a, b) in enumerate(segs):
+        if (int(a), int(b)) not in inside:
+            out[k] = (b, a)
+    return out

@@ -4,13 +4,13 @@ Size field: ``size`` in the bulk; ``groove_size`` on every face a groove creates
 bottom) and along the groove edges (opening and bottom lines), spreading into the
 neighbourhood with Netgen's grading (0.3: the size grows by about 30 % per element away
 from a groove). Optional anisotropic prism layers along the exposed faces (``min_size``),
-split into tetrahedra; measured on the Movie S2 strip they multiply the DOFs (264k at
-min_size 1/32 mm vs 86k without) and Netgen's 3D layers need ``limit_growth_vectors`` to
-not fail, so they are off by default: 3D is for shapes the 2D section cannot do.
+split into tetrahedra; measured on the Movie S2 strip (size 0.5, groove_size 0.33 mm)
+they raise the DOFs from 104k to 180k (min_size 1/32 mm) and 257k (1/64 mm), and Netgen's
+3D layers fail ("Meshing failed") unless ``limit_growth_vectors`` is on, so they are off
+by default: 3D is for the shapes the 2D section cannot do.
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
@@ -23,20 +23,28 @@ from .mesh2d import _check_positive, layer_heights
 GRADING = 0.3
 
 
+#: default 3D sizes aim at about this many tetrahedra in the bulk (large sheets get coarser)
+TARGET_TETS = 40000
+
+
 def default_size_3d(design: Design) -> float:
-    """Bulk element size in 3D [mm]: the design's mesh.size, else thickness / 4."""
+    """Bulk element size in 3D [mm]: the design's mesh.size, else thickness / 3, coarsened
+    for large sheets so that the bulk has about :data:`TARGET_TETS` tetrahedra (a regular
+    tetrahedron of edge h has volume h^3 / 8.5)."""
     if design.mesh.size is not None:
         return design.mesh.size
-    return design.sheet.thickness / 4
+    from ..design.layout import sheet_volume
+
+    return max(design.sheet.thickness / 3, (8.5 * sheet_volume(design) / TARGET_TETS) ** (1 / 3))
 
 
 def default_groove_size(design: Design, size: float) -> float:
     """Element size in and around grooves [mm]: the design's mesh.groove_size, else
-    min(size / 1.5, a third of the smallest groove width or depth)."""
+    min(size / 1.5, half the smallest groove width or depth)."""
     if design.mesh.groove_size is not None:
         return design.mesh.groove_size
     feats = [min(g.width, g.depth) for g in design.grooves]
-    return min([size / 1.5] + [f / 3 for f in feats])
+    return min([size / 1.5] + [f / 2 for f in feats])
 
 
 def _min_feature_3d(design: Design) -> float:
@@ -109,18 +117,40 @@ def clean_mesh_3d(ngmesh, keep=(EXPOSED, SYMMETRY_X, SYMMETRY_Y)):
     for el in src.Elements(ng.BND):
         if el.mat in keep:
             faces.setdefault(el.mat, []).append([v.nr for v in el.vertices])
+    faces = {name: _orient_outward(pts, np.array(f, dtype=np.int32), tets) for name, f in faces.items()}
     new = nm.Mesh(dim=3)
     new.AddPoints(pts)
     idx = new.AddRegion("sheet", dim=3)
     new.AddElements(dim=3, index=idx, data=tets, base=0)
     for name in keep:
         if name in faces:
-            arr = np.array(faces[name], dtype=np.int32)
+            arr = faces[name]
             if arr.shape[1] != 3:
                 raise MeshError("3D mesh rebuild expects triangular boundary faces")
             bi = new.AddRegion(name, dim=2)
             new.AddElements(dim=2, index=bi, data=arr, base=0)
     return ng.Mesh(new)
+
+
+def _orient_outward(pts, tris, tets):
+    """Boundary triangles ordered so that their normal (b - a) x (c - a) points away from
+    the tetrahedron they bound (outward), whatever order the rebuild found them in."""
+    if tris.ndim != 2 or tris.shape[1] != 3:
+        return tris
+    opposite = {}
+    for t in tets:
+        for k in range(4):
+            face = tuple(sorted(int(v) for v in np.delete(t, k)))
+            opposite[face] = int(t[k])
+    out = tris.copy()
+    for i, (a, b, c) in enumerate(tris):
+        d = opposite.get(tuple(sorted((int(a), int(b), int(c)))))
+        if d is None:
+            continue
+        n = np.cross(pts[b] - pts[a], pts[c] - pts[a])
+        if np.dot(n, pts[d] - pts[a]) > 0:
+            out[i] = (a, c, b)
+    return out
 
 
 def dof_count(mesh) -> int:

@@ -18,9 +18,12 @@ def _patches(ax, geom, **kw):
     from matplotlib.patches import PathPatch
     from matplotlib.path import Path as MPath
 
+    from shapely.geometry.polygon import orient
+
     for poly in getattr(geom, "geoms", [geom]):
         if poly.geom_type != "Polygon" or poly.is_empty:
             continue
+        poly = orient(poly, 1.0)  # holes clockwise: matplotlib fills by the nonzero rule
         rings = [np.asarray(poly.exterior.coords)] + [np.asarray(r.coords) for r in poly.interiors]
         verts = np.concatenate(rings)
         codes = np.concatenate([[MPath.MOVETO] + [MPath.LINETO] * (len(r) - 2) + [MPath.CLOSEPOLY]

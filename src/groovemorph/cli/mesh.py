@@ -1,0 +1,82 @@
+"""``groovemorph mesh DESIGN.toml --out DIR [--dim 2|3] [--size 0.25mm] [--min-size 0.01mm]``:
+mesh a design, write DIR/mesh.vtu (ParaView) and DIR/design.png, print the counts."""
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+NAME = "mesh"
+HELP = "mesh a design (2D section or 3D solid), write mesh.vtu and design.png"
+DESCRIPTION = ("Mesh a design: --dim 2 is the plane-strain section of a strip with grooves across it "
+               "(beta = 90 deg), graded toward every exposed face; --dim 3 the grooved solid, refined "
+               "in and around the grooves (default: 2 when the design has a section, else 3). Writes "
+               "DIR/mesh.vtu and DIR/design.png and prints element, vertex and DOF counts "
+               "(P2 displacement + two P1 fields). Sizes need units, e.g. 0.25mm.")
+
+
+def add_args(parser):
+    parser.add_argument("design", metavar="DESIGN.toml", help="design file, or the name of a built-in example")
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument("--dim", type=int, choices=(2, 3), default=None,
+                        help="2 = plane-strain section, 3 = solid (default: 2 if possible)")
+    parser.add_argument("--size", default=None, metavar="LEN", help="bulk element size, e.g. 0.25mm")
+    parser.add_argument("--min-size", default=None, metavar="LEN",
+                        help="element height at exposed faces (2D; 3D: adds prism layers), e.g. 0.01mm")
+    parser.add_argument("--groove-size", default=None, metavar="LEN", help="3D: element size in and around grooves")
+    parser.add_argument("--growth", default="1.35", metavar="RATIO", help="ratio of successive layer heights")
+    parser.add_argument("--order", type=int, default=1, help="geometric order of the 3D mesh (curved arcs)")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON")
+
+
+def _length(value, flag):
+    from ..units import parse
+
+    return None if value is None else parse(value, "length", flag)
+
+
+def run(args) -> int:
+    from ..design import load
+    from ..errors import DesignError, MeshError
+    from ..mesh import dof_count, has_section, mesh_2d, mesh_3d, mesh_summary, write_vtu
+    from ..units import parse
+    from ..viz.design_plot import plot_design
+    from .check import resolve_design_path
+
+    size = _length(args.size, "--size")
+    min_size = _length(args.min_size, "--min-size")
+    groove_size = _length(args.groove_size, "--groove-size")
+    growth = parse(args.growth, "dimensionless", "--growth")
+    design = load(resolve_design_path(args.design))
+    dim = args.dim or (2 if has_section(design) else 3)
+    if dim == 2 and groove_size is not None:
+        raise MeshError("--groove-size is for --dim 3 (in 2D, --min-size grades toward every exposed face)")
+    t0 = time.perf_counter()
+    if dim == 2:
+        mesh = mesh_2d(design, size=size, min_size=min_size, growth=growth)
+    else:
+        mesh = mesh_3d(design, size=size, groove_size=groove_size, order=args.order,
+                       min_size=min_size, growth=growth)
+    seconds = time.perf_counter() - t0
+    out = Path(args.out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise DesignError(f"--out {out}: cannot create the folder ({exc})") from None
+    write_vtu(mesh, out / "mesh.vtu")
+    plot_design(design, out / "design.png")
+    info = mesh_summary(mesh)
+    info.update(design=design.name, dofs_p2p1p1=dof_count(mesh), mesh_seconds=round(seconds, 3),
+                files=[str(out / "mesh.vtu"), str(out / "design.png")])
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return 0
+    what = "area" if dim == 2 else "volume"
+    unit = "mm^2" if dim == 2 else "mm^3"
+    print(f"{design.name}: {dim}D mesh in {seconds:.2f} s")
+    print(f"  elements {info['elements']}, vertices {info['vertices']}, boundary elements {info['boundary_elements']}")
+    print(f"  DOFs (P2 displacement + P1 + P1): {info['dofs_p2p1p1']}")
+    print(f"  {what} {info['volume']:.6g} {unit}; boundaries: "
+          + ", ".join(f"{k} {v:.6g}" for k, v in info["boundaries"].items()))
+    print(f"  wrote {out / 'mesh.vtu'} and {out / 'design.png'}")
+    return 0
