@@ -32,7 +32,7 @@ def strip(material="pdms", stages=(("swell", 300.0),)):
 
 @pytest.fixture(scope="module")
 def pdms_swell():
-    return simulate(strip("pdms"), COARSE)
+    return simulate(strip("pdms", (("swell", 600.0),)), COARSE)
 
 
 @pytest.fixture(scope="module")

@@ -222,7 +222,7 @@ def _regions_block(frames, info, dim):
     pts = f0.points[:, :2] if dim == 2 else f0.points
     regions = strip_regions(pts, cells, groove_depth=depth, side=side) if depth > 0 else \
         strip_regions(pts, cells, groove_depth=1e-9, side=side)
-    if depth <= 0:
+    if depth <= 0 or info.inclined:   # protrusions are x-intervals only for grooves across x
         regions.pop("protrusion_centre", None)
     out = {"time_s": [fr.time for fr in frames]}
     for field in ("polymer_fraction", "swelling_ratio"):
