@@ -9,8 +9,15 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import sys
+
+# One thread per process: on 2 cores one thread beat two (measured), and threaded BLAS inside
+# the sparse direct solver oversubscribes. Set before NGSolve/numpy load; the user may override.
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+# compiled coefficient functions find their compiler wrapper next to the interpreter
+os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
 
 from .. import __version__
 from ..errors import GroovemorphError

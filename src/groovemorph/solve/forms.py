@@ -71,7 +71,7 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     flux_term = mobility * ngs.InnerProduct(ngs.Inv(C) * ngs.Grad(mu), ngs.Grad(q))
 
     def c(cf):
-        return cf.Compile(realcompile=False) if compile_cf else cf
+        return cf.Compile(realcompile=compile_cf == "real", wait=True) if compile_cf else cf
 
     a = ngs.BilinearForm(X)
     dxl = lumped(mesh)

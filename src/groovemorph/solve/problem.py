@@ -21,7 +21,9 @@ from .forms import gel_forms, vertex_masses
 @dataclass(frozen=True)
 class Discretization:
     order: int = 2              #: polynomial order of u (mu~, w are P1)
-    compile: bool = False       #: compile coefficient functions (NGSolve Compile)
+    #: compile coefficient functions: True = NGSolve Compile (free, ~2x faster assembly),
+    #: "real" = C++ compilation (~30 s once, another ~2x; pays for long runs), False = none
+    compile: bool | str = True
     linear_solver: str = "umfpack"
 
 

@@ -1,0 +1,434 @@
+#!/usr/bin/env python
+"""groovemorph speed benchmark (issue 7): one table of problem, DOFs, time steps, Newton
+iterations, wall time, share in linear solves, peak RSS, peak curvature, ratio to the peer.
+
+Problems: the Movie S2 strip (25.5 x 2 mm section, w = g = 1.5 mm, d = 1 mm) in 2D plane
+strain, PDMS and pasta, 0-600 s swelling, at the default mesh and refined ones; the same
+strip in 3D (quarter model by symmetry), 0-360 s, at increasing resolution; and the DOLFINx
+peer (benchmarks/peers/dolfinx_strip.py, system python) on the SAME 2D mesh with the SAME
+step times as our run of that problem. Every case runs in its own subprocess (peak RSS per
+case from os.wait4). Run with the venv python:
+
+    /work/venv/bin/python benchmarks/run.py [--quick] [--no-peer] [--3d-max-dofs N] [--out DIR]
+
+See benchmarks/README.md for the columns and the latest figures.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+PEER = HERE / "peers" / "dolfinx_strip.py"
+SYSTEM_PYTHON = "/usr/bin/python3"
+DESIGN = "movie_s2_strip"
+
+
+@dataclass
+class Case:
+    name: str
+    material: str              #: "pdms" | "pasta"
+    dim: int
+    end: float                 #: s
+    size: float | None = None  #: bulk element size [mm]; None = mesher default
+    min_size: float | None = None  #: 2D: element height at exposed edges [mm]
+    symmetry: str = "none"     #: 3D: "none" | "half" (x) | "quarter" (x and y)
+    peer: bool = False         #: also run the DOLFINx peer on this case's mesh and steps
+    dofs: int | None = None    #: filled in for 3D cases (DOF count checked before running)
+
+
+# ------------------------------------------------------------------ the case list
+
+def case_list(args) -> list[Case]:
+    peer = not args.no_peer
+    if args.quick:
+        two_d = [("coarse", 0.5, 1 / 16)]
+        end2, end3 = 60.0, 30.0
+        sizes3 = [1.0]
+    else:
+        two_d = [("default", None, None), ("fine", 0.125, 1 / 256), ("finer", 0.0625, 1 / 512)]
+        end2, end3 = 600.0, 360.0
+        sizes3 = [1.0, 0.7, 0.5, 0.35, 0.25, 0.18]
+    out = []
+    for mat in ("pdms", "pasta"):
+        for label, size, min_size in two_d:
+            out.append(Case(f"{mat}-2d-{label}", mat, 2, end2, size, min_size, peer=peer))
+    for s in sizes3:
+        out.append(Case(f"pdms-3d-{args.symmetry_3d}-h{s:g}", "pdms", 3, end3, s, symmetry=args.symmetry_3d))
+    if args.only:
+        out = [c for c in out if any(pat in c.name for pat in args.only.split(","))]
+    return out
+
+
+# ------------------------------------------------------------------ child: one groovemorph run
+
+class _Timer:
+    def __init__(self):
+        self.factor_s = 0.0
+        self.solve_s = 0.0
+        self.factorizations = 0
+        self.solves = 0
+
+
+def _instrument_linear_solves():
+    """Time every NGSolve matrix Inverse (factorization) and every application of an inverse
+    (forward/back substitution) by wrapping BaseMatrix.Inverse: the returned inverse is a
+    Python BaseMatrix that times its Mult."""
+    import ngsolve as ngs
+
+    timer = _Timer()
+    base = ngs.la.BaseMatrix
+
+    class TimedInverse(base):
+        def __init__(self, inv):
+            super().__init__()
+            self.inv = inv
+
+        def Height(self):
+            return self.inv.height
+
+        def Width(self):
+            return self.inv.width
+
+        def IsComplex(self):
+            return self.inv.is_complex
+
+        def CreateRowVector(self):
+            return self.inv.CreateRowVector()
+
+        def CreateColVector(self):
+            return self.inv.CreateColVector()
+
+        def Mult(self, x, y):
+            t0 = time.perf_counter()
+            self.inv.Mult(x, y)
+            timer.solve_s += time.perf_counter() - t0
+            timer.solves += 1
+
+    classes = [c for c in vars(ngs.la).values() if isinstance(c, type) and issubclass(c, base)
+               and "Inverse" in c.__dict__]
+    for cls in classes:
+        orig = cls.__dict__["Inverse"]
+
+        def wrapped(self, *a, _orig=orig, **k):
+            t0 = time.perf_counter()
+            inv = _orig(self, *a, **k)
+            timer.factor_s += time.perf_counter() - t0
+            timer.factorizations += 1
+            return TimedInverse(inv)
+
+        setattr(cls, "Inverse", wrapped)
+    return timer
+
+
+def _design(case: Case):
+    import dataclasses
+
+    from groovemorph.cli.run_design import shorten
+    from groovemorph.design import load
+    from groovemorph.design.model import Symmetry
+    from groovemorph.examples import example_path
+    from groovemorph.materials import preset
+
+    d = load(example_path(DESIGN))
+    d = dataclasses.replace(d, material=preset(case.material), name=f"{DESIGN}_{case.material}")
+    if case.dim == 3 and case.symmetry != "none":
+        d = dataclasses.replace(d, symmetry=Symmetry(x=True, y=case.symmetry == "quarter"))
+    return shorten(d, case.end)
+
+
+def _mesh(case: Case, design):
+    from groovemorph import mesh as meshing
+
+    if case.dim == 2:
+        return meshing.mesh_2d(design, size=case.size, min_size=case.min_size)
+    return meshing.mesh_3d(design, size=case.size)
+
+
+def _export_case(path: Path, case: Case, design, mesh, result) -> None:
+    """What the peer needs: the mesh (points, triangles, exposed edges, via meshio's arrays of
+    groovemorph.mesh.to_meshio), our accepted step times, the boundary potential at them
+    (Eq. 6) and on a dense table, the material, and the measured outline's vertex ids."""
+    import numpy as np
+
+    from groovemorph.mesh import to_meshio, write_vtu
+    from groovemorph.mesh.export import REGION_TAGS
+    from groovemorph.physics.gel import as_made_potential
+    from groovemorph.physics.protocol import boundary_potential
+    from groovemorph.solve.measure import MeasureLine
+    from groovemorph.solve.simulate import grooved_side
+
+    m = to_meshio(mesh)
+    tris = np.concatenate([c.data for c in m.cells if c.type == "triangle"])
+    lines, tags = [], []
+    for c, reg in zip(m.cells, m.cell_data["region"]):
+        if c.type == "line":
+            lines.append(c.data)
+            tags.append(reg)
+    lines, tags = np.concatenate(lines), np.concatenate(tags)
+    exposed = lines[tags == REGION_TAGS["exposed"]]
+    write_vtu(mesh, path.with_suffix(".vtu"))
+    bc = boundary_potential(design.material, design.protocol)
+    times = np.asarray(result.times, dtype=float)
+    bc_t = np.union1d(np.linspace(0.0, design.protocol.end_time, 20001), times)
+    line = MeasureLine(result.problem, design.sheet.thickness, grooved_side(design))
+    mat = design.material
+    np.savez(path, points=m.points[:, :2], triangles=tris, exposed_edges=exposed, times=times,
+             mu_b=np.array([bc(t) for t in times]), bc_t=bc_t, bc_mu=np.array([bc(t) for t in bc_t]),
+             outline=line.vertices, side=grooved_side(design),
+             G=mat.shear_modulus, K=mat.bulk_modulus, phi0=mat.phi0, chi=mat.chi,
+             rt_over_omega=mat.rt_over_omega, D=mat.diffusivity, mu0=as_made_potential(mat),
+             ours_curvature=np.asarray(result.curvature, dtype=float))
+
+
+def child(spec_path: str, out_path: str) -> int:
+    import numpy as np
+
+    spec = json.loads(Path(spec_path).read_text())
+    case = Case(**spec["case"])
+    work = Path(spec["work"])
+    timer = _instrument_linear_solves()
+    from groovemorph.solve.simulate import SolverSettings, simulate
+
+    design = _design(case)
+    t0 = time.perf_counter()
+    mesh = _mesh(case, design)
+    mesh_s = time.perf_counter() - t0
+    result = simulate(design, SolverSettings(dim=case.dim, size=case.size, min_size=case.min_size), mesh=mesh)
+    s = result.summary
+    with open(work / "curvature.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["time_s", "curvature_per_mm", "curvature_fit_per_mm"])
+        for row in zip(result.times, result.curvature, result.curvature_fit):
+            w.writerow([f"{v:.12g}" for v in row])
+    if case.dim == 2 and case.peer:
+        _export_case(work / "case.npz", case, design, mesh, result)
+    out = {k: s.get(k) for k in ("status", "error", "dofs", "steps", "newton_iterations", "rejected_steps",
+                                 "wall_time_s", "peak_curvature_per_mm", "time_of_peak_s", "reached_time_s",
+                                 "vertices", "elements")}
+    out.update(mesh_s=mesh_s, linear_s=timer.factor_s + timer.solve_s, factor_s=timer.factor_s,
+               solve_s=timer.solve_s, factorizations=timer.factorizations, solves=timer.solves,
+               curvature_history=[float(k) for k in np.asarray(result.curvature)])
+    Path(out_path).write_text(json.dumps(out))
+    return 0
+
+
+# ------------------------------------------------------------------ parent
+
+def _spawn(cmd, log_path: Path, env) -> tuple[int, float, float]:
+    """Run ``cmd`` with stdout+stderr to ``log_path``; returns (exit code, peak RSS MiB, wall s)."""
+    t0 = time.perf_counter()
+    with open(log_path, "w") as log:
+        p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
+        _, status, ru = os.wait4(p.pid, 0)
+        p.returncode = os.waitstatus_to_exitcode(status)
+    return p.returncode, ru.ru_maxrss / 1024.0, time.perf_counter() - t0
+
+
+def _env(threads: int):
+    env = dict(os.environ)
+    if threads:
+        for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+            env[k] = str(threads)
+    venv_bin = str(Path(sys.executable).parent)
+    env["PATH"] = venv_bin + os.pathsep + env.get("PATH", "")  # NGSolve's compiler wrapper lives there
+    return env
+
+
+def peer_available(env) -> tuple[bool, str]:
+    if not Path(SYSTEM_PYTHON).exists():
+        return False, f"{SYSTEM_PYTHON} not found"
+    try:
+        out = subprocess.run([SYSTEM_PYTHON, str(PEER), "--check"], capture_output=True, text=True, timeout=600,
+                             env=env)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        return False, str(exc)
+    if out.returncode != 0:
+        last = (out.stderr.strip().splitlines() or ["?"])[-1]
+        return False, f"{SYSTEM_PYTHON} cannot run the DOLFINx peer ({last}); apt-get install python3-dolfinx"
+    info = json.loads(out.stdout.strip().splitlines()[-1])
+    return True, f"DOLFINx {info['dolfinx']}, PETSc {'.'.join(map(str, info['petsc']))}, MUMPS {info['mumps']}"
+
+
+def _row(problem, **kw):
+    r = dict(problem=problem, dofs=None, steps=None, newton=None, wall_s=None, linear_share=None,
+             rss_mib=None, peak_curvature=None, ratio_to_peer=None, note="")
+    r.update(kw)
+    return r
+
+
+def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
+    work.mkdir(parents=True, exist_ok=True)
+    spec = work / "spec.json"
+    spec.write_text(json.dumps({"case": asdict(case), "work": str(work)}))
+    res_path = work / "ours.json"
+    rc, rss, _ = _spawn([sys.executable, str(Path(__file__).resolve()), "--child", str(spec), str(res_path)],
+                        work / "ours.log", env)
+    label = f"groovemorph {case.name}"
+    if rc != 0 or not res_path.exists():
+        tail = (work / "ours.log").read_text().strip().splitlines()[-1:] or ["?"]
+        return [_row(label, rss_mib=rss, note=f"FAILED (exit {rc}): {tail[0][:120]}")]
+    o = json.loads(res_path.read_text())
+    note = [] if o["status"] == "ok" else [f"failed at {o['reached_time_s']:.1f} s: {o['error'][:80]}"]
+    note.append(f"{o['rejected_steps']} rejected, mesh {o['mesh_s']:.1f} s")
+    ours = _row(label, dofs=o["dofs"], steps=o["steps"], newton=o["newton_iterations"], wall_s=o["wall_time_s"],
+                linear_share=o["linear_s"] / o["wall_time_s"] if o["wall_time_s"] else None, rss_mib=rss,
+                peak_curvature=o["peak_curvature_per_mm"], note="; ".join(note))
+    rows = [ours]
+    if not (case.dim == 2 and case.peer and peer_ok and (work / "case.npz").exists()):
+        return rows
+    peer_cmd = [SYSTEM_PYTHON, str(PEER), "--case", str(work / "case.npz"), "--out", str(work / "peer.npz")]
+    if args.peer_predictor:
+        peer_cmd.append("--predictor")
+    rc, rss_p, _ = _spawn(peer_cmd, work / "peer.log", env)
+    plabel = f"dolfinx {case.name}"
+    lines = [ln for ln in (work / "peer.log").read_text().splitlines() if ln.startswith("{")]
+    if rc != 0 or not lines:
+        tail = (work / "peer.log").read_text().strip().splitlines()[-1:] or ["?"]
+        rows.append(_row(plabel, rss_mib=rss_p, note=f"FAILED (exit {rc}): {tail[0][:120]}"))
+        return rows
+    p = json.loads(lines[-1])
+    k_peer, dk = peer_curvatures(work / "peer.npz", work / "case.npz")
+    peak_peer = max(k_peer) if len(k_peer) else None
+    pnote = [] if p["status"] == "ok" else [f"failed: {p['error'][:80]}"]
+    if p["steps"] != p["entries"]:
+        pnote.append(f"{p['steps'] - p['entries']} extra halved steps")
+    if peak_peer is not None and ours["peak_curvature"]:
+        pnote.append(f"peak kappa {100 * (peak_peer / ours['peak_curvature'] - 1):+.2f} % vs ours, "
+                     f"max |dkappa| {dk:.2g} /mm")
+    pnote.append(f"setup {p['setup_s']:.1f} s")
+    rows.append(_row(plabel, dofs=p["dofs"], steps=p["steps"], newton=p["newton_iterations"], wall_s=p["wall_time_s"],
+                     linear_share=p["linear_s"] / p["wall_time_s"], rss_mib=rss_p, peak_curvature=peak_peer,
+                     ratio_to_peer=1.0, note="; ".join(pnote)))
+    if ours["wall_s"] and p["status"] == "ok":
+        ours["ratio_to_peer"] = ours["wall_s"] / p["wall_time_s"]
+    return rows
+
+
+def peer_curvatures(peer_npz: Path, case_npz: Path):
+    """End-tangent curvature of the peer's deformed outline at each of its times, measured by
+    groovemorph.analysis.curvature (the same measure as ours), and the largest difference to
+    our history at the same times [1/mm]."""
+    import numpy as np
+
+    from groovemorph.analysis.curvature import end_tangent_curvature
+
+    pr, cs = np.load(peer_npz), np.load(case_npz)
+    side = int(cs["side"])
+    k = np.array([end_tangent_curvature(p, side=side) for p in pr["outline_xz"]])
+    ours = cs["ours_curvature"][:len(k)]
+    return k, float(np.max(np.abs(k - ours))) if len(k) else math.nan
+
+
+def _fmt(v, kind):
+    if v is None:
+        return "-"
+    fmt = {"int": "{:,}", "s": "{:.1f}", "pct": "{:.0%}", "mib": "{:.0f}", "k": "{:.5f}", "ratio": "{:.2f}",
+           "str": "{}"}[kind]
+    return fmt.format(v)
+
+
+COLUMNS = [("problem", "problem", "str"), ("DOFs", "dofs", "int"), ("steps", "steps", "int"),
+           ("Newton its", "newton", "int"), ("wall [s]", "wall_s", "s"), ("linear solves", "linear_share", "pct"),
+           ("peak RSS [MiB]", "rss_mib", "mib"), ("peak kappa [1/mm]", "peak_curvature", "k"),
+           ("ratio to peer", "ratio_to_peer", "ratio"), ("note", "note", "str")]
+
+
+def table_text(rows) -> str:
+    cells = [[h for h, _, _ in COLUMNS]] + [[_fmt(r[k], f) for _, k, f in COLUMNS] for r in rows]
+    widths = [max(len(c[i]) for c in cells) for i in range(len(COLUMNS))]
+    lines = []
+    for j, c in enumerate(cells):
+        lines.append("  ".join(x.ljust(w) if i in (0, len(COLUMNS) - 1) else x.rjust(w)
+                               for i, (x, w) in enumerate(zip(c, widths))))
+        if j == 0:
+            lines.append("  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
+def table_markdown(rows) -> str:
+    out = ["| " + " | ".join(h for h, _, _ in COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
+    out += ["| " + " | ".join(_fmt(r[k], f) for _, k, f in COLUMNS) + " |" for r in rows]
+    return "\n".join(out)
+
+
+def machine_line(threads) -> str:
+    import ngsolve
+
+    return (f"{platform.node()} {platform.machine()}, {os.cpu_count()} cores (shared), "
+            f"python {platform.python_version()}, NGSolve {ngsolve.__version__}, "
+            f"threads per process {threads or 'default'}, load average {os.getloadavg()[0]:.2f} at start")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description="groovemorph benchmark (issue 7): one table, ours vs DOLFINx")
+    ap.add_argument("--quick", action="store_true", help="tiny meshes and short end times (a smoke run)")
+    ap.add_argument("--no-peer", action="store_true", help="skip the DOLFINx peer")
+    ap.add_argument("--3d-max-dofs", dest="max_dofs_3d", type=int, default=30000,
+                    help="run 3D resolutions up to this many DOFs (default 30000; ~250000 is the issue's target)")
+    ap.add_argument("--symmetry-3d", default="quarter", choices=("none", "half", "quarter"),
+                    help="3D model: full, half (x) or quarter (x and y) strip (default quarter)")
+    ap.add_argument("--only", help="comma-separated substrings of case names to run (e.g. pdms-2d-default)")
+    ap.add_argument("--threads", type=int, default=1,
+                    help="OMP/OpenBLAS/MKL threads per process (default 1: the machine is shared; 0 = leave unset)")
+    ap.add_argument("--peer-predictor", action="store_true",
+                    help="the peer starts Newton from the linear extrapolation, as ours (default: last state)")
+    ap.add_argument("--out", help="folder for table.csv, table.md, table.txt and the per-case files")
+    ap.add_argument("--child", nargs=2, metavar=("SPEC", "OUT"), help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.child:
+        return child(*args.child)
+
+    env = _env(args.threads)
+    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="groovemorph-bench-"))
+    out.mkdir(parents=True, exist_ok=True)
+    print(f"machine: {machine_line(args.threads)}", flush=True)
+    peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else peer_available(env)
+    print(f"peer: {peer_msg}" if peer_ok else f"peer skipped: {peer_msg}", flush=True)
+    rows = []
+    for case in case_list(args):
+        if case.dim == 3:
+            from groovemorph.mesh import dof_count
+
+            try:
+                case.dofs = dof_count(_mesh(case, _design(case)))
+            except Exception as exc:  # a mesher failure is a row, not a crash
+                rows.append(_row(f"groovemorph {case.name}", note=f"meshing failed: {exc}"))
+                continue
+            if case.dofs > args.max_dofs_3d:
+                print(f"skip {case.name}: {case.dofs:,} DOFs > --3d-max-dofs {args.max_dofs_3d:,}", flush=True)
+                continue
+        print(f"run {case.name} ...", flush=True)
+        t0 = time.perf_counter()
+        new = run_case(case, out / case.name, env, peer_ok, args)
+        rows += new
+        print(f"  done in {time.perf_counter() - t0:.0f} s: " + "; ".join(
+            f"{r['problem']} wall {_fmt(r['wall_s'], 's')} s, kappa {_fmt(r['peak_curvature'], 'k')}" for r in new),
+            flush=True)
+    text = table_text(rows)
+    print()
+    print(text)
+    (out / "table.txt").write_text(f"machine: {machine_line(args.threads)}\n\n{text}\n")
+    (out / "table.md").write_text(table_markdown(rows) + "\n")
+    with open(out / "table.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=[k for _, k, _ in COLUMNS])
+        w.writeheader()
+        w.writerows(rows)
+    if not args.out:
+        print(f"\n(case files in {out})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

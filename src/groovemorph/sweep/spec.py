@@ -1,0 +1,398 @@
+"""SWEEP.toml -> :class:`SweepSpec`: the base design, the parameters to vary and how to run a case.
+
+Format (docs/sweeps.md)::
+
+    base = "strip.toml"          # a design file relative to this file, or "builtin:pasta_strip"
+    [vary]
+    "grooves.0.width" = ["0.5 mm", "1.0 mm"]                          # list
+    "grooves.0.gap" = { start = "1.5 mm", stop = "2.5 mm", num = 3 }  # range, stop included
+    "grooves.0.depth" = { start = "0.5 mm", stop = "1 mm", step = "0.25 mm" }
+    "sheet.thickness" = { min = "1.5 mm", max = "2.5 mm" }            # Latin hypercube dimension
+    [sample]                     # needed by {min, max} entries
+    n = 8
+    seed = 1
+    [run]
+    dim = 2                      # size, min_size, end, frames, workers optional
+    [map]                        # optional: the design-map axes and measure
+    x = "grooves.0.width"
+
+Lists and ranges form the full product; {min, max} entries are sampled together by a Latin
+hypercube of ``n`` points (scipy.stats.qmc, ``seed``) for every point of that product.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import GroovemorphError
+from ..units import INTERNAL, parse
+
+BUILTIN = "builtin:"
+TOP_KEYS = ("base", "name", "vary", "sample", "run", "map")
+RUN_KEYS = ("dim", "size", "min_size", "end", "frames", "workers")
+MAP_KEYS = ("x", "y", "measure")
+_KINDS = tuple(k for k in INTERNAL if k != "dimensionless")
+
+
+class SweepError(GroovemorphError):
+    """A sweep file that cannot be used (one line naming the key)."""
+
+
+@dataclass(frozen=True)
+class Axis:
+    """A grid parameter: ``values`` as written into the design's TOML tables; ``kind`` is the
+    quantity kind ("length", "angle", ...) or None for plain numbers/strings."""
+
+    key: str
+    kind: str | None
+    values: tuple
+
+
+@dataclass(frozen=True)
+class Interval:
+    """A Latin hypercube parameter: bounds in internal units (mm, s, rad, ...)."""
+
+    key: str
+    kind: str | None
+    low: float
+    high: float
+
+
+@dataclass(frozen=True)
+class Sample:
+    n: int
+    seed: int
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """[run]: dim (2/3), element sizes [mm], end time [s] (shortens the protocol), VTU frames
+    per case, worker processes (None = the cores)."""
+
+    dim: int = 2
+    size: float | None = None
+    min_size: float | None = None
+    end: float | None = None
+    frames: int | None = None
+    workers: int | None = None
+
+    def solver_settings(self):
+        from ..solve.simulate import SolverSettings
+
+        extra = {"frames": self.frames} if self.frames is not None else {}
+        return SolverSettings(dim=self.dim, size=self.size, min_size=self.min_size, **extra)
+
+
+@dataclass(frozen=True)
+class MapSpec:
+    x: str | None = None
+    y: str | None = None
+    measure: str = "peak_curvature_per_mm"
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    name: str
+    base: dict             #: the base design as TOML tables (groovemorph.design.to_dict)
+    base_dir: Path | None  #: where files named in the design are looked up
+    base_source: str       #: the ``base`` entry as written
+    axes: tuple            #: Axis, in file order (the last one varies fastest)
+    intervals: tuple       #: Interval, in file order
+    sample: Sample | None
+    run: RunSettings
+    map: MapSpec
+
+    @property
+    def keys(self) -> list[str]:
+        return [a.key for a in self.axes] + [i.key for i in self.intervals]
+
+    def kind(self, key: str) -> str | None:
+        return {p.key: p.kind for p in (*self.axes, *self.intervals)}[key]
+
+
+def load_sweep(path) -> SweepSpec:
+    """Read a SWEEP.toml file (``base`` relative to it)."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise SweepError(f"{path}: no such file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise SweepError(f"{path}: not valid TOML ({exc})") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SweepError(f"{path}: cannot read ({exc})") from None
+    data.setdefault("name", path.stem)
+    return sweep_from_dict(data, path.parent)
+
+
+def sweep_from_dict(data: dict, base_dir=None) -> SweepSpec:
+    """Build a SweepSpec from the tables of a SWEEP.toml (``base`` relative to ``base_dir``)."""
+    from ..design import load, to_dict
+    from ..design.reader import suggest
+
+    for key in data:
+        if key not in TOP_KEYS:
+            raise SweepError(f"sweep.{key}: unknown key{suggest(key, TOP_KEYS)}")
+    base_source = data.get("base")
+    if not isinstance(base_source, str):
+        raise SweepError('sweep: missing base = "DESIGN.toml" (or "builtin:NAME")')
+    base_path = _base_path(base_source, base_dir)
+    base = to_dict(load(base_path))
+    vary = _table(data, "vary")
+    if not vary:
+        raise SweepError('sweep: [vary] names no parameter (e.g. "grooves.0.width" = ["1 mm", "1.5 mm"])')
+    axes, intervals = [], []
+    for key, spec in vary.items():
+        (intervals if isinstance(spec, dict) and ("min" in spec or "max" in spec) else axes).append(
+            _parameter(key, spec, base))
+    sample = _sample(_table(data, "sample"), bool(intervals))
+    run = _run(_table(data, "run"))
+    mp = _map(_table(data, "map"), [p.key for p in (*axes, *intervals)])
+    spec = SweepSpec(name=str(data.get("name", "sweep")), base=base, base_dir=base_path.parent,
+                     base_source=base_source, axes=tuple(axes), intervals=tuple(intervals),
+                     sample=sample, run=run, map=mp)
+    _check_keys_known(spec)
+    return spec
+
+
+def _base_path(source: str, base_dir) -> Path:
+    if source.startswith(BUILTIN):
+        from ..examples import example_path
+
+        return example_path(source[len(BUILTIN):])
+    p = Path(source)
+    return p if p.is_absolute() or base_dir is None else Path(base_dir) / p
+
+
+def _table(data, key) -> dict:
+    t = data.get(key, {})
+    if not isinstance(t, dict):
+        raise SweepError(f"sweep.{key}: expected a table [{key}], got {t!r}")
+    return t
+
+
+def quantity_kind(value) -> str | None:
+    """The quantity kind of a string like "1.5 mm" ("length"), or None for anything else."""
+    if not isinstance(value, str):
+        return None
+    for kind in _KINDS:
+        try:
+            parse(value, kind)
+            return kind
+        except GroovemorphError:
+            continue
+    return None
+
+
+def get_key(data, key: str, default=None):
+    """The value at a dotted key ("grooves.0.width") of nested tables/lists, or ``default``."""
+    cur = data
+    for part in key.split("."):
+        if isinstance(cur, list) and part.isdigit() and int(part) < len(cur):
+            cur = cur[int(part)]
+        elif isinstance(cur, dict) and part in cur:
+            cur = cur[part]
+        else:
+            return default
+    return cur
+
+
+def set_key(data, key: str, value) -> None:
+    """Set a dotted key in nested tables (missing tables are created, list indices must exist)."""
+    parts = key.split(".")
+    cur = data
+    for i, part in enumerate(parts):
+        last = i == len(parts) - 1
+        where = ".".join(parts[:i + 1])
+        if isinstance(cur, list):
+            if not part.isdigit() or int(part) >= len(cur):
+                raise SweepError(f"[vary] {key}: {where}: no such entry (the list has {len(cur)})")
+            if last:
+                cur[int(part)] = value
+            else:
+                cur = cur[int(part)]
+        elif isinstance(cur, dict):
+            if last:
+                cur[part] = value
+            else:
+                cur = cur.setdefault(part, {})
+        else:
+            raise SweepError(f"[vary] {key}: {'.'.join(parts[:i])} is a value, not a table")
+
+
+def _parameter(key, spec, base):
+    if not isinstance(key, str) or not key:
+        raise SweepError(f"[vary] {key!r}: expected a dotted design key like \"grooves.0.width\"")
+    set_key(_copy(base), key, None)   # the path exists (or can be created)
+    if isinstance(spec, list):
+        if not spec:
+            raise SweepError(f"[vary] {key}: empty list")
+        values = tuple(spec)
+    elif isinstance(spec, dict) and ("min" in spec or "max" in spec):
+        return _interval(key, spec, base)
+    elif isinstance(spec, dict):
+        values = _range(key, spec)
+    else:
+        values = (spec,)
+    kinds = {quantity_kind(v) for v in values}
+    if len(kinds) > 1:
+        raise SweepError(f"[vary] {key}: values of different kinds ({', '.join(map(repr, values))})")
+    kind = kinds.pop()
+    _check_kind(key, kind, base)
+    return Axis(key, kind, values)
+
+
+def _check_kind(key, kind, base):
+    base_kind = quantity_kind(get_key(base, key))
+    if base_kind is not None and kind != base_kind:
+        raise SweepError(f"[vary] {key}: the base design has {get_key(base, key)!r} ({base_kind}); "
+                         f"give the values as {base_kind} quantities with a unit")
+
+
+def _bound(key, spec, name, kind=None):
+    if name not in spec:
+        raise SweepError(f"[vary] {key}: missing {name}")
+    v = spec[name]
+    k = quantity_kind(v)
+    if k is None:
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise SweepError(f"[vary] {key}.{name}: expected a quantity like \"1 mm\" or a number, got {v!r}")
+        if kind is not None:
+            raise SweepError(f"[vary] {key}.{name}: {v!r} has no unit (the other bounds are {kind})")
+        return None, v
+    if kind is not None and k != kind:
+        raise SweepError(f"[vary] {key}.{name}: {v!r} is not a {kind} like the other bounds")
+    return k, parse(v, k, f"[vary] {key}.{name}")
+
+
+def _range(key, spec):
+    from ..design.io import fmt
+
+    allowed = ("start", "stop", "num", "step")
+    for k in spec:
+        if k not in allowed:
+            raise SweepError(f"[vary] {key}.{k}: unknown key (a range has start, stop and num or step; "
+                             f"a Latin hypercube parameter has min and max)")
+    kind, start = _bound(key, spec, "start")
+    kind2, stop = _bound(key, spec, "stop", kind)
+    kind = kind or kind2
+    if ("num" in spec) == ("step" in spec):
+        raise SweepError(f"[vary] {key}: give a range either num (number of values) or step")
+    if "num" in spec:
+        num = spec["num"]
+        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+            raise SweepError(f"[vary] {key}.num: expected a whole number >= 1, got {num!r}")
+        xs = [start] if num == 1 else [start + (stop - start) * i / (num - 1) for i in range(num)]
+        if num > 1:
+            xs[-1] = stop
+    else:
+        _, step = _bound(key, spec, "step", kind)
+        if step == 0 or (stop - start) * step < 0:
+            raise SweepError(f"[vary] {key}.step: {spec['step']!r} does not lead from start to stop")
+        n = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
+        xs = [start + i * step for i in range(n)]
+        if abs(xs[-1] - stop) <= 1e-9 * max(abs(step), abs(stop)):
+            xs[-1] = stop
+    if kind is None:
+        ints = all(isinstance(spec.get(k, 0), int) for k in ("start", "stop", "step"))
+        return tuple(int(round(x)) if ints and "step" in spec else float(x) for x in xs)
+    return tuple(fmt(x, kind) for x in xs)
+
+
+def _interval(key, spec, base):
+    for k in spec:
+        if k not in ("min", "max"):
+            raise SweepError(f"[vary] {key}.{k}: unknown key (a Latin hypercube parameter has min and max)")
+    kind, lo = _bound(key, spec, "min")
+    kind2, hi = _bound(key, spec, "max", kind)
+    kind = kind or kind2
+    if not hi > lo:
+        raise SweepError(f"[vary] {key}: max {spec['max']!r} must be above min {spec['min']!r}")
+    _check_kind(key, kind, base)
+    return Interval(key, kind, float(lo), float(hi))
+
+
+def _sample(t, needed):
+    if not t and not needed:
+        return None
+    for k in t:
+        if k not in ("n", "seed", "method"):
+            raise SweepError(f"[sample] {k}: unknown key (n, seed)")
+    if t.get("method", "latin_hypercube") != "latin_hypercube":
+        raise SweepError(f"[sample] method: only \"latin_hypercube\" is supported, got {t['method']!r}")
+    if not needed:
+        raise SweepError("[sample]: no [vary] entry is a {min, max} interval to sample")
+    n, seed = t.get("n"), t.get("seed")
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise SweepError(f"[sample] n: expected the number of Latin hypercube points (>= 1), got {n!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise SweepError(f"[sample] seed: expected a whole number >= 0 (the sample must be reproducible), got {seed!r}")
+    return Sample(n, seed)
+
+
+def _run(t) -> RunSettings:
+    from ..design.reader import suggest
+
+    for k in t:
+        if k not in RUN_KEYS:
+            raise SweepError(f"[run] {k}: unknown key{suggest(k, RUN_KEYS)}")
+    dim = t.get("dim", 2)
+    if dim not in (2, 3) or isinstance(dim, bool):
+        raise SweepError(f"[run] dim: expected 2 or 3, got {dim!r}")
+    q = {}
+    for key, kind in (("size", "length"), ("min_size", "length"), ("end", "time")):
+        if key in t:
+            q[key] = parse(t[key], kind, f"[run] {key}")
+            if not q[key] > 0:
+                raise SweepError(f"[run] {key}: must be positive, got {t[key]!r}")
+    ints = {}
+    for key, lo in (("frames", 1), ("workers", 0)):
+        v = t.get(key)
+        if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < lo):
+            raise SweepError(f"[run] {key}: expected a whole number >= {lo}, got {v!r}")
+        ints[key] = v
+    return RunSettings(dim=dim, **q, **ints)
+
+
+def _map(t, keys) -> MapSpec:
+    for k in t:
+        if k not in MAP_KEYS:
+            raise SweepError(f"[map] {k}: unknown key (x, y, measure)")
+    for k in ("x", "y"):
+        if k in t and t[k] not in keys:
+            raise SweepError(f"[map] {k}: {t[k]!r} is not a [vary] key ({', '.join(keys)})")
+    return MapSpec(t.get("x"), t.get("y"), t.get("measure", "peak_curvature_per_mm"))
+
+
+def _copy(data):
+    import copy
+
+    return copy.deepcopy(data)
+
+
+def _check_keys_known(spec: SweepSpec) -> None:
+    """Fail fast on a misspelt key: the design reader would reject it in every case."""
+    from ..design import from_dict
+    from ..errors import DesignError
+
+    for key in spec.keys:
+        if get_key(spec.base, key) is not None:
+            continue
+        data = _copy(spec.base)
+        axis = next((a for a in spec.axes if a.key == key), None)
+        if axis is not None:
+            value = axis.values[0]
+        else:
+            from ..design.io import fmt
+
+            iv = next(i for i in spec.intervals if i.key == key)
+            value = fmt(iv.low, iv.kind) if iv.kind else iv.low
+        set_key(data, key, value)
+        try:
+            from_dict(data, spec.base_dir)
+        except DesignError as exc:
+            unknown = [p for p in exc.problems if "unknown key" in p]
+            if unknown:
+                raise SweepError(f"[vary] {key}: not a key of the design ({unknown[0]})") from None

@@ -1,0 +1,100 @@
+"""The local worker pool's bookkeeping with a stand-in runner (no finite elements): killed
+workers, reruns that skip finished cases, the table. The real solver: test_sweep_run.py."""
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("pandas")
+pytest.importorskip("pyarrow")
+
+from groovemorph.io.results import write_summary  # noqa: E402
+from groovemorph.sweep import MEASURES, read_table, run_sweep, sweep_from_dict  # noqa: E402
+from groovemorph.sweep.runner import mark_started  # noqa: E402
+
+KILL_ALWAYS = 2.0   # groove width [mm] whose worker always dies
+KILL_ONCE = 1.5     # ... dies the first time only
+WIDTHS, GAPS = ["1.0 mm", "1.25 mm", "1.5 mm", "2.0 mm"], ["1.5 mm"]
+
+
+def fake_runner(task):
+    """Stand-in for run_case (runs in the spawned workers): writes a summary.json whose
+    'peak curvature' is width * gap; kills its own process for the widths above."""
+    out = mark_started(task)
+    g = task.design.grooves[0]
+    flag = Path(task.out).parents[1] / f"killed_{task.case_id}"
+    if g.width == KILL_ALWAYS or (g.width == KILL_ONCE and not flag.exists()):
+        flag.touch()
+        os._exit(9)   # as if killed: no exception, no summary
+    with open(Path(task.out).parents[1] / "calls.log", "a") as fh:
+        fh.write(task.case_id + "\n")
+    write_summary(out, {"status": "ok", "error": None, "dim": 2, "peak_curvature_per_mm": g.width * g.gap,
+                        "time_of_peak_s": 1.0, "wall_time_s": 0.0})
+    return {"status": "ok", "error": None, "dim": 2, "peak_curvature_per_mm": g.width * g.gap,
+            "time_of_peak_s": 1.0, "wall_time_s": 0.0}
+
+
+def sweep(widths, gaps=("1.5 mm", "2 mm")):
+    return sweep_from_dict({"name": "fake", "base": "builtin:pasta_strip",
+                            "vary": {"grooves.0.width": widths, "grooves.0.gap": list(gaps)},
+                            "run": {"dim": 2, "end": "20 s"}})
+
+
+def calls(out):
+    p = Path(out) / "calls.log"
+    return p.read_text().split() if p.exists() else []
+
+
+def test_killed_worker_is_isolated_and_the_rest_completes(tmp_path):
+    """Widths 1.0 (fine), 1.25 (fine), 1.5 (its worker dies once), 2.0 (dies every time), 2 workers:
+    the 1.5 mm case completes on its second attempt, the 2.0 mm one is recorded as failed
+    (WorkerDied) without summary.json, nothing else is lost; a rerun runs only the killed
+    case (reference: the runner's own log of calls)."""
+    out = tmp_path / "s"
+    res = run_sweep(sweep(WIDTHS, GAPS), out, workers=2, quiet=True, runner=fake_runner)
+    t = res.table
+    assert list(t["status"]) == ["ok", "ok", "ok", "failed"]
+    assert set(t.loc[t.status == "failed", "error_type"]) == {"WorkerDied"}
+    ok = t[t.status == "ok"]
+    assert (ok["peak_curvature_per_mm"] == ok["grooves.0.width_mm"] * ok["grooves.0.gap_mm"]).all()
+    killed = list(t.loc[t.status == "failed", "case"])
+    assert all(not (out / "cases" / c / "summary.json").exists() for c in killed)
+    assert sorted(calls(out)) == sorted(ok["case"])          # each finished case ran exactly once
+    # rerun with a healthy runner (as after fixing what killed the workers)
+    res2 = run_sweep(sweep(WIDTHS, GAPS), out, workers=2, quiet=True, runner=healthy_runner)
+    assert sorted(res2.computed) == sorted(killed)
+    assert sorted(res2.reused) == sorted(ok["case"])
+    assert list(res2.table["status"]) == ["ok"] * 4
+    assert sorted(calls(out)) == sorted(t["case"])           # still once per case in total
+
+
+def healthy_runner(task):
+    """fake_runner without the kills (for the rerun)."""
+    out = mark_started(task)
+    g = task.design.grooves[0]
+    with open(Path(task.out).parents[1] / "calls.log", "a") as fh:
+        fh.write(task.case_id + "\n")
+    s = {"status": "ok", "error": None, "dim": 2, "peak_curvature_per_mm": g.width * g.gap,
+         "time_of_peak_s": 1.0, "wall_time_s": 0.0}
+    write_summary(out, s)
+    return s
+
+
+def test_table_columns_and_files(tmp_path):
+    """One row per case with the documented columns, in order; parquet and csv agree."""
+    import pandas as pd
+
+    out = tmp_path / "s"
+    res = run_sweep(sweep(["1.0 mm", "1.25 mm"]), out, workers=0, quiet=True, runner=healthy_runner)
+    t = read_table(out)
+    assert list(t.columns) == ["case", "grooves.0.width_mm", "grooves.0.gap_mm", "status", "error_type", "error",
+                               *MEASURES, "wall_time_s", "case_dir"]
+    assert len(t) == 4 and list(t["case_dir"]) == [f"cases/{c}" for c in t["case"]]
+    csv = pd.read_csv(out / "results.csv")
+    assert list(csv.columns) == list(t.columns)
+    assert list(csv["peak_curvature_per_mm"]) == list(t["peak_curvature_per_mm"])   # exact round trip
+    assert (out / "design_map.png").stat().st_size > 1000
+    info = json.loads((out / "sweep.json").read_text())
+    assert info["columns"] == ["grooves.0.width_mm", "grooves.0.gap_mm"] and info["cases"] == 4
+    assert res.files["design_map"] == out / "design_map.png"

@@ -1,0 +1,123 @@
+"""Mesh and time-step refinement study of the Movie S2 strip's peak bending curvature (2D).
+
+    python validation/convergence.py [--material pdms|pasta] [--end 250] [--out DIR] [--quick]
+
+Runs the swell stage of src/groovemorph/examples/movie_s2_strip.toml (or its pasta twin) on a
+sequence of meshes graded toward the exposed faces (bulk size h, first layer h_min, growth
+1.35) and time tolerances, and writes DIR/convergence.csv, DIR/convergence.md and a PNG of
+the curvature histories. The finest run is the reference for the relative differences.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from groovemorph.cli.run_design import shorten
+from groovemorph.design import load
+from groovemorph.examples import example_path
+from groovemorph.materials import preset
+from groovemorph.solve.simulate import SolverSettings, simulate
+from groovemorph.solve.stepping import StepSettings
+
+#: (label, bulk size, first-layer size, time-tolerance factor)
+PDMS_CASES = [
+    ("h0.5 /16", 0.5, 1 / 16, 1.0),
+    ("h0.25 /32", 0.25, 1 / 32, 1.0),
+    ("h0.25 /64", 0.25, 1 / 64, 1.0),
+    ("h0.25 /128", 0.25, 1 / 128, 1.0),
+    ("h0.25 /256", 0.25, 1 / 256, 1.0),
+    ("h0.125 /128", 0.125, 1 / 128, 1.0),
+    ("h0.25 /128 dt/2", 0.25, 1 / 128, 0.5),
+    ("h0.25 /128 dt/4", 0.25, 1 / 128, 0.25),
+]
+PASTA_CASES = [
+    ("h0.5 /16", 0.5, 1 / 16, 1.0),
+    ("h0.25 /32", 0.25, 1 / 32, 1.0),
+    ("h0.25 /128", 0.25, 1 / 128, 1.0),
+    ("h0.125 /128", 0.125, 1 / 128, 1.0),
+    ("h0.25 /128 dt/4", 0.25, 1 / 128, 0.25),
+]
+QUICK = [("h0.5 /8", 0.5, 1 / 8, 1.0), ("h0.5 /16", 0.5, 1 / 16, 1.0)]
+
+
+def run_case(design, size, min_size, dt_factor):
+    base = StepSettings()
+    step = dataclasses.replace(base, u_tol=2e-3 * design.sheet.thickness * dt_factor, js_tol=base.js_tol * dt_factor)
+    settings = SolverSettings(dim=2, size=size, min_size=min_size, stepping=step)
+    t0 = time.perf_counter()
+    r = simulate(design, settings)
+    s = r.summary
+    return {"dofs": s["dofs"], "steps": s["steps"], "newton": s["newton_iterations"], "wall_s": time.perf_counter() - t0,
+            "status": s["status"], "peak": s["peak_curvature_per_mm"], "t_peak": s["time_of_peak_s"],
+            "peak_fit": s["peak_curvature_fit_per_mm"], "times": r.times.tolist(), "kappa": r.curvature.tolist()}
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--material", default="pdms", choices=("pdms", "pasta"))
+    p.add_argument("--end", type=float, default=None, help="end of the swell stage [s]")
+    p.add_argument("--out", default="docs/convergence")
+    p.add_argument("--quick", action="store_true")
+    a = p.parse_args(argv)
+    design = load(example_path("movie_s2_strip"))
+    if a.material == "pasta":
+        design = dataclasses.replace(design, material=preset("pasta"))
+    end = a.end or (250.0 if a.material == "pdms" else 700.0)
+    design = shorten(design, end)
+    cases = QUICK if a.quick else (PDMS_CASES if a.material == "pdms" else PASTA_CASES)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for label, size, min_size, f in cases:
+        row = {"case": label, "size_mm": size, "min_size_mm": min_size, "dt_factor": f, **run_case(design, size, min_size, f)}
+        rows.append(row)
+        print(f"{label:18s} dofs {row['dofs']:7d} steps {row['steps']:4d} newton {row['newton']:5d} "
+              f"wall {row['wall_s']:7.1f} s  peak {row['peak']:.5f} /mm at {row['t_peak']:.1f} s  fit {row['peak_fit']:.5f}",
+              flush=True)
+        (out / f"convergence_{a.material}.json").write_text(json.dumps(rows))
+    write_report(rows, out, a.material, end)
+
+
+def write_report(rows, out, material, end):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ref = max((r for r in rows if r["dt_factor"] == 1.0), key=lambda r: r["dofs"])
+    lines = [f"# Convergence of the peak bending curvature: Movie S2 strip, {material}, 2D, swell 0-{end:g} s", "",
+             f"Reference: the finest mesh at the default time tolerance ({ref['case']}, {ref['dofs']} dofs).", "",
+             "| case | dofs | steps | Newton its | wall (s) | peak κ (1/mm) | t_peak (s) | peak κ circle fit | Δpeak vs ref |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        rel = (r["peak"] / ref["peak"] - 1) * 100
+        lines.append(f"| {r['case']} | {r['dofs']} | {r['steps']} | {r['newton']} | {r['wall_s']:.1f} | {r['peak']:.5f} | "
+                     f"{r['t_peak']:.1f} | {r['peak_fit']:.5f} | {rel:+.2f} % |")
+    (out / f"convergence_{material}.md").write_text("\n".join(lines) + "\n")
+    import csv
+
+    with open(out / f"convergence_{material}.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["case", "size_mm", "min_size_mm", "dt_factor", "dofs", "steps", "newton", "wall_s", "peak", "t_peak", "peak_fit"])
+        for r in rows:
+            w.writerow([r[k] for k in ("case", "size_mm", "min_size_mm", "dt_factor", "dofs", "steps", "newton", "wall_s",
+                                       "peak", "t_peak", "peak_fit")])
+    fig, ax = plt.subplots(figsize=(6.4, 3.8), dpi=120)
+    for r in rows:
+        ax.plot(r["times"], r["kappa"], lw=1.2, label=f"{r['case']} ({r['dofs']} dofs)")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("κ_b [1/mm]")
+    ax.set_title(f"Movie S2 strip, {material}: mesh / time-step refinement")
+    ax.legend(fontsize=6, frameon=False)
+    fig.tight_layout()
+    fig.savefig(out / f"convergence_{material}.png")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
