@@ -21,12 +21,11 @@ import json
 import math
 import os
 import platform
-import shutil
 import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -45,7 +44,7 @@ class Case:
     min_size: float | None = None  #: 2D: element height at exposed edges [mm]
     symmetry: str = "none"     #: 3D: "none" | "half" (x) | "quarter" (x and y)
     peer: bool = False         #: also run the DOLFINx peer on this case's mesh and steps
-    dofs: int | None = None    #: filled in for 3D cases (DOF count checked before running)
+    dofs: int | None = None    #: filled in before running (DOF count checked against the limits)
 
 
 # ------------------------------------------------------------------ the case list
@@ -57,9 +56,12 @@ def case_list(args) -> list[Case]:
         end2, end3 = 60.0, 30.0
         sizes3 = [1.0]
     else:
-        two_d = [("default", None, None), ("fine", 0.125, 1 / 256), ("finer", 0.0625, 1 / 512)]
+        # DOFs (P2/P1/P1): 30k, 37k, 78k, 213k; the mesher's default is (0.25 mm, 1/128 mm)
+        two_d = [("default", None, None), ("layers256", 0.25, 1 / 256), ("fine", 0.125, 1 / 256),
+                 ("finer", 0.0625, 1 / 512)]
         end2, end3 = 600.0, 360.0
-        sizes3 = [1.0, 0.7, 0.5, 0.35, 0.25, 0.18]
+        # quarter model DOFs: 6k, 24k, 45k, then larger (groove size = min(size / 1.5, 0.5 mm))
+        sizes3 = [1.0, 0.5, 0.35, 0.25, 0.18, 0.14]
     out = []
     for mat in ("pdms", "pasta"):
         for label, size, min_size in two_d:
@@ -375,6 +377,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="groovemorph benchmark (issue 7): one table, ours vs DOLFINx")
     ap.add_argument("--quick", action="store_true", help="tiny meshes and short end times (a smoke run)")
     ap.add_argument("--no-peer", action="store_true", help="skip the DOLFINx peer")
+    ap.add_argument("--2d-max-dofs", dest="max_dofs_2d", type=int, default=40000,
+                    help="run 2D meshes up to this many DOFs (default 40000: the default mesh and its "
+                         "1/256 mm layer refinement; 100000 adds the 78k mesh, 250000 the 213k one)")
     ap.add_argument("--3d-max-dofs", dest="max_dofs_3d", type=int, default=30000,
                     help="run 3D resolutions up to this many DOFs (default 30000; ~250000 is the issue's target)")
     ap.add_argument("--symmetry-3d", default="quarter", choices=("none", "half", "quarter"),
@@ -397,18 +402,24 @@ def main(argv=None) -> int:
     peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else peer_available(env)
     print(f"peer: {peer_msg}" if peer_ok else f"peer skipped: {peer_msg}", flush=True)
     rows = []
-    for case in case_list(args):
-        if case.dim == 3:
-            from groovemorph.mesh import dof_count
+    from groovemorph.mesh import dof_count
 
-            try:
-                case.dofs = dof_count(_mesh(case, _design(case)))
-            except Exception as exc:  # a mesher failure is a row, not a crash
-                rows.append(_row(f"groovemorph {case.name}", note=f"meshing failed: {exc}"))
-                continue
-            if case.dofs > args.max_dofs_3d:
-                print(f"skip {case.name}: {case.dofs:,} DOFs > --3d-max-dofs {args.max_dofs_3d:,}", flush=True)
-                continue
+    over_3d = None  # the 3D sizes are in decreasing order: once one is over the limit, skip finer ones unmeshed
+    for case in case_list(args):
+        if case.dim == 3 and over_3d:
+            print(f"skip {case.name}: finer than {over_3d}, already over --3d-max-dofs", flush=True)
+            continue
+        limit, flag = (args.max_dofs_2d, "--2d-max-dofs") if case.dim == 2 else (args.max_dofs_3d, "--3d-max-dofs")
+        try:
+            case.dofs = dof_count(_mesh(case, _design(case)))
+        except Exception as exc:  # a mesher failure is a row, not a crash
+            rows.append(_row(f"groovemorph {case.name}", note=f"meshing failed: {exc}"))
+            continue
+        if case.dofs > limit:
+            print(f"skip {case.name}: {case.dofs:,} DOFs > {flag} {limit:,}", flush=True)
+            if case.dim == 3:
+                over_3d = case.name
+            continue
         print(f"run {case.name} ...", flush=True)
         t0 = time.perf_counter()
         new = run_case(case, out / case.name, env, peer_ok, args)

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("pandas")
+pd = pytest.importorskip("pandas")
 pytest.importorskip("pyarrow")
 
 from groovemorph.cli import main  # noqa: E402
@@ -127,7 +127,7 @@ def test_invalid_case_is_reported_and_shared_cases_reused(local_sweep, tmp_path,
     t = read_table(out)
     assert list(t["status"]) == ["ok", "failed"]
     assert t.loc[0, "case"] == local_sweep.table.loc[2, "case"]
-    assert t.loc[1, "case_dir"] is None and np.isnan(t.loc[1, "peak_curvature_per_mm"])
+    assert pd.isna(t.loc[1, "case_dir"]) and np.isnan(t.loc[1, "peak_curvature_per_mm"])
     assert list(t.columns) == ["case", "grooves.0.depth_mm", "status", "error_type", "error", *MEASURES,
                                "wall_time_s", "case_dir"]
 

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 NAME = "demo"
 HELP = "run the built-in example (Movie S2 PDMS strip, 2D, swell then deswell)"
+DEMO_SIZE, DEMO_MIN_SIZE = 0.5, 1 / 16  # mm
 
 
 def add_args(p):
@@ -20,7 +21,8 @@ def run(args) -> int:
     if not args.quiet:
         print(f"groovemorph demo: {design.name}: PDMS strip 25.5 x 5 x 2 mm, grooves 1.5 mm wide, 1.5 mm apart, "
               f"1 mm deep; {' then '.join(f'{s.kind} {s.duration:.0f} s' for s in design.protocol.stages)}")
-    # a coarse uniform section (0.5 mm, ~2k dofs) so the demo takes about a minute; `simulate`
-    # uses the graded boundary-layer mesh by default
-    result = run_design(design, args.out, dim=2, size=0.5, min_size=0.5, quiet=args.quiet)
+    # a coarse graded section (bulk 0.5 mm, first layer 1/16 mm, ~5.6k dofs) so the demo takes
+    # a minute or two; its peak curvature lies ~30 % below the converged one (docs/convergence),
+    # `simulate` uses the converged default mesh (bulk 0.25 mm, first layer 1/128 mm)
+    result = run_design(design, args.out, dim=2, size=DEMO_SIZE, min_size=DEMO_MIN_SIZE, quiet=args.quiet)
     return report(result, as_json=args.json)

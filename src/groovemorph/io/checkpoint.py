@@ -1,4 +1,4 @@
-"""Checkpoints: the last two accepted states and the measure history, in one .npz file.
+"""Checkpoints: the last three accepted states and the measure history, in one .npz file.
 
 Written atomically (temporary file + rename), so a run killed at any moment leaves either
 the previous or the new checkpoint, never a broken one.
@@ -21,25 +21,24 @@ def _meta(state: State) -> dict:
     return {f.name: getattr(state, f.name) for f in dataclasses.fields(State) if f.name != "x"}
 
 
-def save(out_dir, state: State, previous: State | None, history: list, ndof: int, frames: list) -> None:
+def save(out_dir, states: list, history: list, ndof: int, frames: list) -> None:
+    """``states``: the last accepted states, newest first (None where there is none)."""
     out = Path(out_dir)
-    arrays = {"x": state.x, "meta": np.array(json.dumps({
-        "state": _meta(state), "previous": _meta(previous) if previous is not None else None,
-        "history": history, "ndof": ndof, "frames": frames}))}
-    if previous is not None:
-        arrays["x_prev"] = previous.x
+    states = [s for s in states if s is not None]
+    arrays = {f"x{i}": s.x for i, s in enumerate(states)}
+    arrays["meta"] = np.array(json.dumps({"states": [_meta(s) for s in states], "history": history,
+                                          "ndof": ndof, "frames": frames}))
     tmp = out / (FILE + ".tmp.npz")
     np.savez(tmp, **arrays)
     os.replace(tmp, out / FILE)
 
 
 def load(out_dir):
-    """(state, previous, history, ndof, frames) or None if there is no checkpoint."""
+    """(states newest first, history, ndof, frames) or None if there is no checkpoint."""
     path = Path(out_dir) / FILE
     if not path.exists():
         return None
     with np.load(path) as data:
         meta = json.loads(str(data["meta"]))
-        state = State(x=data["x"].copy(), **meta["state"])
-        prev = State(x=data["x_prev"].copy(), **meta["previous"]) if meta["previous"] else None
-    return state, prev, meta["history"], meta["ndof"], [tuple(f) for f in meta["frames"]]
+        states = [State(x=data[f"x{i}"].copy(), **m) for i, m in enumerate(meta["states"])]
+    return states, meta["history"], meta["ndof"], [tuple(f) for f in meta["frames"]]

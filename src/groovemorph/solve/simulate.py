@@ -94,11 +94,11 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     stops = bc.stage_starts()[1:]
     line = MeasureLine(problem, design.sheet.thickness, grooved_side(design))
 
-    history, start, previous, frames = [], None, None, []
+    history, recent, frames = [], [], []
     if resume and out is not None:
         loaded = ckpt.load(out)
         if loaded is not None:
-            start, previous, history, ndof, frames = loaded
+            recent, history, ndof, frames = loaded
             if ndof != problem.ndof:
                 raise GroovemorphError(f"cannot resume from {out}: checkpoint has {ndof} dofs, the mesh now has {problem.ndof}")
     writer = FrameWriter(out, problem, every=end / max(settings.frames, 1), frames=frames) if out is not None else None
@@ -110,13 +110,13 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         bar = tqdm(total=round(end, 6), unit="s", desc=design.name, mininterval=1.0, bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} s {postfix}")
         if start is not None:
             bar.update(start.t)
-    status, error, state, prev = "ok", None, start, previous
+    recent = (recent + [None, None, None])[:3]  # newest first
+    start = recent[0]
+    status, error = "ok", None
     try:
-        for t, st in run(problem, bc, end, settings.stepping, start=start, previous=previous, stops=stops,
-                         thickness=design.sheet.thickness):
-            if start is not None and st is start:
-                continue
-            prev, state = state, st
+        for t, st in run(problem, bc, end, settings.stepping, start=start, previous=recent[1], previous2=recent[2],
+                         stops=stops, thickness=design.sheet.thickness):
+            recent = [st] + recent[:2]
             k, kfit = line.curvatures(st.x)
             if not (math.isfinite(k) and math.isfinite(kfit)):
                 raise ConvergenceError(f"curvature is not finite at t = {t:.6g} s", time=t, reason="NaN")
@@ -124,19 +124,20 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             if writer is not None:
                 writer(t, st, force=(t >= end * (1 - 1e-12)))
                 if settings.checkpoint_every and st.step % settings.checkpoint_every == 0:
-                    ckpt.save(out, st, prev, log.rows, problem.ndof, writer.frames)
+                    ckpt.save(out, recent, log.rows, problem.ndof, writer.frames)
             if bar is not None:
                 bar.update(round(t - bar.n, 6))
                 bar.set_postfix_str(f"dt={st.dt:.3g}s newton={st.newton_iterations} kappa={k:.4f}/mm")
     except ConvergenceError as exc:
         status, error = "failed", str(exc)
-        if writer is not None and state is not None:
-            writer(state.t, state, force=True)
+        if writer is not None and recent[0] is not None:
+            writer(recent[0].t, recent[0], force=True)
     finally:
         if bar is not None:
             bar.close()
+    state = recent[0]
     if out is not None and state is not None and status == "ok":
-        ckpt.save(out, state, prev, log.rows, problem.ndof, writer.frames)
+        ckpt.save(out, recent, log.rows, problem.ndof, writer.frames)
     summary = {
         "status": status, "error": error, "dim": problem.dim,
         **log.measures(),

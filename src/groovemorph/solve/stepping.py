@@ -29,6 +29,9 @@ class StepSettings:
     grow_max: float = 2.0
     max_rejections: int = 12
     newton: NewtonSettings = NewtonSettings()
+    #: start Newton from the quadratic extrapolation of the last three states (the error
+    #: estimate still uses the linear one)
+    quadratic_start: bool = True
 
 
 @dataclass(frozen=True)
@@ -47,6 +50,15 @@ class State:
     history: bool = True             #: the next step extrapolates from this and the previous state
 
 
+def _quadratic(s0: State, s1: State, s2: State, t: float) -> np.ndarray:
+    """Lagrange extrapolation through three states to time t."""
+    t0, t1, t2 = s0.t, s1.t, s2.t
+    l0 = (t - t1) * (t - t2) / ((t0 - t1) * (t0 - t2))
+    l1 = (t - t0) * (t - t2) / ((t1 - t0) * (t1 - t2))
+    l2 = (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1))
+    return l0 * s0.x + l1 * s1.x + l2 * s2.x
+
+
 def initial_state(problem, bc) -> State:
     x = problem.initial_vector()
     problem.set_boundary_potential(x, bc(0.0))
@@ -63,10 +75,12 @@ def _scales(problem, length):
 
 
 def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), start: State | None = None,
-        previous: State | None = None, stops=(), thickness: float = 1.0) -> Iterator[tuple[float, State]]:
+        previous: State | None = None, previous2: State | None = None, stops=(),
+        thickness: float = 1.0) -> Iterator[tuple[float, State]]:
     """Yield (t, State) from ``start`` (default: the as-made state at t = 0, yielded first)
-    to ``end_time``. To continue a run exactly (checkpoint/resume), pass the last two states
-    as ``start`` and ``previous``: the step sequence is then the same as without the break.
+    to ``end_time``. To continue a run exactly (checkpoint/resume), pass the last three states
+    as ``start``, ``previous`` and ``previous2``: the step sequence is then the same as without
+    the break.
     Raises ConvergenceError (with .time and .reason) if it gives up; every state yielded
     before stays valid."""
     u_tol = settings.u_tol if settings.u_tol is not None else 2e-3 * thickness
@@ -84,6 +98,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
         state, prev = start, (previous if start.history else None)
         dt = start.dt_next or start.dt or dt
     total_its, rejected = state.total_newton_iterations, state.rejected
+    prev2: State | None = previous2 if (start is not None and prev is not None and previous.history) else None
     while state.t < end_time * (1 - 1e-12):
         next_stop = min(s for s in stops if s > state.t * (1 + 1e-12) + 1e-12)
         dt = min(dt, dt_max, next_stop - state.t)
@@ -96,10 +111,14 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
                 x_pred = state.x + (dt / state.dt) * (state.x - prev.x)
             else:
                 x_pred = state.x.copy()
+            x_start = x_pred
+            if settings.quadratic_start and prev is not None and prev2 is not None and prev.dt > 0 and state.dt > 0:
+                x_start = _quadratic(prev2, prev, state, t_new)
             problem.set_boundary_potential(x_pred, bc(t_new))
+            problem.set_boundary_potential(x_start, bc(t_new))
             problem.gf_old.vec.FV().NumPy()[:] = state.x
             problem.dt.Set(dt)
-            x_new, rep = newton(problem, x_pred, scales, settings.newton)
+            x_new, rep = newton(problem, x_start, scales, settings.newton)
             total_its += rep.iterations
             err = 0.0
             if rep.converged and prev is not None and state.dt > 0:
@@ -128,10 +147,10 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
         if rep.iterations > 6:
             grow = min(grow, 1.0)
         dt_next = dt * grow
-        prev = state
+        prev2, prev = prev, state
         if any(abs(t_new - s) < 1e-9 for s in stops) and t_new < end_time:
             dt_next = settings.dt_initial or first_t_d / 50.0  # a stage switch: restart small
-            prev = None
+            prev = prev2 = None
         state = State(t_new, dt, state.step + 1, x_new, rep.iterations, total_its, rejected, err, dt_next,
                       history=prev is not None)
         yield state.t, state

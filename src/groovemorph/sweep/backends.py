@@ -92,8 +92,9 @@ def _pool_round(batch, workers, token, on_result, runner) -> list:
                 result = crashed(exc)
             on_result(task, result)
     except BaseException:   # KeyboardInterrupt: stop the workers we started, then re-raise
+        procs = list((getattr(pool, "_processes", None) or {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
-        for proc in list(getattr(pool, "_processes", {}).values()):
+        for proc in procs:
             proc.terminate()
         raise
     pool.shutdown(wait=True)

@@ -36,7 +36,7 @@ def case_row(case, result: dict | None, case_dir, out) -> dict:
         result = {"status": "failed", "error_type": case.error_type or "DesignError", "error": case.error}
         case_dir = None
     elif result is None:
-        result = {"status": "pending", "error_type": None, "error": "not run (the sweep was interrupted)"}
+        result = {"status": "pending", "error_type": None, "error": "not run (the sweep stopped before this case finished)"}
     row.update({k: result.get(k) for k in STATUS})
     if row["status"] == "ok":
         row["error_type"] = row["error"] = None
@@ -61,8 +61,8 @@ def build_table(rows: list[dict], varied: list[str]):
     for c in (*MEASURES, "wall_time_s", *extra):
         if c in df and df[c].map(lambda v: v is None or isinstance(v, (int, float))).all():
             df[c] = pd.to_numeric(df[c], errors="coerce").astype(float)
-    for c in ("case", *STATUS, "case_dir"):
-        df[c] = df[c].astype(object).where(df[c].notna(), None)
+    for c in ("case", *STATUS, "case_dir"):   # text, missing = NA (a string column in parquet even if all missing)
+        df[c] = df[c].astype("string")
     return df
 
 
