@@ -290,7 +290,8 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
     rows = [ours]
     if not (case.dim == 2 and case.peer and peer_ok and (work / "case.npz").exists()):
         return rows
-    peer_cmd = [SYSTEM_PYTHON, str(PEER), "--case", str(work / "case.npz"), "--out", str(work / "peer.npz")]
+    peer_cmd = [SYSTEM_PYTHON, str(PEER), "--case", str(work / "case.npz"), "--times", str(work / "curvature.csv"),
+                "--out", str(work / "peer.npz")]
     if args.peer_predictor:
         peer_cmd.append("--predictor")
     rc, rss_p, _ = _spawn(peer_cmd, work / "peer.log", env)

@@ -149,3 +149,21 @@ def test_cli_bad_material_is_one_line_error(capsys):
     assert main(["equilibrium", "--material", "pdmz"]) == 2
     err = capsys.readouterr().err
     assert "did you mean 'pdms'" in err and "Traceback" not in err
+
+
+@pytest.mark.slow
+def test_deswell_reverses_the_bending():
+    """Fig. 1A/1D: after swelling, drying in air bends the strip the other way (the grooved face
+    becomes convex), then it flattens. Half model; needs the graded section: the dried skin is a
+    few hundredths of a mm thin (with a first layer of 1/16 mm or a uniform mesh Newton stalls
+    within 30 s of the switch, docs/model.md)."""
+    from groovemorph.design.model import Symmetry
+
+    design = dataclasses.replace(strip("pdms", (("swell", 300.0), ("deswell", 300.0))), symmetry=Symmetry(x=True))
+    r = simulate(design, SolverSettings(dim=2, size=0.5, min_size=1 / 64))
+    assert r.ok, r.summary["error"]
+    t, k = r.times, r.curvature
+    swell, dry = t <= 300.0, t > 300.0
+    assert k[swell].max() > 0.02
+    assert k[dry].min() < -0.3 * k[swell].max()  # reversed, by a sizeable fraction of the swelling peak
+    assert abs(k[-1]) < 0.5 * abs(k[dry].min())  # and relaxing back toward flat

@@ -98,3 +98,65 @@ def test_table_columns_and_files(tmp_path):
     info = json.loads((out / "sweep.json").read_text())
     assert info["columns"] == ["grooves.0.width_mm", "grooves.0.gap_mm"] and info["cases"] == 4
     assert res.files["design_map"] == out / "design_map.png"
+
+
+def test_3d_shape_measures_become_columns(tmp_path):
+    """helix/cone columns come from the analysis report's fit objects (HelixFit, FrustumMeasures:
+    reference = the values put in); a dim-3 summary with a cached measures file gets them."""
+    import math
+
+    from groovemorph.analysis.cone import ConeFit, FrustumMeasures
+    from groovemorph.analysis.helix import HelixFit
+    from groovemorph.sweep.runner import MEASURES as MEASURES_FILE
+    from groovemorph.sweep.runner import outcome, shape_measures
+
+    h = HelixFit(axis=(1, 0, 0), centre=(0, 0, 0), radius=4.0, pitch=10.0, gamma=math.radians(30), loops=2.5,
+                 handedness=1, rms=0.01, arc_length=60.0)
+    f = FrustumMeasures(height_centre=3.0, height_edge=2.0, height_edge_0=2.1, height_edge_a=1.9, alpha_centre=0.2,
+                        alpha_edge=0.1, s_inner=12, s_outer=36, direction=(0, 0, 1),
+                        cone=ConeFit(apex=(0, 0, 5), axis=(0, 0, 1), alpha=0.15, rms=0.02))
+    cols = shape_measures({"measures": {"helix": {"time_s": 56.0, "fit": h.to_dict()},
+                                        "cone": {"time_s": 60.0, "measures": f.to_dict()}}})
+    assert cols["helix_radius_mm"] == 4.0 and cols["helix_pitch_mm"] == 10.0 and cols["helix_loops"] == 2.5
+    assert cols["helix_kappa_b_per_mm"] == pytest.approx(math.cos(math.radians(30)) / 4.0, rel=1e-15)
+    assert cols["cone_height_centre_mm"] == 3.0 and cols["cone_alpha_fit_rad"] == 0.15
+    assert cols["helix_time_s"] == 56.0 and cols["cone_time_s"] == 60.0
+    (tmp_path / MEASURES_FILE).write_text(json.dumps({"measures": cols}))
+    row = outcome({"status": "ok", "dim": 3, "peak_curvature_per_mm": 0.1, "design": {}}, tmp_path)
+    assert row["helix_pitch_mm"] == 10.0 and "design" not in row
+
+
+def failing_runner(task):
+    """Records a failed case (as simulate does when the solver gives up)."""
+    out = mark_started(task)
+    with open(Path(task.out).parents[1] / "calls.log", "a") as fh:
+        fh.write(task.case_id + "\n")
+    s = {"status": "failed", "error": "Newton gave up at t = 3 s", "dim": 2}
+    write_summary(out, s)
+    return s
+
+
+def test_failed_cases_are_reused_unless_asked_and_duplicates_run_once(tmp_path):
+    """A recorded failure is a finished case (not rerun); --rerun-failed runs it again; two
+    spellings of one design (1.5 mm, 1500 um) are one case, run once, two rows."""
+    out = tmp_path / "s"
+    s = sweep(["1.5 mm", "1500 um"], ["2 mm"])
+    res = run_sweep(s, out, workers=0, quiet=True, runner=failing_runner)
+    assert len(res.table) == 2 and res.table["case"].nunique() == 1 and len(calls(out)) == 1
+    assert list(res.table["error_type"]) == ["ConvergenceError"] * 2
+    res = run_sweep(s, out, workers=0, quiet=True, runner=healthy_runner)
+    assert res.computed == [] and list(res.table["status"]) == ["failed"] * 2
+    res = run_sweep(s, out, workers=0, quiet=True, runner=healthy_runner, rerun_failed=True)
+    assert len(res.computed) == 1 and list(res.table["status"]) == ["ok"] * 2 and len(calls(out)) == 2
+
+
+def test_two_sweeps_share_a_case_cache(tmp_path):
+    """Sweeps in different folders with one --cases folder run each common case once."""
+    cache = tmp_path / "cache"
+    a = run_sweep(sweep(["1.0 mm", "1.5 mm"], ["2 mm"]), tmp_path / "a", workers=0, quiet=True,
+                  runner=healthy_runner, cases_dir=cache)
+    b = run_sweep(sweep(["1.5 mm", "2.0 mm"], ["2 mm"]), tmp_path / "b", workers=0, quiet=True,
+                  runner=healthy_runner, cases_dir=cache)
+    assert len(a.computed) == 2 and len(b.computed) == 1 and b.reused == [a.table.loc[1, "case"]]
+    assert b.table.loc[0, "case_dir"] == str((cache / b.table.loc[0, "case"]).resolve())
+    assert len((tmp_path / "calls.log").read_text().split()) == 3   # the log lives beside the cache

@@ -21,8 +21,10 @@ the vertex (lumped) rule. Backward Euler, one step per entry of the given time l
 (DOLFINx NewtonSolver, exact UFL Jacobian, direct LU through PETSc: MUMPS by default).
 
 Input (--case CASE.npz): points (n, 2), triangles (m, 3), exposed_edges (k, 2) [vertex ids
-into points], times (s+1,) [s, times[0] = 0], mu_b (s+1,) [MPa], outline (p,) [vertex ids of
-the measured outline, ordered], material params G, K, phi0, chi, rt_over_omega, D.
+into points], times (s+1,) [s, times[0] = 0], mu_b (s+1,) [MPa] and a dense table bc_t, bc_mu
+of Eq. 6 containing every time exactly, outline (p,) [vertex ids of the measured outline,
+ordered], material params G, K, phi0, chi, rt_over_omega, D, mu0. --times CURVATURE.csv takes
+the step times from the time_s column of our run instead (run.py passes it).
 Output (--out RESULT.npz): times, outline_xz (s+1, p, 2) deformed outline coordinates,
 newton (s,) iterations per entry, substeps, and a JSON line on stdout with dofs, steps,
 Newton iterations, wall times (setup, stepping), seconds in KSPSolve (the LU factorization
@@ -49,8 +51,11 @@ def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--case", help="case .npz written by benchmarks/run.py")
     p.add_argument("--out", help="result .npz")
+    p.add_argument("--times", help="curvature.csv of our run: one backward-Euler step per time_s entry "
+                                   "(default: the times stored in the case file)")
     p.add_argument("--solver", default="mumps", help="PETSc LU package: mumps (default), petsc, superlu_dist")
-    p.add_argument("--rtol", type=float, default=1e-10, help="Newton residual reduction (ours: 1e-10)")
+    p.add_argument("--rtol", type=float, default=1e-8,
+                   help="Newton residual reduction |F_k| / |F_0| (default 1e-8; ours: scaled increment or residual 1e-7)")
     p.add_argument("--atol", type=float, default=1e-12, help="Newton absolute residual")
     p.add_argument("--max-it", type=int, default=25)
     p.add_argument("--predictor", action="store_true",
@@ -238,6 +243,13 @@ def main(argv=None) -> int:
     case = np.load(args.case)
     points, triangles = case["points"][:, :2].astype(float), case["triangles"]
     times, mu_b = case["times"].astype(float), case["mu_b"].astype(float)
+    # the boundary potential between entries (for --times and halved steps): a dense table that
+    # contains every time of our run exactly
+    bc_t = case["bc_t"] if "bc_t" in case.files else times
+    bc_mu = case["bc_mu"] if "bc_mu" in case.files else mu_b
+    if args.times:
+        times = np.atleast_1d(np.genfromtxt(args.times, delimiter=",", names=True)["time_s"]).astype(float)
+        mu_b = np.interp(times, bc_t, bc_mu)
     prm = {k: float(case[k]) for k in ("G", "K", "phi0", "chi", "rt_over_omega", "D", "mu0")}
     outline = case["outline"]
     msh, v2i = build_mesh(points, triangles)
@@ -259,10 +271,6 @@ def main(argv=None) -> int:
     newton_its = np.zeros(len(times) - 1, dtype=int)
     substeps = np.zeros(len(times) - 1, dtype=int)
     failed_at = None
-
-    # the boundary potential between entries (only needed when a step is halved): a dense table
-    bc_t = case["bc_t"] if "bc_t" in case.files else times
-    bc_mu = case["bc_mu"] if "bc_mu" in case.files else mu_b
 
     def step(t0, t1, mub1, depth, dt_prev):
         """Backward Euler t0 -> t1 with mu~ = mub1 on exposed facets, halved recursively

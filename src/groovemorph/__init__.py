@@ -5,4 +5,17 @@ analyse (curvature, helix, cone, fields) -> design back (inverse, mould, packagi
 """
 __version__ = "0.1.0"
 
-__all__ = ["__version__"]
+__all__ = ["__version__", "load_design", "simulate", "SolverSettings", "Result"]
+
+
+def __getattr__(name):
+    """Lazy top-level API (importing groovemorph stays cheap; NGSolve loads on first use)."""
+    if name in ("simulate", "SolverSettings", "Result"):
+        from .solve import simulate as _sim
+
+        return getattr(_sim, name)
+    if name == "load_design":
+        from .design import load
+
+        return load
+    raise AttributeError(f"module 'groovemorph' has no attribute {name!r}")

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 NAME = "demo"
 HELP = "run the built-in example (Movie S2 PDMS strip, 2D, swell then deswell)"
-DEMO_SIZE, DEMO_MIN_SIZE = 0.5, 1 / 16  # mm
+DEMO_SIZE, DEMO_MIN_SIZE = 0.5, 1 / 64  # mm
 
 
 def add_args(p):
@@ -13,6 +13,9 @@ def add_args(p):
 
 
 def run(args) -> int:
+    import dataclasses
+
+    from ..design.model import Symmetry
     from ..design import load
     from ..examples import example_path
     from .run_design import report, run_design
@@ -21,8 +24,10 @@ def run(args) -> int:
     if not args.quiet:
         print(f"groovemorph demo: {design.name}: PDMS strip 25.5 x 5 x 2 mm, grooves 1.5 mm wide, 1.5 mm apart, "
               f"1 mm deep; {' then '.join(f'{s.kind} {s.duration:.0f} s' for s in design.protocol.stages)}")
-    # a coarse graded section (bulk 0.5 mm, first layer 1/16 mm, ~5.6k dofs) so the demo takes
-    # a minute or two; its peak curvature lies ~30 % below the converged one (docs/convergence),
-    # `simulate` uses the converged default mesh (bulk 0.25 mm, first layer 1/128 mm)
+    # half model (the strip is symmetric about x = L/2) on a coarse graded section: bulk 0.5 mm,
+    # first layer 1/64 mm (the dried skin of the deswell stage needs it); its peak curvature lies
+    # ~30 % below the converged one (docs/convergence.md); `simulate` uses the converged default
+    # mesh (bulk 0.25 mm, first layer 1/128 mm)
+    design = dataclasses.replace(design, symmetry=Symmetry(x=True))
     result = run_design(design, args.out, dim=2, size=DEMO_SIZE, min_size=DEMO_MIN_SIZE, quiet=args.quiet)
     return report(result, as_json=args.json)

@@ -31,6 +31,10 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
     starts = boundary_potential(design.material, design.protocol).stage_starts()[1:]
     plot_curvature(result.times, result.curvature, result.curvature_fit, path=f"{out}/curvature.png",
                    title=f"{design.name} ({design.material.name}, {dim}D)", stage_starts=starts)
+    if dim == 2 and len(result.times) > 1:
+        from ..viz.snapshots import snapshot_sheet
+
+        snapshot_sheet(out, path=f"{out}/snapshots.png")
     return result
 
 
@@ -48,7 +52,7 @@ def report(result, as_json=False) -> int:
             f"(circle fit {s['peak_curvature_fit_per_mm']:.5f} /mm)",
             f"most negative     {s['min_curvature_per_mm']:.5f} /mm at t = {s['time_of_min_s']:.1f} s",
             f"final curvature   {s['final_curvature_per_mm']:.5f} /mm",
-            f"results           {result.out}/ (summary.json, curvature.csv, curvature.png, fields.pvd)",
+            f"results           {result.out}/ (summary.json, curvature.csv, curvature.png, snapshots.png, fields.pvd)",
         ]
         print("\n".join(lines))
     return 0 if s["status"] == "ok" else 1

@@ -72,7 +72,7 @@ def run_sweep(spec, out, workers: int | None = None, scheduler=None, quiet: bool
     bar = _progress(spec.name, len(tasks) + len(reused), len(reused), quiet)
 
     def on_result(task, result):
-        results[task.case_id] = result
+        results[task.case_id] = outcome(result)
         computed.append(task.case_id)
         if bar is not None:
             bar.update(1)

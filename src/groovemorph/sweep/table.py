@@ -18,6 +18,7 @@ MEASURES = ("peak_curvature_per_mm", "time_of_peak_s", "final_curvature_per_mm",
 HEAD = ("case",)
 STATUS = ("status", "error_type", "error")
 TAIL = ("wall_time_s", "case_dir")
+TEXT = ("case", *STATUS, "case_dir")
 
 
 def relative_dir(case_dir, out) -> str:
@@ -61,8 +62,8 @@ def build_table(rows: list[dict], varied: list[str]):
     for c in (*MEASURES, "wall_time_s", *extra):
         if c in df and df[c].map(lambda v: v is None or isinstance(v, (int, float))).all():
             df[c] = pd.to_numeric(df[c], errors="coerce").astype(float)
-    for c in ("case", *STATUS, "case_dir"):   # text, missing = NA (a string column in parquet even if all missing)
-        df[c] = df[c].astype("string")
+    for c in TEXT:
+        df[c] = df[c].astype(object).where(df[c].notna(), None)
     return df
 
 
@@ -71,7 +72,8 @@ def write_table(df, out) -> tuple[Path, Path]:
     out = Path(out)
     paths = out / "results.parquet", out / "results.csv"
     tmp = [p.with_name(p.name + ".tmp") for p in paths]
-    df.to_parquet(tmp[0], index=False)
+    # text columns as parquet strings even when all empty (a stable schema across sweeps)
+    df.astype({c: "string" for c in TEXT if c in df}).to_parquet(tmp[0], index=False)
     df.to_csv(tmp[1], index=False)
     for t, p in zip(tmp, paths):
         os.replace(t, p)
