@@ -33,11 +33,12 @@ def pick_frames(frames, times):
 def snapshot_sheet(out, times=None, path=None, zoom=None, field="polymer_fraction"):
     """A row of deformed 2D sections at ``times`` (default: start, peak, end), coloured by
     ``field``; ``zoom`` = (xmin, xmax, zmin, zmax) in reference mm draws a close-up instead."""
-    frames = read_pvd(Path(out) / "fields.pvd")
-    if times is None:
-        import json
+    import json
 
-        s = json.loads((Path(out) / "summary.json").read_text())
+    frames = read_pvd(Path(out) / "fields.pvd")
+    s = json.loads((Path(out) / "summary.json").read_text())
+    half_x = bool(s.get("design", {}).get("symmetry", {}).get("x"))
+    if times is None:
         times = [t for t in (s.get("time_of_peak_s"), s.get("time_of_min_s"), frames[-1][0]) if t is not None]
         times = sorted(set(round(t, 6) for t in times))
     chosen = pick_frames(frames, times)
@@ -49,9 +50,17 @@ def snapshot_sheet(out, times=None, path=None, zoom=None, field="polymer_fractio
         m, tri = _frame(out, name)
         if tri is None:
             raise ValueError("snapshot_sheet draws 2D sections; this results folder is 3D")
-        p = m.points[:, :2] + m.point_data["displacement"][:, :2]
+        ref = m.points
+        p = ref[:, :2] + m.point_data["displacement"][:, :2]
         v = m.point_data[field]
-        data.append((t, m.points, p, tri, v))
+        if half_x:  # mirror the half model about its symmetry plane x = max reference x
+            xs = ref[:, 0].max()
+            n0 = len(p)
+            ref = np.vstack([ref, ref * [-1, 1, 1] + [2 * xs, 0, 0]])
+            p = np.vstack([p, p * [-1, 1] + [2 * xs, 0]])
+            v = np.concatenate([v, v])
+            tri = np.vstack([tri, tri[:, ::-1] + n0])
+        data.append((t, ref, p, tri, v))
         vmin = v.min() if vmin is None else min(vmin, v.min())
         vmax = v.max() if vmax is None else max(vmax, v.max())
     for ax, (t, ref, p, tri, v) in zip(axes[:, 0], data):
