@@ -5,7 +5,7 @@ the 2D one, up to the time-step controller."""
 import numpy as np
 import pytest
 
-from groovemorph.cli.run_design import shorten
+from groovemorph.design.model import shorten
 from groovemorph.design import load
 from groovemorph.examples import example_path
 from groovemorph.mesh import mesh_2d

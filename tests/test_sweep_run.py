@@ -135,7 +135,7 @@ def test_invalid_case_is_reported_and_shared_cases_reused(local_sweep, tmp_path,
 def test_case_is_the_design_it_names(local_sweep, tmp_path):
     """The (1.5, 1.5) case is the base design: a direct simulate() of the built-in strip cut
     at 20 s gives the same curvature history (reference: curvature.csv, to 1e-12)."""
-    from groovemorph.cli.run_design import shorten
+    from groovemorph.design.model import shorten
     from groovemorph.design import load
     from groovemorph.examples import example_path
     from groovemorph.io.results import read_curvature

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from groovemorph.cli.run_design import shorten
+from groovemorph.design.model import shorten
 from groovemorph.design import load
 from groovemorph.examples import example_path
 from groovemorph.materials import preset

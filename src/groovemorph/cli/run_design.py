@@ -3,20 +3,8 @@ from __future__ import annotations
 
 import dataclasses
 
+from ..design.model import shorten
 from ._common import print_json
-
-
-def shorten(design, end):
-    """The design with its protocol cut at ``end`` seconds."""
-    from ..design.model import Protocol
-
-    stages, t = [], 0.0
-    for st in design.protocol.stages:
-        if t >= end:
-            break
-        stages.append(dataclasses.replace(st, duration=min(st.duration, end - t)))
-        t += st.duration
-    return dataclasses.replace(design, protocol=Protocol(tuple(stages), design.protocol.switch_width))
 
 
 def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=False, quiet=False):

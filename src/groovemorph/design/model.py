@@ -157,3 +157,16 @@ class Design:
     name: str = "design"
     #: minimum wall (solid material between neighbouring grooves) allowed [mm]
     min_wall: float = 0.1
+
+
+def shorten(design: Design, end: float) -> Design:
+    """The design with its protocol cut at ``end`` seconds (later stages dropped)."""
+    import dataclasses
+
+    stages, t = [], 0.0
+    for st in design.protocol.stages:
+        if t >= end:
+            break
+        stages.append(dataclasses.replace(st, duration=min(st.duration, end - t)))
+        t += st.duration
+    return dataclasses.replace(design, protocol=Protocol(tuple(stages), design.protocol.switch_width))

@@ -85,7 +85,7 @@ def latin_hypercube(spec: SweepSpec):
 
 def build_design(spec: SweepSpec, values: dict):
     """The design of one case (protocol shortened to [run] end); raises DesignError."""
-    from ..cli.run_design import shorten
+    from ..design.model import shorten
     from ..design import from_dict
 
     data = copy.deepcopy(spec.base)

@@ -295,9 +295,10 @@ def _range(key, spec):
         xs = [start + i * step for i in range(n)]
         if abs(xs[-1] - stop) <= 1e-9 * max(abs(step), abs(stop)):
             xs[-1] = stop
-    if kind is None:
+    if kind is None:   # plain numbers: whole numbers stay whole (a groove count)
         ints = all(isinstance(spec.get(k, 0), int) for k in ("start", "stop", "step"))
-        return tuple(int(round(x)) if ints and "step" in spec else float(x) for x in xs)
+        ints = ints and all(float(x).is_integer() for x in xs)
+        return tuple(int(round(x)) if ints else float(x) for x in xs)
     return tuple(fmt(x, kind) for x in xs)
 
 
