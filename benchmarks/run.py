@@ -81,12 +81,16 @@ class _Timer:
         self.solve_s = 0.0
         self.factorizations = 0
         self.solves = 0
+        self.linearize_s = 0.0   #: BilinearForm.AssembleLinearization (Jacobian assembly)
+        self.apply_s = 0.0       #: BilinearForm.Apply (residual evaluations)
+        self.applies = 0
 
 
 def _instrument_linear_solves():
     """Time every NGSolve matrix Inverse (factorization) and every application of an inverse
     (forward/back substitution) by wrapping BaseMatrix.Inverse: the returned inverse is a
-    Python BaseMatrix that times its Mult."""
+    Python BaseMatrix that times its Mult. Also times BilinearForm.AssembleLinearization
+    (Jacobian assembly) and BilinearForm.Apply (residuals)."""
     import ngsolve as ngs
 
     timer = _Timer()
@@ -131,6 +135,23 @@ def _instrument_linear_solves():
             return TimedInverse(inv)
 
         setattr(cls, "Inverse", wrapped)
+    bf = ngs.comp.BilinearForm
+    orig_lin, orig_apply = bf.AssembleLinearization, bf.Apply
+
+    def lin(self, *a, **k):
+        t0 = time.perf_counter()
+        out = orig_lin(self, *a, **k)
+        timer.linearize_s += time.perf_counter() - t0
+        return out
+
+    def apply(self, *a, **k):
+        t0 = time.perf_counter()
+        out = orig_apply(self, *a, **k)
+        timer.apply_s += time.perf_counter() - t0
+        timer.applies += 1
+        return out
+
+    bf.AssembleLinearization, bf.Apply = lin, apply
     return timer
 
 
@@ -221,6 +242,7 @@ def child(spec_path: str, out_path: str) -> int:
                                  "vertices", "elements")}
     out.update(mesh_s=mesh_s, linear_s=timer.factor_s + timer.solve_s, factor_s=timer.factor_s,
                solve_s=timer.solve_s, factorizations=timer.factorizations, solves=timer.solves,
+               linearize_s=timer.linearize_s, apply_s=timer.apply_s, applies=timer.applies,
                curvature_history=[float(k) for k in np.asarray(result.curvature)])
     Path(out_path).write_text(json.dumps(out))
     return 0
@@ -283,7 +305,7 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
         return [_row(label, rss_mib=rss, note=f"FAILED (exit {rc}): {tail[0][:120]}")]
     o = json.loads(res_path.read_text())
     note = [] if o["status"] == "ok" else [f"failed at {o['reached_time_s']:.1f} s: {o['error'][:80]}"]
-    note.append(f"{o['rejected_steps']} rejected, mesh {o['mesh_s']:.1f} s")
+    note.append(f"{o['rejected_steps']} rejected; per Newton it.: {_per_it(o)}; mesh {o['mesh_s']:.1f} s")
     ours = _row(label, dofs=o["dofs"], steps=o["steps"], newton=o["newton_iterations"], wall_s=o["wall_time_s"],
                 linear_share=o["linear_s"] / o["wall_time_s"] if o["wall_time_s"] else None, rss_mib=rss,
                 peak_curvature=o["peak_curvature_per_mm"], note="; ".join(note))
@@ -310,13 +332,28 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
     if peak_peer is not None and ours["peak_curvature"]:
         pnote.append(f"peak kappa {100 * (peak_peer / ours['peak_curvature'] - 1):+.2f} % vs ours, "
                      f"max |dkappa| {dk:.2g} /mm")
-    pnote.append(f"setup {p['setup_s']:.1f} s")
+    pnote.append(f"per Newton it.: {_per_it_peer(p)}; setup {p['setup_s']:.1f} s")
     rows.append(_row(plabel, dofs=p["dofs"], steps=p["steps"], newton=p["newton_iterations"], wall_s=p["wall_time_s"],
                      linear_share=p["linear_s"] / p["wall_time_s"], rss_mib=rss_p, peak_curvature=peak_peer,
                      ratio_to_peer=1.0, note="; ".join(pnote)))
     if ours["wall_s"] and p["status"] == "ok":
         ours["ratio_to_peer"] = ours["wall_s"] / p["wall_time_s"]
     return rows
+
+
+def _per_it(o) -> str:
+    n = max(o["newton_iterations"], 1)
+    return (f"LU {1e3 * o['factor_s'] / n:.0f} + solve {1e3 * o['solve_s'] / n:.0f} + Jacobian "
+            f"{1e3 * o['linearize_s'] / n:.0f} + residuals {1e3 * o['apply_s'] / n:.0f} ms "
+            f"({o['applies'] / n:.1f}/it)")
+
+
+def _per_it_peer(p) -> str:
+    n = max(p["newton_iterations"], 1)
+    ev = p["events"]
+    lu = ev["MatLUFactorSym"][0] + ev["MatLUFactorNum"][0]
+    return (f"LU {1e3 * lu / n:.0f} + solve {1e3 * ev['MatSolve'][0] / n:.0f} + Jacobian "
+            f"{1e3 * p['assemble_jacobian_s'] / n:.0f} + residuals {1e3 * p['assemble_residual_s'] / n:.0f} ms")
 
 
 def peer_curvatures(peer_npz: Path, case_npz: Path):

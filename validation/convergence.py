@@ -34,6 +34,7 @@ PDMS_CASES = [
     ("h0.125 /128", 0.125, 1 / 128, 1.0),
     ("h0.25 /128 dt/2", 0.25, 1 / 128, 0.5),
     ("h0.25 /128 dt/4", 0.25, 1 / 128, 0.25),
+    ("h0.125 /256", 0.125, 1 / 256, 1.0),
 ]
 PASTA_CASES = [
     ("h0.5 /16", 0.5, 1 / 16, 1.0),
@@ -63,6 +64,9 @@ def main(argv=None):
     p.add_argument("--end", type=float, default=None, help="end of the swell stage [s]")
     p.add_argument("--out", default="docs/convergence")
     p.add_argument("--quick", action="store_true")
+    p.add_argument("--half", action="store_true", help="half model (symmetry plane x = L/2)")
+    p.add_argument("--only", help="comma-separated case labels to run")
+    p.add_argument("--tag", default="", help="suffix of the output files")
     a = p.parse_args(argv)
     design = load(example_path("movie_s2_strip"))
     if a.material == "pasta":
@@ -70,6 +74,14 @@ def main(argv=None):
     end = a.end or (250.0 if a.material == "pdms" else 700.0)
     design = shorten(design, end)
     cases = QUICK if a.quick else (PDMS_CASES if a.material == "pdms" else PASTA_CASES)
+    if a.only:
+        wanted = [w.strip() for w in a.only.split(",")]
+        cases = [c for c in cases if c[0] in wanted]
+    if a.half:
+        from groovemorph.design.model import Symmetry
+
+        design = dataclasses.replace(design, symmetry=Symmetry(x=True))
+    material_tag = a.material + a.tag
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
@@ -79,8 +91,8 @@ def main(argv=None):
         print(f"{label:18s} dofs {row['dofs']:7d} steps {row['steps']:4d} newton {row['newton']:5d} "
               f"wall {row['wall_s']:7.1f} s  peak {row['peak']:.5f} /mm at {row['t_peak']:.1f} s  fit {row['peak_fit']:.5f}",
               flush=True)
-        (out / f"convergence_{a.material}.json").write_text(json.dumps(rows))
-    write_report(rows, out, a.material, end)
+        (out / f"convergence_{material_tag}.json").write_text(json.dumps(rows))
+    write_report(rows, out, material_tag, end)
 
 
 def write_report(rows, out, material, end):

@@ -26,6 +26,13 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
     return result
 
 
+def _present(out):
+    from pathlib import Path
+
+    names = ("summary.json", "curvature.csv", "curvature.png", "snapshots.png", "fields.pvd")
+    return [n for n in names if (Path(out) / n).exists()]
+
+
 def report(result, as_json=False) -> int:
     s = result.summary
     if as_json:
@@ -40,7 +47,7 @@ def report(result, as_json=False) -> int:
             f"(circle fit {s['peak_curvature_fit_per_mm']:.5f} /mm)",
             f"most negative     {s['min_curvature_per_mm']:.5f} /mm at t = {s['time_of_min_s']:.1f} s",
             f"final curvature   {s['final_curvature_per_mm']:.5f} /mm",
-            f"results           {result.out}/ (summary.json, curvature.csv, curvature.png, snapshots.png, fields.pvd)",
+            f"results           {result.out}/ ({', '.join(_present(result.out))})",
         ]
         print("\n".join(lines))
     return 0 if s["status"] == "ok" else 1
