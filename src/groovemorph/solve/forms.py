@@ -53,8 +53,13 @@ def swelling_ratio(material: Material, w):
     return material.phi0 + ngs.exp(w)
 
 
-def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compile_cf: bool = False):
-    """The nonlinear BilinearForm of one backward-Euler step (residual + exact linearization)."""
+def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compile_cf: bool = False,
+              axisymmetric: bool = False):
+    """The nonlinear BilinearForm of one backward-Euler step (residual + exact linearization).
+
+    ``axisymmetric``: a 2D mesh in (r, z) = (x, y) of a body of revolution; the hoop stretch
+    F_thth = 1 + u_r / r joins the kinematics and every integral is weighted by r (per radian).
+    The lumped terms use the element's centroid radius, so vertices on the axis keep a weight."""
     mesh = X.mesh
     (u, mu, w), (v, q, r) = X.TnT()
     _, _, w_old = gf_old.components
@@ -62,8 +67,21 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     Fv = F.MakeVariable()
     js = swelling_ratio(material, w)
     jsv = js.MakeVariable()
-    I1 = ngs.InnerProduct(Fv, Fv) + (1.0 if dim == 2 else 0.0)
-    psi = free_energy(material, I1, ngs.Det(Fv), jsv, log=ngs.log)
+    if axisymmetric:
+        radius = ngs.x
+        # hoop stretch; on the axis (lumped terms are evaluated at vertices) its limit F_rr
+        eps = 1e-9 * max(abs(p[0]) for p in (v.point for v in mesh.vertices)) or 1e-12
+        safe_r = ngs.IfPos(radius - eps, radius, 1.0)
+        hoop = ngs.IfPos(radius - eps, 1.0 + u[0] / safe_r, 1.0 + ngs.Grad(u)[0, 0]).MakeVariable()
+        I1 = ngs.InnerProduct(Fv, Fv) + hoop * hoop
+        psi = free_energy(material, I1, ngs.Det(Fv) * hoop, jsv, log=ngs.log)
+        centroid_r = ngs.GridFunction(ngs.L2(mesh, order=0))
+        centroid_r.Set(ngs.x)
+        weight, lumped_weight = radius, centroid_r
+    else:
+        I1 = ngs.InnerProduct(Fv, Fv) + (1.0 if dim == 2 else 0.0)
+        psi = free_energy(material, I1, ngs.Det(Fv), jsv, log=ngs.log)
+        weight = lumped_weight = 1.0
     P = psi.Diff(Fv)
     mu_of_state = psi.Diff(jsv)
     C = F.trans * F
@@ -75,17 +93,25 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
 
     a = ngs.BilinearForm(X)
     dxl = lumped(mesh)
-    a += c(ngs.InnerProduct(P, ngs.Grad(v))) * ngs.dx
-    a += c((js - swelling_ratio(material, w_old)) / dt * q) * dxl
-    a += c(flux_term) * ngs.dx
-    a += c((mu - mu_of_state) * r) * dxl
+    mech = ngs.InnerProduct(P, ngs.Grad(v))
+    if axisymmetric:
+        mech = mech + psi.Diff(hoop) * v[0] / safe_r
+    a += c(mech * weight) * ngs.dx
+    a += c((js - swelling_ratio(material, w_old)) / dt * q * lumped_weight) * dxl
+    a += c(flux_term * weight) * ngs.dx
+    a += c((mu - mu_of_state) * r * lumped_weight) * dxl
     return a
 
 
-def vertex_masses(X) -> "np.ndarray":
-    """Lumped mass of each P1 vertex, int phi_i dX [mm^3 or mm^2]: the weights of the storage term."""
+def vertex_masses(X, axisymmetric: bool = False) -> "np.ndarray":
+    """Lumped mass of each P1 vertex, int phi_i dX [mm^3, mm^2 or mm^3/rad]: the weights of the
+    storage term."""
     import numpy as np
 
     q = ngs.H1(X.mesh, order=1).TestFunction()
-    f = ngs.LinearForm(q * lumped(X.mesh)).Assemble()
+    weight = 1.0
+    if axisymmetric:
+        weight = ngs.GridFunction(ngs.L2(X.mesh, order=0))
+        weight.Set(ngs.x)
+    f = ngs.LinearForm(q * weight * lumped(X.mesh)).Assemble()
     return np.array(f.vec)

@@ -30,13 +30,22 @@ class Discretization:
 class GelProblem:
     """NGSolve objects for a gel problem. ``vec`` methods move numpy copies in and out."""
 
-    def __init__(self, mesh: ngs.Mesh, material: Material, disc: Discretization = Discretization()):
+    def __init__(self, mesh: ngs.Mesh, material: Material, disc: Discretization = Discretization(),
+                 axisymmetric: bool = False):
+        """``axisymmetric``: ``mesh`` is the (r, z) half-section of a body of revolution, its
+        axis r = 0 named "axis" (u_r = 0 there, no flux)."""
         self.mesh, self.material, self.disc = mesh, material, disc
         self.dim = mesh.dim
+        self.axisymmetric = axisymmetric
+        if axisymmetric and self.dim != 2:
+            raise ValueError("an axisymmetric problem needs a 2D (r, z) mesh")
         bnds = set(mesh.GetBoundaries())
         self.has_exposed = "exposed" in bnds
         sym = [name for name in ("symmetry_x", "symmetry_y") if name in bnds]
-        U = ngs.VectorH1(mesh, order=disc.order, dirichletx="symmetry_x" if "symmetry_x" in sym else "",
+        if axisymmetric:
+            sym = ["symmetry_x"]  # the axis plays the part of a symmetry plane: u_r = 0
+        U = ngs.VectorH1(mesh, order=disc.order,
+                         dirichletx="axis" if axisymmetric else ("symmetry_x" if "symmetry_x" in sym else ""),
                          dirichlety="symmetry_y" if "symmetry_y" in sym and self.dim == 3 else "")
         M = ngs.H1(mesh, order=1, dirichlet="exposed")
         W = ngs.H1(mesh, order=1)
@@ -44,9 +53,10 @@ class GelProblem:
         self.gf = ngs.GridFunction(self.X)
         self.gf_old = ngs.GridFunction(self.X)
         self.dt = ngs.Parameter(1.0)
-        self.form = gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=disc.compile)
+        self.form = gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=disc.compile,
+                              axisymmetric=axisymmetric)
         self.freedofs = self._freedofs(sym)
-        self.masses = vertex_masses(self.X)
+        self.masses = vertex_masses(self.X, axisymmetric)
         self.nv = mesh.nv
         self.range_u, self.range_mu, self.range_w = (self.X.Range(i) for i in range(3))
         self.exposed_vertices = self._boundary_vertices("exposed")
