@@ -251,13 +251,14 @@ def child(spec_path: str, out_path: str) -> int:
 # ------------------------------------------------------------------ parent
 
 def _spawn(cmd, log_path: Path, env) -> tuple[int, float, float]:
-    """Run ``cmd`` with stdout+stderr to ``log_path``; returns (exit code, peak RSS MiB, wall s)."""
-    t0 = time.perf_counter()
+    """Run ``cmd`` with stdout+stderr to ``log_path``; returns (exit code, peak RSS MiB, CPU s of
+    the whole process: user + system, imports included; less sensitive to a loaded machine
+    than wall time)."""
     with open(log_path, "w") as log:
         p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
         _, status, ru = os.wait4(p.pid, 0)
         p.returncode = os.waitstatus_to_exitcode(status)
-    return p.returncode, ru.ru_maxrss / 1024.0, time.perf_counter() - t0
+    return p.returncode, ru.ru_maxrss / 1024.0, ru.ru_utime + ru.ru_stime
 
 
 def _env(threads: int):
@@ -297,7 +298,7 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
     spec = work / "spec.json"
     spec.write_text(json.dumps({"case": asdict(case), "work": str(work)}))
     res_path = work / "ours.json"
-    rc, rss, _ = _spawn([sys.executable, str(Path(__file__).resolve()), "--child", str(spec), str(res_path)],
+    rc, rss, cpu = _spawn([sys.executable, str(Path(__file__).resolve()), "--child", str(spec), str(res_path)],
                         work / "ours.log", env)
     label = f"groovemorph {case.name}"
     if rc != 0 or not res_path.exists():
@@ -305,7 +306,7 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
         return [_row(label, rss_mib=rss, note=f"FAILED (exit {rc}): {tail[0][:120]}")]
     o = json.loads(res_path.read_text())
     note = [] if o["status"] == "ok" else [f"failed at {o['reached_time_s']:.1f} s: {o['error'][:80]}"]
-    note.append(f"{o['rejected_steps']} rejected; per Newton it.: {_per_it(o)}; mesh {o['mesh_s']:.1f} s")
+    note.append(f"{o['rejected_steps']} rejected; process CPU {cpu:.0f} s; per Newton it.: {_per_it(o)}; mesh {o['mesh_s']:.1f} s")
     ours = _row(label, dofs=o["dofs"], steps=o["steps"], newton=o["newton_iterations"], wall_s=o["wall_time_s"],
                 linear_share=o["linear_s"] / o["wall_time_s"] if o["wall_time_s"] else None, rss_mib=rss,
                 peak_curvature=o["peak_curvature_per_mm"], note="; ".join(note))
@@ -316,7 +317,7 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
                 "--out", str(work / "peer.npz")]
     if args.peer_predictor:
         peer_cmd.append("--predictor")
-    rc, rss_p, _ = _spawn(peer_cmd, work / "peer.log", env)
+    rc, rss_p, cpu_p = _spawn(peer_cmd, work / "peer.log", env)
     plabel = f"dolfinx {case.name}"
     lines = [ln for ln in (work / "peer.log").read_text().splitlines() if ln.startswith("{")]
     if rc != 0 or not lines:
@@ -332,7 +333,7 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
     if peak_peer is not None and ours["peak_curvature"]:
         pnote.append(f"peak kappa {100 * (peak_peer / ours['peak_curvature'] - 1):+.2f} % vs ours, "
                      f"max |dkappa| {dk:.2g} /mm")
-    pnote.append(f"per Newton it.: {_per_it_peer(p)}; setup {p['setup_s']:.1f} s")
+    pnote.append(f"process CPU {cpu_p:.0f} s; per Newton it.: {_per_it_peer(p)}; setup {p['setup_s']:.1f} s")
     rows.append(_row(plabel, dofs=p["dofs"], steps=p["steps"], newton=p["newton_iterations"], wall_s=p["wall_time_s"],
                      linear_share=p["linear_s"] / p["wall_time_s"], rss_mib=rss_p, peak_curvature=peak_peer,
                      ratio_to_peer=1.0, note="; ".join(pnote)))

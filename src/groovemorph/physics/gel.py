@@ -24,13 +24,20 @@ import numpy as np
 from ..materials import Material
 
 
+def elastic_energy(mat: Material, I1, J, js, log=np.log):
+    """Network + elastic volume part of psi [MPa]: G/2 (I1 - 3 - 2 ln J) + K/2 (ln J^e)^2."""
+    return 0.5 * mat.shear_modulus * (I1 - 3.0 - 2.0 * log(J)) + 0.5 * mat.bulk_modulus * log(J / js) ** 2
+
+
+def mixing_energy(mat: Material, js, log=np.log):
+    """Flory-Huggins part of psi [MPa]: (R theta / Omega)(J^s - phi0)[ln(1 - phi) + chi phi]."""
+    phi = mat.phi0 / js
+    return mat.rt_over_omega * (js - mat.phi0) * (log(1.0 - phi) + mat.chi * phi)
+
+
 def free_energy(mat: Material, I1, J, js, log=np.log):
     """psi [MPa] from I1 = tr(F^T F) (3D; plane strain adds 1 for F33), J = det F, js = J^s."""
-    G, K, phi0 = mat.shear_modulus, mat.bulk_modulus, mat.phi0
-    phi = phi0 / js
-    return (0.5 * G * (I1 - 3.0 - 2.0 * log(J))
-            + 0.5 * K * log(J / js) ** 2
-            + mat.rt_over_omega * (js - phi0) * (log(1.0 - phi) + mat.chi * phi))
+    return elastic_energy(mat, I1, J, js, log) + mixing_energy(mat, js, log)
 
 
 def free_energy_F(mat: Material, F, js):

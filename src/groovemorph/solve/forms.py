@@ -26,7 +26,7 @@ from __future__ import annotations
 import ngsolve as ngs
 
 from ..materials import Material
-from ..physics.gel import free_energy
+from ..physics.gel import elastic_energy, mixing_energy
 
 
 def lumped(mesh) -> ngs.comp.DifferentialSymbol:
@@ -54,7 +54,7 @@ def swelling_ratio(material: Material, w):
 
 
 def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compile_cf: bool = False,
-              axisymmetric: bool = False):
+              axisymmetric: bool = False, lumped_coupling: bool = True):
     """The nonlinear BilinearForm of one backward-Euler step (residual + exact linearization).
 
     ``axisymmetric``: a 2D mesh in (r, z) = (x, y) of a body of revolution; the hoop stretch
@@ -74,16 +74,17 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
         safe_r = ngs.IfPos(radius - eps, radius, 1.0)
         hoop = ngs.IfPos(radius - eps, 1.0 + u[0] / safe_r, 1.0 + ngs.Grad(u)[0, 0]).MakeVariable()
         I1 = ngs.InnerProduct(Fv, Fv) + hoop * hoop
-        psi = free_energy(material, I1, ngs.Det(Fv) * hoop, jsv, log=ngs.log)
+        psi_el = elastic_energy(material, I1, ngs.Det(Fv) * hoop, jsv, log=ngs.log)
         centroid_r = ngs.GridFunction(ngs.L2(mesh, order=0))
         centroid_r.Set(ngs.x)
         weight, lumped_weight = radius, centroid_r
     else:
         I1 = ngs.InnerProduct(Fv, Fv) + (1.0 if dim == 2 else 0.0)
-        psi = free_energy(material, I1, ngs.Det(Fv), jsv, log=ngs.log)
+        psi_el = elastic_energy(material, I1, ngs.Det(Fv), jsv, log=ngs.log)
         weight = lumped_weight = 1.0
-    P = psi.Diff(Fv)
-    mu_of_state = psi.Diff(jsv)
+    psi_mix = mixing_energy(material, jsv, log=ngs.log)
+    P = psi_el.Diff(Fv)
+    mu_mix, mu_el = psi_mix.Diff(jsv), psi_el.Diff(jsv)
     C = F.trans * F
     mobility = material.diffusivity * (js - material.phi0) / material.rt_over_omega
     flux_term = mobility * ngs.InnerProduct(ngs.Inv(C) * ngs.Grad(mu), ngs.Grad(q))
@@ -95,11 +96,17 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     dxl = lumped(mesh)
     mech = ngs.InnerProduct(P, ngs.Grad(v))
     if axisymmetric:
-        mech = mech + psi.Diff(hoop) * v[0] / safe_r
+        mech = mech + psi_el.Diff(hoop) * v[0] / safe_r
     a += c(mech * weight) * ngs.dx
     a += c((js - swelling_ratio(material, w_old)) / dt * q * lumped_weight) * dxl
     a += c(flux_term * weight) * ngs.dx
-    a += c((mu - mu_of_state) * r * lumped_weight) * dxl
+    if lumped_coupling or axisymmetric:
+        # (axisymmetric: the lumped and Gauss weights of a vertex differ when r varies, so the
+        # split would not reproduce the homogeneous equilibrium exactly)
+        a += c((mu - mu_mix - mu_el) * r * lumped_weight) * dxl
+    else:  # mass-type part at vertices, the elastic coupling -K ln(J^e)/J^s at Gauss points
+        a += c((mu - mu_mix) * r * lumped_weight) * dxl
+        a += c(-mu_el * r * weight) * ngs.dx
     return a
 
 

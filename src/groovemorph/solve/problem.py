@@ -25,6 +25,11 @@ class Discretization:
     #: "real" = C++ compilation (~30 s once, another ~2x; pays for long runs), False = none
     compile: bool | str = True
     linear_solver: str = "umfpack"
+    #: evaluate the elastic part of Eq. 5, -K ln(J^e)/J^s, at the vertices with the mixing part
+    #: (True, default) or at Gauss points (False: less mesh-dependent -- on the pasta strip the
+    #: peak changed 18 % from h = 0.5 to 0.25 mm instead of 30 % -- but Newton stalled on a
+    #: uniform 0.5 mm PDMS section at 93 s; experimental, docs/convergence.md)
+    lumped_coupling: bool = True
 
 
 class GelProblem:
@@ -54,7 +59,7 @@ class GelProblem:
         self.gf_old = ngs.GridFunction(self.X)
         self.dt = ngs.Parameter(1.0)
         self.form = gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=disc.compile,
-                              axisymmetric=axisymmetric)
+                              axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling)
         self.freedofs = self._freedofs(sym)
         self.masses = vertex_masses(self.X, axisymmetric)
         self.nv = mesh.nv
