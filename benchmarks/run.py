@@ -400,7 +400,7 @@ def table_text(rows) -> str:
 
 def table_markdown(rows) -> str:
     out = ["| " + " | ".join(h for h, _, _ in COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
-    out += ["| " + " | ".join(_fmt(r[k], f) for _, k, f in COLUMNS) + " |" for r in rows]
+    out += ["| " + " | ".join(_fmt(r[k], f).replace("|", "\\|") for _, k, f in COLUMNS) + " |" for r in rows]
     return "\n".join(out)
 
 
