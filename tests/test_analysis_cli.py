@@ -9,28 +9,10 @@ import meshio
 import numpy as np
 import pytest
 
+from _meshes import grid_tets
 from groovemorph.analysis.results import open_results
 from groovemorph.cli import main
 
-PERMS = [(0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)]
-
-
-def grid_tets(nx, ny, nz):
-    """Index grid (i, j, k) of (nx+1)(ny+1)(nz+1) nodes split into 6 Kuhn tetrahedra per cell."""
-    nid = lambda i, j, k: (i * (ny + 1) + j) * (nz + 1) + k  # noqa: E731
-    tets = []
-    for i in range(nx):
-        for j in range(ny):
-            for k in range(nz):
-                for perm in PERMS:
-                    c = [0, 0, 0]
-                    tet = [nid(i, j, k)]
-                    for a in perm:
-                        c[a] += 1
-                        tet.append(nid(i + c[0], j + c[1], k + c[2]))
-                    tets.append(tet)
-    ijk = np.stack(np.meshgrid(np.arange(nx + 1), np.arange(ny + 1), np.arange(nz + 1), indexing="ij"), -1)
-    return ijk.reshape(-1, 3), np.array(tets)
 
 
 def write_results(d, points, cell_type, cells, frames, *, dim, design, curvature=None):

@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 
+from _meshes import box_tets as _box_tets
 from groovemorph.analysis.helix import fit_helix, strip_centreline
 
 
@@ -88,27 +89,6 @@ def test_straight_line_is_reported_not_fitted():
     assert f.radius == math.inf and f.loops == 0.0 and f.gamma == pytest.approx(math.pi / 2)
     with pytest.raises(ValueError, match="N >= 6"):
         fit_helix(pts[:4])
-
-
-def _box_tets(L, W, T, nx, ny, nz):
-    """Structured tetrahedral mesh of [0,L]x[0,W]x[0,T] (6 Kuhn tetrahedra per cell)."""
-    x, y, z = np.meshgrid(np.linspace(0, L, nx + 1), np.linspace(0, W, ny + 1), np.linspace(0, T, nz + 1),
-                          indexing="ij")
-    pts = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
-    nid = lambda i, j, k: (i * (ny + 1) + j) * (nz + 1) + k  # noqa: E731
-    tets = []
-    perms = [(0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)]
-    for i in range(nx):
-        for j in range(ny):
-            for k in range(nz):
-                for perm in perms:
-                    c = [0, 0, 0]
-                    tet = [nid(i, j, k)]
-                    for a in perm:
-                        c[a] += 1
-                        tet.append(nid(i + c[0], j + c[1], k + c[2]))
-                    tets.append(tet)
-    return pts, np.array(tets)
 
 
 def wrap_helically(pts, beta, R):

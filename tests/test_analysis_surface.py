@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from scipy.spatial import ConvexHull
 
+from _meshes import box_tets
 from groovemorph.analysis.surface import (boundary_vertices, curvature_stats, meyer_curvatures, mid_surface,
                                           surface_curvatures, vertex_areas)
 
@@ -129,26 +130,6 @@ def test_curvature_stats():
     w = np.array([1.0, 1.0, 2.0, 1.0])
     st = curvature_stats(v, w)
     assert st["count"] == 3 and st["mean"] == pytest.approx(1.0) and st["negative_fraction"] == pytest.approx(0.25)
-
-
-def box_tets(L, W, T, nx, ny, nz):
-    x, y, z = np.meshgrid(np.linspace(0, L, nx + 1), np.linspace(0, W, ny + 1), np.linspace(0, T, nz + 1),
-                          indexing="ij")
-    pts = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
-    nid = lambda i, j, k: (i * (ny + 1) + j) * (nz + 1) + k  # noqa: E731
-    perms = [(0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)]
-    tets = []
-    for i in range(nx):
-        for j in range(ny):
-            for k in range(nz):
-                for perm in perms:
-                    c = [0, 0, 0]
-                    tet = [nid(i, j, k)]
-                    for a in perm:
-                        c[a] += 1
-                        tet.append(nid(i + c[0], j + c[1], k + c[2]))
-                    tets.append(tet)
-    return pts, np.array(tets)
 
 
 def test_mid_surface_of_a_bent_sheet():
