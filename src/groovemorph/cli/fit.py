@@ -80,8 +80,44 @@ def _run_compression(args) -> int:
     return 0
 
 
+def _add_swelling(p):
+    from ._common import quantity
+
+    p.add_argument("data", metavar="DATA.csv", help="columns time_s (or time_min) and radius_ratio (R/R0)")
+    p.add_argument("--material", required=True, help="starting material: preset name or material TOML")
+    p.add_argument("--thickness", required=True, type=quantity("length", "--thickness"), help="disk thickness H")
+    p.add_argument("--radius", type=quantity("length", "--radius"), default=5.0, help="disk radius R0 (default 5 mm)")
+    p.add_argument("--fit-td", action="store_true", help="fit t_d (Eq. 6) as well as D")
+    p.add_argument("--material-out", metavar="TOML", help="write the fitted material")
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+
+def _run_swelling(args) -> int:
+    from pathlib import Path
+
+    from .. import materials
+    from ..calibrate.swelling import fit_swelling, read_swelling_csv
+    from ._common import print_json
+
+    m = materials.load(args.material) if Path(args.material).suffix == ".toml" else materials.preset(args.material)
+    t, ratio = read_swelling_csv(args.data)
+    fit = fit_swelling(t, ratio, m, args.thickness, args.radius, fit_t_d=args.fit_td)
+    out = {"diffusivity_m2_per_s": fit.diffusivity * 1e-6, "t_d_s": fit.t_d, "rms_misfit": fit.rms,
+           "tau_s": args.thickness ** 2 / fit.diffusivity, "evaluations": fit.evaluations}
+    if args.material_out:
+        materials.save(fit.material, args.material_out)
+    if args.json:
+        print_json(out)
+    else:
+        print(f"D = {out['diffusivity_m2_per_s']:.4g} m^2/s, t_d = {fit.t_d:.4g} s, tau = H^2/D = {out['tau_s']:.4g} s "
+              f"(rms misfit {fit.rms:.2e}, {fit.evaluations} disk simulations)")
+    return 0
+
+
 #: fit kinds: name -> (help, add_args, run)
 KINDS = {
     "compression": ("neo-Hookean C1 (G = 2 C1, E = 6 C1) from uniaxial compression, Methods Eq. 1",
                     _add_compression, _run_compression),
+    "swelling": ("diffusivity D (and t_d) from disk swelling R/R0(t), Fig. 2A, by running the disk simulation",
+                 _add_swelling, _run_swelling),
 }

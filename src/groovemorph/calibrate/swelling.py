@@ -1,0 +1,69 @@
+"""Fit D (and optionally t_d) to a measured disk swelling curve R/R0(t) (Fig. 2A, Eq. 7).
+
+Each evaluation of the misfit runs the axisymmetric disk simulation (solve.disk); the fit is a
+least-squares problem in log D (and log t_d), so the parameters stay positive.
+"""
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import GroovemorphError
+from ..materials import Material
+from ..solve.disk import disk_swelling
+
+
+@dataclass(frozen=True)
+class SwellingFit:
+    material: Material        #: the material with the fitted parameters
+    diffusivity: float        #: D [mm^2/s]
+    t_d: float                #: [s]
+    rms: float                #: root-mean-square misfit of R/R0
+    evaluations: int
+
+
+def read_swelling_csv(path):
+    """(time_s, ratio) arrays from a CSV with columns time_s (or time_min) and radius_ratio."""
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows:
+        raise GroovemorphError(f"{path}: no data rows")
+    keys = rows[0].keys()
+    tkey = "time_s" if "time_s" in keys else "time_min" if "time_min" in keys else None
+    if tkey is None or "radius_ratio" not in keys:
+        raise GroovemorphError(f"{path}: needs columns time_s (or time_min) and radius_ratio, found {', '.join(keys)}")
+    try:
+        t = np.array([float(r[tkey]) for r in rows]) * (60.0 if tkey == "time_min" else 1.0)
+        ratio = np.array([float(r["radius_ratio"]) for r in rows])
+    except ValueError as exc:
+        raise GroovemorphError(f"{path}: {exc}") from None
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(ratio))):
+        raise GroovemorphError(f"{path}: NaN or infinite values")
+    return t, ratio
+
+
+def fit_swelling(times, ratio, material: Material, thickness: float, radius: float, fit_t_d: bool = False,
+                 size=None, edge_size=None) -> SwellingFit:
+    """Least-squares fit of D (and t_d) so that the simulated R/R0 matches ``ratio`` at ``times``."""
+    from scipy.optimize import least_squares
+
+    times, ratio = np.asarray(times, float), np.asarray(ratio, float)
+    end = float(times.max())
+    calls = [0]
+
+    def simulate(theta):
+        calls[0] += 1
+        D = float(np.exp(theta[0]))
+        td = float(np.exp(theta[1])) if fit_t_d else material.t_d
+        r = disk_swelling(material.replace(diffusivity=D, t_d=td), radius, thickness, end, size=size,
+                          edge_size=edge_size)
+        return np.interp(times, r.times, r.radius_ratio) - ratio
+
+    x0 = [np.log(material.diffusivity)] + ([np.log(material.t_d)] if fit_t_d else [])
+    sol = least_squares(simulate, x0, diff_step=1e-3, xtol=1e-4, ftol=1e-8)
+    D = float(np.exp(sol.x[0]))
+    td = float(np.exp(sol.x[1])) if fit_t_d else material.t_d
+    fitted = material.replace(name=f"{material.name}-fit", diffusivity=D, t_d=td)
+    return SwellingFit(fitted, D, td, float(np.sqrt(np.mean(sol.fun ** 2))), calls[0])
