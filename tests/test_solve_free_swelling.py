@@ -9,7 +9,7 @@ from groovemorph.materials import PRESETS
 from groovemorph.physics.gel import free_swelling
 from groovemorph.physics.protocol import boundary_potential
 from groovemorph.solve.balance import step_balance
-from groovemorph.solve.problem import GelProblem
+from groovemorph.solve.problem import Discretization, GelProblem
 from groovemorph.solve.stepping import StepSettings, run
 
 
@@ -20,13 +20,14 @@ def cube():
     return ngs.Mesh(OCCGeometry(box).GenerateMesh(maxh=0.6))
 
 
+@pytest.mark.parametrize("mixed", [False, True], ids=["u-mu-w", "mixed-pressure"])
 @pytest.mark.parametrize("name,end", [("pdms", 2e5), ("pasta", 2e6)])
-def test_block_reaches_free_swelling_equilibrium(cube, name, end):
+def test_block_reaches_free_swelling_equilibrium(cube, name, end, mixed):
     """Reference: analytic free swelling (T = 0, mu = mu0); tolerance 1e-6 relative on J^s and
     on the stretch (the exact field u = (lambda - 1) X lies in the P2 space). Along the way every
     step conserves solvent: uptake = dt * consistent boundary inflow to 1e-8 relative."""
     mat = PRESETS[name]
-    prob = GelProblem(cube, mat)
+    prob = GelProblem(cube, mat, Discretization(mixed=mixed))
     bc = boundary_potential(mat, Protocol((Stage("swell", end),)))
     prev, balance = None, []
     for _, st in run(prob, bc, end, StepSettings(dt_max=end / 10), thickness=1.0):
@@ -48,3 +49,7 @@ def test_block_reaches_free_swelling_equilibrium(cube, name, end):
     stretch = np.ptp(deformed, axis=0)  # unit cube -> edge lengths
     assert np.abs(stretch / eq.stretch - 1).max() < 1e-6
     assert worst < 1e-8, f"solvent balance violated by {worst:.2e} relative"
+    if mixed:  # the pressure field is K ln J^e = -G (lambda^2 - 1) of the free-swelling state
+        p = st.x[prob.range_p.start:prob.range_p.stop]
+        p_exact = -mat.shear_modulus * (eq.stretch ** 2 - 1)
+        assert np.abs(p - p_exact).max() < 1e-6 * mat.shear_modulus

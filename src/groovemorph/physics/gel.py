@@ -24,9 +24,14 @@ import numpy as np
 from ..materials import Material
 
 
+def network_energy(mat: Material, I1, J, log=np.log):
+    """Neo-Hookean network part of psi [MPa]: G/2 (I1 - 3 - 2 ln J)."""
+    return 0.5 * mat.shear_modulus * (I1 - 3.0 - 2.0 * log(J))
+
+
 def elastic_energy(mat: Material, I1, J, js, log=np.log):
     """Network + elastic volume part of psi [MPa]: G/2 (I1 - 3 - 2 ln J) + K/2 (ln J^e)^2."""
-    return 0.5 * mat.shear_modulus * (I1 - 3.0 - 2.0 * log(J)) + 0.5 * mat.bulk_modulus * log(J / js) ** 2
+    return network_energy(mat, I1, J, log) + 0.5 * mat.bulk_modulus * log(J / js) ** 2
 
 
 def mixing_energy(mat: Material, js, log=np.log):

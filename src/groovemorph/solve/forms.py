@@ -26,7 +26,7 @@ from __future__ import annotations
 import ngsolve as ngs
 
 from ..materials import Material
-from ..physics.gel import elastic_energy, mixing_energy
+from ..physics.gel import elastic_energy, mixing_energy, network_energy
 
 
 def lumped(mesh) -> ngs.comp.DifferentialSymbol:
@@ -54,15 +54,24 @@ def swelling_ratio(material: Material, w):
 
 
 def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compile_cf: bool = False,
-              axisymmetric: bool = False, lumped_coupling: bool = True):
+              axisymmetric: bool = False, lumped_coupling: bool = True, mixed: bool = False):
     """The nonlinear BilinearForm of one backward-Euler step (residual + exact linearization).
 
     ``axisymmetric``: a 2D mesh in (r, z) = (x, y) of a body of revolution; the hoop stretch
     F_thth = 1 + u_r / r joins the kinematics and every integral is weighted by r (per radian).
-    The lumped terms use the element's centroid radius, so vertices on the axis keep a weight."""
+    The lumped terms use the element's centroid radius, so vertices on the axis keep a weight.
+
+    ``mixed``: a fourth field, the pressure p (P1, Taylor-Hood with the P2 u), carries the
+    elastic volume response: K/2 (ln J^e)^2 is replaced by its Legendre form
+    p ln J^e - p^2/(2K), whose stationarity in p gives back p = K ln J^e (Eq. 3's K ln J^e),
+    while the constraint J ~ J^s is enforced only at the P1 nodes, which frees the P2 u from
+    volumetric locking (K/G = 100)."""
     mesh = X.mesh
-    (u, mu, w), (v, q, r) = X.TnT()
-    _, _, w_old = gf_old.components
+    if mixed:
+        (u, mu, w, p), (v, q, r, s) = X.TnT()
+    else:
+        (u, mu, w), (v, q, r) = X.TnT()
+    w_old = gf_old.components[2]
     F, _, _ = kinematics(u, dim)
     Fv = F.MakeVariable()
     js = swelling_ratio(material, w)
@@ -74,14 +83,20 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
         safe_r = ngs.IfPos(radius - eps, radius, 1.0)
         hoop = ngs.IfPos(radius - eps, 1.0 + u[0] / safe_r, 1.0 + ngs.Grad(u)[0, 0]).MakeVariable()
         I1 = ngs.InnerProduct(Fv, Fv) + hoop * hoop
-        psi_el = elastic_energy(material, I1, ngs.Det(Fv) * hoop, jsv, log=ngs.log)
+        jac = ngs.Det(Fv) * hoop
         centroid_r = ngs.GridFunction(ngs.L2(mesh, order=0))
         centroid_r.Set(ngs.x)
         weight, lumped_weight = radius, centroid_r
     else:
         I1 = ngs.InnerProduct(Fv, Fv) + (1.0 if dim == 2 else 0.0)
-        psi_el = elastic_energy(material, I1, ngs.Det(Fv), jsv, log=ngs.log)
+        jac = ngs.Det(Fv)
         weight = lumped_weight = 1.0
+    if mixed:
+        pv = p.MakeVariable()
+        psi_el = (network_energy(material, I1, jac, log=ngs.log)
+                  + pv * ngs.log(jac / jsv) - pv * pv / (2.0 * material.bulk_modulus))
+    else:
+        psi_el = elastic_energy(material, I1, jac, jsv, log=ngs.log)
     psi_mix = mixing_energy(material, jsv, log=ngs.log)
     P = psi_el.Diff(Fv)
     mu_mix, mu_el = psi_mix.Diff(jsv), psi_el.Diff(jsv)
@@ -107,6 +122,8 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     else:  # mass-type part at vertices, the elastic coupling -K ln(J^e)/J^s at Gauss points
         a += c((mu - mu_mix) * r * lumped_weight) * dxl
         a += c(-mu_el * r * weight) * ngs.dx
+    if mixed:  # p = K ln J^e, weakly (Gauss points)
+        a += c(psi_el.Diff(pv) * s * weight) * ngs.dx
     return a
 
 

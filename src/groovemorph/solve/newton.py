@@ -24,6 +24,11 @@ class NewtonSettings:
     #: a full step may raise the residual norm by this factor before it is damped (the norm
     #: mixes forces and fluxes, so a right step can raise it transiently)
     growth_allowed: float = 10.0
+    #: round-off floor, relative to K * length^(dim-1) (a force): a residual below it that no
+    #: longer decreases (by half per iteration) is round-off of the direct solver and counts as
+    #: converged (steps of ~1e-6 s on meshes graded to corners stalled at 1.7e-10 with
+    #: K L = 200 MPa mm, which rtol * r0 cannot reach)
+    atol: float = 1e-11
 
 
 @dataclass(frozen=True)
@@ -56,6 +61,8 @@ def newton(problem, x: np.ndarray, scales: np.ndarray, settings: NewtonSettings 
         r = res.FV().NumPy()[free]
         return float(np.linalg.norm(r)) if np.all(np.isfinite(r)) else np.inf
 
+    length = float(scales[problem.range_u.start])
+    floor = settings.atol * problem.material.bulk_modulus * length ** (problem.dim - 1)
     r0 = residual_norm(x)
     if not np.isfinite(r0):
         return x, NewtonReport(False, 0, (r0,), "residual of the initial guess is not finite")
@@ -83,7 +90,8 @@ def newton(problem, x: np.ndarray, scales: np.ndarray, settings: NewtonSettings 
         x = x - alpha * dx
         history.append(r_new)
         inc = alpha * np.max(np.abs(dx) / scales)
-        if alpha == 1.0 and (inc < settings.tol or r_new <= settings.rtol * r0):
+        stagnated = r_new <= floor and r_new > 0.5 * history[-2]
+        if alpha == 1.0 and (inc < settings.tol or r_new <= settings.rtol * r0 or stagnated):
             return x, NewtonReport(True, it, tuple(history))
     return x, NewtonReport(False, settings.max_iterations, tuple(history),
                            f"no convergence in {settings.max_iterations} iterations (residual {history[-1]:.3g}, started {r0:.3g})")

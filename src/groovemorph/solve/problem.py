@@ -30,6 +30,9 @@ class Discretization:
     #: peak changed 18 % from h = 0.5 to 0.25 mm instead of 30 % -- but Newton stalled on a
     #: uniform 0.5 mm PDMS section at 93 s; experimental, docs/convergence.md)
     lumped_coupling: bool = True
+    #: Taylor-Hood mixed pressure field p = K ln J^e (P1) next to u (P2): removes the
+    #: volumetric locking of u under J ~ J^s (docs/convergence.md)
+    mixed: bool = False
 
 
 class GelProblem:
@@ -54,16 +57,21 @@ class GelProblem:
                          dirichlety="symmetry_y" if "symmetry_y" in sym and self.dim == 3 else "")
         M = ngs.H1(mesh, order=1, dirichlet="exposed")
         W = ngs.H1(mesh, order=1)
-        self.X = ngs.FESpace([U, M, W])
+        spaces = [U, M, W]
+        if disc.mixed:
+            spaces.append(ngs.H1(mesh, order=1))  # pressure p = K ln J^e [MPa]
+        self.X = ngs.FESpace(spaces)
         self.gf = ngs.GridFunction(self.X)
         self.gf_old = ngs.GridFunction(self.X)
         self.dt = ngs.Parameter(1.0)
         self.form = gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=disc.compile,
-                              axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling)
+                              axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling,
+                              mixed=disc.mixed)
         self.freedofs = self._freedofs(sym)
         self.masses = vertex_masses(self.X, axisymmetric)
         self.nv = mesh.nv
         self.range_u, self.range_mu, self.range_w = (self.X.Range(i) for i in range(3))
+        self.range_p = self.X.Range(3) if disc.mixed else None
         self.exposed_vertices = self._boundary_vertices("exposed")
 
     @property

@@ -71,6 +71,8 @@ def _scales(problem, length):
     s[problem.range_u.start:problem.range_u.stop] = length
     s[problem.range_mu.start:problem.range_mu.stop] = problem.material.rt_over_omega
     s[problem.range_w.start:problem.range_w.stop] = 1.0
+    if getattr(problem, "range_p", None) is not None:
+        s[problem.range_p.start:problem.range_p.stop] = problem.material.rt_over_omega
     return s
 
 
