@@ -6,7 +6,7 @@ import numpy as np
 import ngsolve as ng
 import pytest
 
-from groovemorph.design import (AnnulusSector, Design, GrooveGroup, Rectangle, Region, Sheet,
+from groovemorph.design import (AnnulusSector, Design, GrooveGroup, MeshSettings, Rectangle, Region, Sheet,
                                 Symmetry, analytic_volume)
 from groovemorph.errors import DesignError
 from groovemorph.materials import preset
@@ -15,13 +15,35 @@ from groovemorph.mesh import dof_count, layer_heights, mesh_2d, section_area
 L, W, T = 25.5, 5.0, 2.0
 
 
-def strip(*groups, half=False, name="strip"):
+def strip(*groups, half=False, name="strip", corner_radius=0.0):
+    """(sharp groove corners unless asked: the hand-computed areas below are for sharp ones)"""
     return Design(material=preset("pdms"), sheet=Sheet(Rectangle(L, W), T), grooves=tuple(groups),
-                  symmetry=Symmetry(x=half), name=name)
+                  symmetry=Symmetry(x=half), name=name, mesh=MeshSettings(corner_radius=corner_radius))
 
 
-def movie_s2(half=False, tilt=0.0):
-    return strip(GrooveGroup("parallel", "top", 1.5, 1.0, gap=1.5, wall_tilt=tilt), half=half)
+def movie_s2(half=False, tilt=0.0, corner_radius=0.0):
+    return strip(GrooveGroup("parallel", "top", 1.5, 1.0, gap=1.5, wall_tilt=tilt), half=half,
+                 corner_radius=corner_radius)
+
+
+@pytest.mark.parametrize("tilt_deg", [0.0, 15.0])
+@pytest.mark.parametrize("half", [False, True])
+def test_rounded_corners_add_the_fillet_area(tilt_deg, half):
+    """Reference: the sharp section's exact area plus, per groove-bottom corner of interior
+    angle theta (90 + tilt deg), the area between the corner and the 6-segment polyline arc of
+    radius r: r t - n r^2 sin(sweep / n) / 2 with t = r / tan(theta / 2), sweep = 180 deg - theta.
+    Tolerance 1e-9 (the polyline is meshed exactly)."""
+    r = 0.1
+    sharp = movie_s2(half=half, tilt=math.radians(tilt_deg))
+    rounded = movie_s2(half=half, tilt=math.radians(tilt_deg), corner_radius=r)
+    theta = math.radians(90 + tilt_deg)
+    sweep = math.pi - theta
+    n = max(2, math.ceil(sweep / (math.pi / 2) * 6 - 1e-9))
+    one = r * r / math.tan(theta / 2) - n * r * r * math.sin(sweep / n) / 2
+    corners = 16 if not half else 8
+    assert section_area(rounded) == pytest.approx(section_area(sharp) + corners * one, rel=1e-12)
+    mesh = mesh_2d(rounded, size=0.5, min_size=1 / 64)
+    assert ng.Integrate(ng.CoefficientFunction(1.0), mesh) == pytest.approx(section_area(rounded), rel=1e-9)
 
 
 def bnd_length(mesh, name=None):

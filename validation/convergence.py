@@ -21,35 +21,44 @@ from groovemorph.design.model import shorten
 from groovemorph.design import load
 from groovemorph.examples import example_path
 from groovemorph.materials import preset
+from groovemorph.solve.problem import Discretization
 from groovemorph.solve.simulate import SolverSettings, simulate
 from groovemorph.solve.stepping import StepSettings
 
-#: (label, bulk size, first-layer size, time-tolerance factor)
+#: (label, bulk size, first-layer size, time-tolerance factor, options); options:
+#: "radius" = mesh.corner_radius [mm] (default: automatic, 0.1 mm), "mixed" = Discretization.mixed
 PDMS_CASES = [
-    ("h0.5 /16", 0.5, 1 / 16, 1.0),
-    ("h0.25 /32", 0.25, 1 / 32, 1.0),
-    ("h0.25 /64", 0.25, 1 / 64, 1.0),
-    ("h0.25 /128", 0.25, 1 / 128, 1.0),
-    ("h0.25 /256", 0.25, 1 / 256, 1.0),
-    ("h0.125 /128", 0.125, 1 / 128, 1.0),
-    ("h0.25 /128 dt/2", 0.25, 1 / 128, 0.5),
-    ("h0.25 /128 dt/4", 0.25, 1 / 128, 0.25),
-    ("h0.125 /256", 0.125, 1 / 256, 1.0),
+    ("h0.5 /64", 0.5, 1 / 64, 1.0, {}),
+    ("h0.25 /128 (default)", 0.25, 1 / 128, 1.0, {}),
+    ("h0.125 /128", 0.125, 1 / 128, 1.0, {}),
+    ("h0.25 /256", 0.25, 1 / 256, 1.0, {}),
+    ("h0.25 /128 dt/4", 0.25, 1 / 128, 0.25, {}),
+    ("h0.0625 /256", 0.0625, 1 / 256, 1.0, {}),
+    ("h0.25 /128 no pressure field", 0.25, 1 / 128, 1.0, {"mixed": False}),
+    ("h0.25 /128 r 0.05", 0.25, 1 / 128, 1.0, {"radius": 0.05}),
+    ("h0.25 /128 r 0.2", 0.25, 1 / 128, 1.0, {"radius": 0.2}),
+    ("h0.25 /128 sharp", 0.25, 1 / 128, 1.0, {"radius": 0.0}),
+    ("h0.125 /128 sharp", 0.125, 1 / 128, 1.0, {"radius": 0.0}),
 ]
 PASTA_CASES = [
-    ("h0.5 /16", 0.5, 1 / 16, 1.0),
-    ("h0.25 /32", 0.25, 1 / 32, 1.0),
-    ("h0.25 /128", 0.25, 1 / 128, 1.0),
-    ("h0.125 /128", 0.125, 1 / 128, 1.0),
-    ("h0.25 /128 dt/4", 0.25, 1 / 128, 0.25),
+    ("h0.5 /64", 0.5, 1 / 64, 1.0, {}),
+    ("h0.25 /128 (default)", 0.25, 1 / 128, 1.0, {}),
+    ("h0.125 /128", 0.125, 1 / 128, 1.0, {}),
+    ("h0.25 /128 dt/4", 0.25, 1 / 128, 0.25, {}),
 ]
-QUICK = [("h0.5 /8", 0.5, 1 / 8, 1.0), ("h0.5 /16", 0.5, 1 / 16, 1.0)]
+QUICK = [("h0.5 /16", 0.5, 1 / 16, 1.0, {}), ("h0.25 /32", 0.25, 1 / 32, 1.0, {})]
+#: cases that are not refinements of the default problem (other geometry or formulation)
+_VARIANTS = ("radius", "mixed")
 
 
-def run_case(design, size, min_size, dt_factor):
+def run_case(design, size, min_size, dt_factor, options):
+    if "radius" in options:
+        design = dataclasses.replace(design, mesh=dataclasses.replace(design.mesh, corner_radius=options["radius"]))
     base = StepSettings()
     step = dataclasses.replace(base, u_tol=2e-3 * design.sheet.thickness * dt_factor, js_tol=base.js_tol * dt_factor)
-    settings = SolverSettings(dim=2, size=size, min_size=min_size, stepping=step)
+    disc = dataclasses.replace(Discretization(), **({"mixed": options["mixed"]} if "mixed" in options else {}))
+    settings = SolverSettings(dim=2, size=size, min_size=min_size, stepping=step, discretization=disc, frames=0,
+                              checkpoint_every=0)
     t0 = time.perf_counter()
     r = simulate(design, settings)
     s = r.summary
@@ -85,8 +94,9 @@ def main(argv=None):
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
-    for label, size, min_size, f in cases:
-        row = {"case": label, "size_mm": size, "min_size_mm": min_size, "dt_factor": f, **run_case(design, size, min_size, f)}
+    for label, size, min_size, f, opts in cases:
+        row = {"case": label, "size_mm": size, "min_size_mm": min_size, "dt_factor": f, "options": opts,
+               **run_case(design, size, min_size, f, opts)}
         rows.append(row)
         print(f"{label:18s} dofs {row['dofs']:7d} steps {row['steps']:4d} newton {row['newton']:5d} "
               f"wall {row['wall_s']:7.1f} s  peak {row['peak']:.5f} /mm at {row['t_peak']:.1f} s  fit {row['peak_fit']:.5f}",
@@ -101,7 +111,8 @@ def write_report(rows, out, material, end):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    ref = max((r for r in rows if r["dt_factor"] == 1.0), key=lambda r: r["dofs"])
+    refinements = [r for r in rows if r["dt_factor"] == 1.0 and not any(k in r.get("options", {}) for k in _VARIANTS)]
+    ref = max(refinements or rows, key=lambda r: r["dofs"])
     lines = [f"# Convergence of the peak bending curvature: Movie S2 strip, {material}, 2D, swell 0-{end:g} s", "",
              f"Reference: the finest mesh at the default time tolerance ({ref['case']}, {ref['dofs']} dofs).", "",
              "| case | dofs | steps | Newton its | wall (s) | peak κ (1/mm) | t_peak (s) | peak κ circle fit | Δpeak vs ref |",

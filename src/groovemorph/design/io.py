@@ -202,7 +202,7 @@ def to_dict(design: Design) -> dict:
            "material": _material_dict(design.material), "sheet": _sheet_dict(design.sheet),
            "grooves": [_groove_dict(g) for g in design.grooves], "protocol": protocol,
            "symmetry": {"x": design.symmetry.x, "y": design.symmetry.y}}
-    mesh = {k: fmt(getattr(design.mesh, k), "length") for k in ("size", "groove_size")
+    mesh = {k: fmt(getattr(design.mesh, k), "length") for k in ("size", "groove_size", "corner_radius")
             if getattr(design.mesh, k) is not None}
     if mesh:
         out["mesh"] = mesh

@@ -144,6 +144,11 @@ class Symmetry:
 class MeshSettings:
     size: float | None = None          #: global element size [mm]; None = automatic
     groove_size: float | None = None   #: size in and around grooves [mm]; None = automatic
+    #: radius of the rounded groove-bottom corners of a 2D section [mm]; None = automatic
+    #: (0.1 mm, capped by the groove: mesh.section2d.corner_radius), 0 = sharp. A sharp
+    #: re-entrant corner is a singularity of the swelling problem: the peak curvature keeps
+    #: rising as the mesh is refined (docs/convergence.md); moulded grooves are rounded anyway.
+    corner_radius: float | None = None
 
 
 @dataclass(frozen=True)

@@ -285,6 +285,15 @@ def _mesh_and_symmetry(design, layout_ok, indices):
         v = getattr(design.mesh, key)
         if v is not None and v <= 0:
             out.append(f"mesh.{key}: {_mm(v)} must be positive")
+    r = design.mesh.corner_radius
+    if r is not None and r < 0:
+        out.append(f"mesh.corner_radius: {_mm(r)} must be >= 0 (0 = sharp corners)")
+    elif r:
+        for i, g in enumerate(design.grooves):
+            cap = min(g.bottom_width / 2, g.depth) if g.width > 0 and g.depth > 0 else math.inf
+            if r >= cap:
+                out.append(f"mesh.corner_radius: {_mm(r)} does not fit grooves[{i}] (must be below half the "
+                           f"groove bottom width and below the depth: {_mm(cap)})")
     sym = design.symmetry
     if not (sym.x or sym.y):
         return out

@@ -19,6 +19,10 @@ from ..errors import DesignError, MeshError
 from .geometry import EXPOSED, SYMMETRY_X
 
 _TOL = 1e-9
+#: radius of the rounded groove-bottom corners when the design does not say [mm]
+DEFAULT_CORNER_RADIUS = 0.1
+#: segments of a rounded corner per 90 deg of turn (a polyline: the meshed area stays exact)
+_SEGMENTS_PER_90 = 6
 
 
 @dataclass(frozen=True)
@@ -89,7 +93,7 @@ def section_area(design: Design) -> float:
     area = xmax * T
     for n in notches(design):
         area -= _trapezoid_area_in(n, max(0.0, n.x_clip[0]), min(xmax, n.x_clip[1]))
-    return area
+    return area + _fillet_area(design, xmax)
 
 
 def _trapezoid_area_in(n: Notch, a: float, b: float) -> float:
@@ -137,6 +141,86 @@ def feature_size(design: Design) -> float:
     return min(positive)
 
 
+def corner_radius(design: Design) -> float:
+    """Radius of the rounded groove-bottom corners of the section [mm]: ``mesh.corner_radius``
+    if given (0 = sharp), else DEFAULT_CORNER_RADIUS capped at a quarter of the narrowest
+    groove bottom and half the shallowest depth."""
+    if design.mesh.corner_radius is not None:
+        return design.mesh.corner_radius
+    ns = notches(design)
+    if not ns:
+        return 0.0
+    caps = [min((n.x_bottom[1] - n.x_bottom[0]) / 4, n.depth / 2) for n in ns]
+    return min([DEFAULT_CORNER_RADIUS] + caps)
+
+
+def _fillet_geometry(a, v, c, r):
+    """Polyline fillet of radius r at corner v between neighbours a and c: (points replacing
+    v, area between the corner and the polyline [mm^2], tangent length t [mm])."""
+    ax, ay = a[0] - v[0], a[1] - v[1]
+    cx, cy = c[0] - v[0], c[1] - v[1]
+    la, lc = math.hypot(ax, ay), math.hypot(cx, cy)
+    ux, uy, wx, wy = ax / la, ay / la, cx / lc, cy / lc
+    theta = math.acos(max(-1.0, min(1.0, ux * wx + uy * wy)))
+    t = r / math.tan(theta / 2)
+    bx, by = ux + wx, uy + wy
+    bl = math.hypot(bx, by)
+    dist = r / math.sin(theta / 2)
+    ox, oy = v[0] + dist * bx / bl, v[1] + dist * by / bl
+    ta = (v[0] + t * ux, v[1] + t * uy)
+    tc = (v[0] + t * wx, v[1] + t * wy)
+    sweep = math.pi - theta
+    n = max(2, math.ceil(sweep / (math.pi / 2) * _SEGMENTS_PER_90 - 1e-9))
+    a0 = math.atan2(ta[1] - oy, ta[0] - ox)
+    a1 = math.atan2(tc[1] - oy, tc[0] - ox)
+    d = (a1 - a0 + math.pi) % (2 * math.pi) - math.pi  # the short way round
+    pts = [ta] + [(ox + r * math.cos(a0 + d * k / n), oy + r * math.sin(a0 + d * k / n)) for k in range(1, n)] + [tc]
+    area = r * t - n * r * r * math.sin(sweep / n) / 2
+    return pts, area, t
+
+
+def _notch_tool_points(n: Notch, T: float, e: float):
+    """Corners of the cutting tool of a notch (counter-clockwise) and the indices of its two
+    groove-bottom corners."""
+    (o0, o1), (b0, b1), d = n.x_open, n.x_bottom, n.depth
+    s = (b0 - o0) / d if d > 0 else 0.0
+    if n.side == "top":
+        return [(b0, T - d), (b1, T - d), (o1 + s * e, T + e), (o0 - s * e, T + e)], (0, 1)
+    return [(o0 - s * e, -e), (o1 + s * e, -e), (b1, d), (b0, d)], (2, 3)
+
+
+def _rounded_corners(design: Design, n: Notch, pts, corners, r):
+    """Indices of the bottom corners that get a fillet (clear of clips, the symmetry cut and
+    the ends by the tangent length) with their polyline fillets."""
+    o = check_sectionable(design)
+    cuts = [0.0, o.length, *[c for c in n.x_clip if math.isfinite(c)]]
+    if design.symmetry.x:
+        cuts.append(o.length / 2)
+    out = {}
+    if r <= 0:
+        return out
+    for i in corners:
+        a, v, c = pts[i - 1], pts[i], pts[(i + 1) % len(pts)]
+        fpts, area, t = _fillet_geometry(a, v, c, r)
+        if all(abs(v[0] - x) > t + 1e-9 for x in cuts):
+            out[i] = (fpts, area)
+    return out
+
+
+def _fillet_area(design: Design, xmax: float) -> float:
+    """Solid area the rounded corners add to the section (kept part, x < xmax) [mm^2]."""
+    r = corner_radius(design)
+    T = design.sheet.thickness
+    total = 0.0
+    for n in notches(design):
+        pts, corners = _notch_tool_points(n, T, 0.5)
+        for i, (_, area) in _rounded_corners(design, n, pts, corners, r).items():
+            x = pts[i][0]
+            if 0.0 < x < xmax and n.x_clip[0] < x < n.x_clip[1]:
+                total += area
+    return total
+
+
 def build_section(design: Design):
     """The section as a planar OCC face in NGSolve 2D coordinates (x, z), edges named."""
     import netgen.occ as occ
@@ -146,13 +230,13 @@ def build_section(design: Design):
     face = occ.WorkPlane().Rectangle(L, T).Face()
     cut_faces = []
     e = 0.5  # overshoot beyond the face, walls continued
+    r = corner_radius(design)
     for n in notches(design):
-        (o0, o1), (b0, b1), d = n.x_open, n.x_bottom, n.depth
-        s = (b0 - o0) / d if d > 0 else 0.0
-        if n.side == "top":
-            pts = [(b0, T - d), (b1, T - d), (o1 + s * e, T + e), (o0 - s * e, T + e)]
-        else:
-            pts = [(o0 - s * e, -e), (o1 + s * e, -e), (b1, d), (b0, d)]
+        corners_pts, corners = _notch_tool_points(n, T, e)
+        rounded = _rounded_corners(design, n, corners_pts, corners, r)
+        pts = []
+        for i, p in enumerate(corners_pts):
+            pts.extend(rounded[i][0] if i in rounded else [p])
         wp = occ.WorkPlane().MoveTo(*pts[0])
         for p in pts[1:]:
             wp.LineTo(*p)

@@ -24,11 +24,12 @@ class NewtonSettings:
     #: a full step may raise the residual norm by this factor before it is damped (the norm
     #: mixes forces and fluxes, so a right step can raise it transiently)
     growth_allowed: float = 10.0
-    #: round-off floor, relative to K * length^(dim-1) (a force): a residual below it that no
-    #: longer decreases (by half per iteration) is round-off of the direct solver and counts as
-    #: converged (steps of ~1e-6 s on meshes graded to corners stalled at 1.7e-10 with
-    #: K L = 200 MPa mm, which rtol * r0 cannot reach)
-    atol: float = 1e-11
+    #: stagnation floor, relative to K * length^(dim-1) (a force): a residual below it that no
+    #: longer decreases (by half per iteration) counts as converged. Near-singular Jacobians
+    #: (the compressed swollen skin at groove corners) let Newton reach ~1e-8 but no further,
+    #: which rtol * r0 cannot accept: the step was cut to ~1e-6 s and the run gave up (Movie S2
+    #: strip, K L = 200 MPa mm, at 62 s and 575 s). 1e-9 K L is ~1e-6 of a typical nodal force.
+    atol: float = 1e-9
 
 
 @dataclass(frozen=True)

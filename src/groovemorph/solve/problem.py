@@ -30,8 +30,9 @@ class Discretization:
     #: peak changed 18 % from h = 0.5 to 0.25 mm instead of 30 % -- but Newton stalled on a
     #: uniform 0.5 mm PDMS section at 93 s; experimental, docs/convergence.md)
     lumped_coupling: bool = True
-    #: Taylor-Hood mixed pressure field p = K ln J^e (P1) next to u (P2): removes the
-    #: volumetric locking of u under J ~ J^s (docs/convergence.md)
+    #: Taylor-Hood mixed pressure field p = K ln J^e (P1) next to u (P2), ~10 % more dofs.
+    #: Not the default: with rounded corners the three-field form converges too, and the mixed
+    #: one stalled on the demo mesh at 62 s (docs/convergence.md)
     mixed: bool = False
 
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from .. import __version__
 from ..design.model import Design
-from ..errors import ConvergenceError, GroovemorphError
+from ..errors import ConvergenceError, DesignError, GroovemorphError
 from ..physics.protocol import boundary_potential
 from .measure import MeasureLine
 from .problem import Discretization, GelProblem
@@ -65,6 +65,9 @@ def build_mesh(design: Design, settings: SolverSettings):
 
     if settings.dim == 2:
         return meshing.mesh_2d(design, size=settings.size, min_size=settings.min_size)
+    if design.mesh.corner_radius:
+        raise DesignError("mesh.corner_radius: rounded groove corners are built in 2D sections only; "
+                          "remove it (3D meshes keep sharp corners) or use --dim 2")
     return meshing.mesh_3d(design, size=settings.size)
 
 
@@ -142,6 +145,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "status": status, "error": error, "dim": problem.dim,
         **log.measures(),
         "dofs": problem.ndof, "vertices": mesh.nv, "elements": mesh.ne,
+        "corner_radius_mm": _corner_radius(design, problem.dim),
         "steps": state.step if state else 0,
         "newton_iterations": state.total_newton_iterations if state else 0,
         "rejected_steps": state.rejected if state else 0,
@@ -159,6 +163,19 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         write_summary(out, summary)
     t_arr, k_arr, kf_arr = log.arrays()
     return Result(t_arr, k_arr, kf_arr, summary, out, state, problem)
+
+
+def _corner_radius(design, dim):
+    """Radius of the rounded groove-bottom corners the mesh has [mm] (3D: sharp)."""
+    if dim != 2:
+        return 0.0
+    from ..mesh.section2d import check_sectionable, corner_radius
+
+    try:
+        check_sectionable(design)
+    except GroovemorphError:  # a 2D mesh given by the caller, not a section of the design
+        return None
+    return corner_radius(design)
 
 
 def _design_dict(design):
