@@ -20,5 +20,21 @@ def quantity(kind: str, flag: str):
     return convert
 
 
+def add_kinds(parser, dest: str, kinds: dict, extra=None) -> None:
+    """Sub-subcommands ("fit compression", "design helix"): ``kinds`` maps a name to
+    (help, add_args(p), run(args)); ``extra(p, kind)`` adds options shared by the kinds."""
+    sub = parser.add_subparsers(dest=dest, metavar="KIND", required=True)
+    for kind, (help_text, add, _run) in kinds.items():
+        p = sub.add_parser(kind, help=help_text, description=help_text)
+        add(p)
+        if extra is not None:
+            extra(p, kind)
+
+
+def run_kind(args, dest: str, kinds: dict) -> int:
+    """Run the sub-subcommand chosen on the command line (see :func:`add_kinds`)."""
+    return kinds[getattr(args, dest)][2](args)
+
+
 def print_json(obj) -> None:
     print(json.dumps(obj, indent=2, default=str))

@@ -11,20 +11,18 @@ import json
 import os
 
 from ..errors import GroovemorphError
+from ._common import add_kinds, run_kind
 
 NAME = "fit"
 HELP = "fit material parameters to measurements (compression: neo-Hookean C1, G, E)"
 
 
 def add_args(parser):
-    sub = parser.add_subparsers(dest="fit_kind", metavar="KIND", required=True)
-    for kind, (help_text, add, _run) in KINDS.items():
-        p = sub.add_parser(kind, help=help_text, description=help_text)
-        add(p)
+    add_kinds(parser, "fit_kind", KINDS)
 
 
 def run(args) -> int:
-    return KINDS[args.fit_kind][2](args)
+    return run_kind(args, "fit_kind", KINDS)
 
 
 # --- compression (Methods Eq. 1) ---------------------------------------------------------

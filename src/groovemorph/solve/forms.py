@@ -54,7 +54,8 @@ def swelling_ratio(material: Material, w):
 
 
 def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compile_cf: bool = False,
-              axisymmetric: bool = False, lumped_coupling: bool = True, mixed: bool = False):
+              axisymmetric: bool = False, lumped_coupling: bool = True, mixed: bool = False,
+              damping=None):
     """The nonlinear BilinearForm of one backward-Euler step (residual + exact linearization).
 
     ``axisymmetric``: a 2D mesh in (r, z) = (x, y) of a body of revolution; the hoop stretch
@@ -65,13 +66,18 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     elastic volume response: K/2 (ln J^e)^2 is replaced by its Legendre form
     p ln J^e - p^2/(2K), whose stationarity in p gives back p = K ln J^e (Eq. 3's K ln J^e),
     while the constraint J ~ J^s is enforced only at the P1 nodes, which frees the P2 u from
-    volumetric locking (K/G = 100)."""
+    volumetric locking (K/G = 100).
+
+    ``damping`` [MPa s/mm^2] (a number or an ngs.Parameter): viscous stabilization of the
+    quasi-static mechanics, a force damping * (u - u_n)/dt per volume (the "stabilize" of
+    commercial codes): it carries the solver through points where the equilibrium Jacobian is
+    singular and vanishes at rest."""
     mesh = X.mesh
     if mixed:
         (u, mu, w, p), (v, q, r, s) = X.TnT()
     else:
         (u, mu, w), (v, q, r) = X.TnT()
-    w_old = gf_old.components[2]
+    u_old, w_old = gf_old.components[0], gf_old.components[2]
     F, _, _ = kinematics(u, dim)
     Fv = F.MakeVariable()
     js = swelling_ratio(material, w)
@@ -122,6 +128,8 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     else:  # mass-type part at vertices, the elastic coupling -K ln(J^e)/J^s at Gauss points
         a += c((mu - mu_mix) * r * lumped_weight) * dxl
         a += c(-mu_el * r * weight) * ngs.dx
+    if damping is not None:
+        a += c(damping / dt * ngs.InnerProduct(u - u_old, v) * weight) * ngs.dx
     if mixed:  # p = K ln J^e, weakly (Gauss points)
         a += c(psi_el.Diff(pv) * s * weight) * ngs.dx
     return a

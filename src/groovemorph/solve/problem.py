@@ -34,6 +34,12 @@ class Discretization:
     #: Not the default: with rounded corners the three-field form converges too, and the mixed
     #: one stalled on the demo mesh at 62 s (docs/convergence.md)
     mixed: bool = False
+    #: viscous stabilization of the mechanics for the retries of a step whose Newton failed, as a
+    #: fraction: damping = stabilization * G t_d / l^2 (l = smallest extent of the mesh), so a
+    #: step of t_d feels 'stabilization' times the elastic stiffness of the sheet. Used only
+    #: where Newton fails (near-singular Jacobians: the demo stalled at 575 s without it), so
+    #: ordinary steps are untouched; 0 = never.
+    stabilization: float = 1e-4
 
 
 class GelProblem:
@@ -65,15 +71,30 @@ class GelProblem:
         self.gf = ngs.GridFunction(self.X)
         self.gf_old = ngs.GridFunction(self.X)
         self.dt = ngs.Parameter(1.0)
+        self.damping = ngs.Parameter(0.0)  #: set to damping_value on stabilized retries
+        self.damping_value = self._damping(disc.stabilization)
         self.form = gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=disc.compile,
                               axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling,
-                              mixed=disc.mixed)
+                              mixed=disc.mixed, damping=self.damping)
         self.freedofs = self._freedofs(sym)
         self.masses = vertex_masses(self.X, axisymmetric)
         self.nv = mesh.nv
         self.range_u, self.range_mu, self.range_w = (self.X.Range(i) for i in range(3))
         self.range_p = self.X.Range(3) if disc.mixed else None
         self.exposed_vertices = self._boundary_vertices("exposed")
+
+    def stabilize(self, on: bool) -> bool:
+        """Switch the viscous stabilization of the mechanics on or off; True if it is on."""
+        self.damping.Set(self.damping_value if on else 0.0)
+        return on and self.damping_value > 0
+
+    def _damping(self, fraction: float) -> float:
+        """[MPa s / mm^2] from the stabilization fraction (see Discretization)."""
+        if fraction <= 0:
+            return 0.0
+        pts = np.array([v.point for v in self.mesh.vertices])
+        extent = float(np.min(np.ptp(pts, axis=0)))
+        return fraction * self.material.shear_modulus * self.material.t_d / extent ** 2
 
     @property
     def ndof(self) -> int:

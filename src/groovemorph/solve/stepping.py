@@ -107,6 +107,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
         if next_stop - (state.t + dt) < 1e-3 * dt:
             dt = next_stop - state.t
         attempts = 0
+        stabilized = False  # Newton failed on this step: retry with viscous stabilization
         while True:
             t_new = state.t + dt
             if prev is not None and state.dt > 0:
@@ -120,6 +121,9 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
             problem.set_boundary_potential(x_start, bc(t_new))
             problem.gf_old.vec.FV().NumPy()[:] = state.x
             problem.dt.Set(dt)
+            stabilize = getattr(problem, "stabilize", None)
+            if stabilize is not None:
+                stabilize(stabilized)
             x_new, rep = newton(problem, x_start, scales, settings.newton)
             total_its += rep.iterations
             err = 0.0
@@ -139,6 +143,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
             else:
                 dt *= 0.25
                 last_reason = rep.reason
+                stabilized = True
             if dt < settings.dt_min or attempts > settings.max_rejections:
                 reason = rep.reason if not rep.converged else f"local error {err:.3g} x tolerance"
                 raise ConvergenceError(

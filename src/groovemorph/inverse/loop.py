@@ -1,0 +1,137 @@
+"""The design loops behind ``groovemorph design``: target -> design (geometric model + strip
+law) -> optional verification by simulation -> optional one correction step (see
+:mod:`.verify`). Each returns (final design, JSON-ready report)."""
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+from ..design.model import Protocol, Stage
+from .cone import ConeTarget, design_cone
+from .curvature import solve_curvature
+from .helix import HelixTarget, design_helix
+from .limits import FabricationLimits
+from .strip_law import StripLaw, strip_design
+from .verify import TOLERANCE, compare, measure_cone, measure_curvature, measure_helix, within
+
+
+def _law_info(law: StripLaw, cache) -> dict:
+    return {"material": law.spec.material.name, "thickness_mm": law.spec.thickness, "end_time_s": law.spec.end_time,
+            "n_grooves": law.spec.n_grooves, "half_model": law.spec.half, "widths_mm": law.widths,
+            "gaps_mm": law.gaps, "depths_mm": law.depths, "samples": law.rows(),
+            "cache": None if cache is None else str(cache)}
+
+
+def _best(iterations, names):
+    def err(it):
+        c = it.get("comparison")
+        if not c:
+            return math.inf
+        return max(abs(c[n]["rel_error"]) if c[n]["rel_error"] is not None else math.inf for n in names)
+    return min(range(len(iterations)), key=lambda i: err(iterations[i]))
+
+
+def curvature_loop(law: StripLaw, target: float, time: float | None, limits: FabricationLimits, fixed: dict,
+                   verify_settings=None, results_dir=None, name: str = "curvature_design", correct: bool = False,
+                   half: bool = True, tolerance: float = TOLERANCE, cache=None):
+    """A strip whose bending curvature is ``target`` [1/mm] at ``time`` [s] (None: at its
+    peak). With ``verify_settings`` the design is run in 2D into ``results_dir``/iter_N."""
+    report = {"kind": "curvature", "target": {"kappa_b_per_mm": target, "time_s": time, "at_peak": time is None},
+              "limits": limits.to_dict(), "law": _law_info(law, cache), "iterations": []}
+    scale, designs = 1.0, []
+    for it in range(2 if correct else 1):
+        sol = solve_curvature(law, target / scale, time, limits, **fixed)
+        design = strip_design(law.spec, sol.width, sol.gap, sol.depth, name=name, end_time=sol.time, half=False)
+        entry = {"design": {**sol.to_dict(), "length_mm": design.sheet.outline.length}, "kappa_scale": scale}
+        designs.append(design)
+        report["iterations"].append(entry)
+        if verify_settings is None:
+            break
+        run_design = design if time is not None else dataclasses.replace(
+            design, protocol=Protocol((Stage("swell", law.t_max),)))
+        achieved, run = measure_curvature(run_design, verify_settings, Path(results_dir) / f"iter_{it}",
+                                          time=time, half=half)
+        entry.update(achieved=achieved, run=run,
+                     comparison=compare({"kappa": target}, achieved, [("kappa_b", "kappa", "kappa_b_per_mm")]))
+        if within(entry["comparison"], ["kappa_b"], tolerance) or not correct or it == 1:
+            break
+        scale = achieved["kappa_b_per_mm"] / sol.kappa   # achieved / law, near this design
+        if not scale > 0:
+            report["note"] = "no correction: the verified curvature has the wrong sign"
+            break
+    return _finish(report, designs, ["kappa_b"], tolerance)
+
+
+def _finish(report, designs, names, tolerance):
+    its = report["iterations"]
+    if "comparison" in its[-1] or any("comparison" in i for i in its):
+        k = _best([i for i in its], names)
+        report["chosen_iteration"] = k
+        report["final"] = its[k]["comparison"]
+        report["within_tolerance"] = within(its[k]["comparison"], names, tolerance)
+        report["tolerance"] = tolerance
+        return designs[k], report
+    report["chosen_iteration"] = len(its) - 1
+    return designs[-1], report
+
+
+def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: FabricationLimits, fixed: dict,
+               strip_width: float = 5.0, verify_settings=None, results_dir=None, name: str = "helix_design",
+               correct: bool = False, tolerance: float = TOLERANCE, cache=None):
+    """A strip of ``target.length`` that coils into ``target.loops`` turns of ``target.pitch``
+    at ``time`` [s] (None: the predicted peak of its bending). Verification: 3D."""
+    report = {"kind": "helix", "target": target.to_dict(), "limits": limits.to_dict(),
+              "law": _law_info(law, cache), "iterations": []}
+    scale, offset, designs = 1.0, 0.0, []
+    pairs = [("pitch", "pitch_mm", "pitch_mm"), ("loops", "loops", "loops")]
+    for it in range(2 if correct else 1):
+        design, sol, pred = design_helix(target, law, limits, time, strip_width, name, scale, offset, **fixed)
+        beta = design.grooves[0].angle
+        entry = {"design": {**sol.to_dict(), "groove_angle_deg": math.degrees(beta), "strip_width_mm": strip_width},
+                 "prediction_eq1": pred, "kappa_scale": scale, "gamma_offset_deg": math.degrees(offset)}
+        designs.append(design)
+        report["iterations"].append(entry)
+        if verify_settings is None:
+            break
+        achieved, run = measure_helix(design, verify_settings, Path(results_dir) / f"iter_{it}")
+        entry.update(achieved=achieved, run=run, comparison=compare(target.to_dict(), achieved, pairs))
+        if within(entry["comparison"], ["pitch", "loops"], tolerance) or not correct or it == 1:
+            break
+        k_ach, g_ach = achieved["kappa_b_per_mm"], achieved["helix_angle_deg"]
+        if not (k_ach and k_ach > 0 and g_ach is not None):
+            report["note"] = "no correction: the verification gave no usable helix fit"
+            break
+        scale = k_ach / sol.kappa                       # achieved / law kappa_b
+        offset += math.radians(g_ach) - target.helix_angle
+    return _finish(report, designs, ["pitch", "loops"], tolerance)
+
+
+def cone_loop(law: StripLaw, target: ConeTarget, time: float | None, limits: FabricationLimits, fixed: dict,
+              verify_settings=None, results_dir=None, name: str = "cone_design", correct: bool = False,
+              tolerance: float = TOLERANCE, cache=None, a_store=None):
+    """An annulus sector that morphs into a frustum of ``target.cone_angle`` at ``time`` [s]
+    (None: the time of the largest A(t)). Verification: 3D, cone fit of the analysis."""
+    report = {"kind": "cone", "target": target.to_dict(), "limits": limits.to_dict(),
+              "law": _law_info(law, cache), "A_store": None if a_store is None else str(a_store), "iterations": []}
+    scale, designs = 1.0, []
+    pairs = [("cone_angle", "cone_angle_deg", "cone_angle_fit_deg"), ("height_centre", "height_mm", "height_centre_mm"),
+             ("height_edge", "height_mm", "height_edge_mm")]
+    for it in range(2 if correct else 1):
+        design, info = design_cone(target, law, limits, time, name, scale, a_store=a_store, **fixed)
+        designs.append(design)
+        entry = {"design": info}
+        report["iterations"].append(entry)
+        if verify_settings is None:
+            break
+        achieved, run = measure_cone(design, verify_settings, Path(results_dir) / f"iter_{it}")
+        entry.update(achieved=achieved, run=run, comparison=compare(target.to_dict(), achieved, pairs))
+        if within(entry["comparison"], ["cone_angle"], tolerance) or not correct or it == 1:
+            break
+        a = achieved["cone_angle_fit_deg"]
+        if not a:
+            report["note"] = "no correction: the verification gave no cone fit"
+            break
+        scale = math.tan(math.radians(a)) / math.tan(target.cone_angle)   # achieved / model tan(alpha)
+    return _finish(report, designs, ["cone_angle"], tolerance)
+

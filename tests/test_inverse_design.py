@@ -1,0 +1,119 @@
+"""Inverse design on known answers: Eq. 1 and Eqs. 5-6 inverted then run forward give the
+targets back exactly; the curvature search on an Eq. 2-exact synthetic strip law finds the
+analytic gap; fabrication limits are respected; infeasible targets fail clearly."""
+import math
+
+import pytest
+
+from _inverse_fake import A_true, TIMES, fake_law, kappa_true, spec
+from groovemorph.design import validate
+from groovemorph.design.layout import layout
+from groovemorph.errors import GroovemorphError
+from groovemorph.inverse import (FabricationLimits, cone_target, design_cone, design_helix, helix_target,
+                                 solve_curvature)
+from groovemorph.models import angle_period_for, predict_cone, predict_helix
+
+
+# --- geometric models: inverse o forward = identity (exact, 1e-12) --------------------------
+
+@pytest.mark.parametrize("n, p, L", [(1.0, 20.0, 80.4), (2.5, 7.0, 200.0), (0.4, 0.0, 30.0)])
+def test_helix_target_inverts_eq1(n, p, L):
+    t = helix_target(n, p, L)
+    pred = predict_helix(L, t.groove_angle, t.kappa_b)     # ideal gamma = pi/2 - beta
+    assert pred.loops == pytest.approx(n, rel=1e-12)
+    assert pred.pitch == pytest.approx(p, rel=1e-12, abs=1e-12)
+    assert t.kappa_b == pytest.approx(2 * math.pi * n / L, rel=1e-12)   # paper: n = 1, L = 80.4 -> 0.078 /mm
+
+
+def test_helix_target_rejects_impossible():
+    with pytest.raises(GroovemorphError, match="axial length"):
+        helix_target(3, 30.0, 80.0)                         # n p = 90 mm > L
+    with pytest.raises(GroovemorphError, match="loops"):
+        helix_target(0, 10.0, 80.0)
+
+
+@pytest.mark.parametrize("alpha_deg, A", [(20.0, 0.05), (45.0, 0.12), (5.0, 0.02)])
+def test_cone_target_inverts_eq5_eq6(alpha_deg, A):
+    t = cone_target(12.0, 36.0, angle=math.radians(alpha_deg))
+    pred = predict_cone(A, angle_period_for(A, cone_angle=t.cone_angle), 12.0, 36.0)
+    assert pred.cone_angle == pytest.approx(t.cone_angle, rel=1e-12)
+    assert pred.height == pytest.approx(t.height, rel=1e-12)
+    # height target -> the same angle (Eq. 6)
+    assert cone_target(12.0, 36.0, height=t.height).cone_angle == pytest.approx(t.cone_angle, rel=1e-12)
+
+
+# --- curvature search on the synthetic law ------------------------------------------------
+
+def test_curvature_gap_solves_eq2_exactly():
+    # w, d fixed at grid values: A is exact there, so g = A / kappa - w (Eq. 2) to root tolerance
+    law = fake_law()
+    t = TIMES[96]   # 480 s, a stored time
+    target = 0.012
+    sol = solve_curvature(law, target, t, width=1.5, depth=1.0)
+    g_exact = A_true(1.5, 1.0, 2.0, t) / target - 1.5
+    assert sol.solved == "gap"
+    assert sol.gap == pytest.approx(g_exact, rel=1e-9)
+    assert sol.kappa == pytest.approx(target, rel=1e-9)
+
+
+def test_curvature_at_peak_and_free_width_depth():
+    law = fake_law()
+    sol = solve_curvature(law, 0.03, None)
+    assert sol.at_peak and sol.time == 300.0          # synthetic f(t) peaks at tau = 300 s
+    assert kappa_true(sol.width, sol.gap, sol.depth, 2.0, 300.0) == pytest.approx(0.03, rel=1e-9)
+    assert (sol.width, sol.depth) in {(w, d) for w in law.widths for d in law.depths}
+
+
+def test_limits_are_respected():
+    law = fake_law()
+    lim = FabricationLimits(min_width=1.0, min_gap=2.0, max_depth_fraction=0.6)
+    sol = solve_curvature(law, 0.012, 300.0, lim)
+    assert sol.width >= 1.0 and sol.gap >= 2.0 and sol.depth <= 0.6 * 2.0 + 1e-12
+    assert lim.allows(sol.width, sol.gap, sol.depth, 2.0)
+    with pytest.raises(GroovemorphError, match="fabrication limits"):
+        solve_curvature(law, 0.012, 300.0, lim, width=0.5)
+
+
+def test_infeasible_target_gives_the_reachable_range():
+    law = fake_law()
+    # largest synthetic curvature: w 0.5, g 1.5, d 1.5 at the peak = 0.3 * 0.75 / 1.5 / 2 = 0.075 /mm
+    with pytest.raises(GroovemorphError, match=r"out of reach.*gives .* to 0\.075 1/mm"):
+        solve_curvature(law, 0.2, 300.0)
+    with pytest.raises(GroovemorphError, match="out of reach"):
+        solve_curvature(law, 0.07, 300.0, FabricationLimits(min_gap=2.0))
+    with pytest.raises(GroovemorphError, match="time"):
+        solve_curvature(law, 0.02, 9000.0)
+    with pytest.raises(GroovemorphError):
+        FabricationLimits(max_depth_fraction=1.2)
+
+
+# --- helix and cone designs on the synthetic law ------------------------------------------
+
+def test_helix_design_meets_eq1_with_the_law():
+    law = fake_law()
+    t = helix_target(0.5, 15.0, 80.0)
+    design, sol, pred = design_helix(t, law, time=300.0)
+    assert not validate(design)
+    g = design.grooves[0]
+    assert g.angle == pytest.approx(t.groove_angle, rel=1e-12)
+    assert kappa_true(g.width, g.gap, g.depth, 2.0, 300.0) == pytest.approx(t.kappa_b, rel=1e-9)
+    assert pred["pitch_mm"] == pytest.approx(15.0, rel=1e-9) and pred["loops"] == pytest.approx(0.5, rel=1e-9)
+    assert design.protocol.end_time == 300.0
+
+
+def test_cone_design_meets_eq5(tmp_path):
+    law = fake_law(spec("pdms", 1.5), widths=(1.0,), gaps=(1.5, 3.0, 6.5), depths=(0.75,))
+    t = cone_target(12.0, 36.0, angle=math.radians(15.0))
+    store = tmp_path / "A.json"
+    design, info = design_cone(t, law, time=300.0, a_store=store)
+    assert not validate(design)
+    g = design.grooves[0]
+    A = A_true(1.0, 0.75, 1.5, 300.0)             # Eq. 2 exact in the synthetic law
+    assert info["A"] == pytest.approx(A, rel=1e-9)
+    assert g.angular_period == pytest.approx(A / math.tan(t.cone_angle), rel=1e-9)   # Eq. 5
+    assert info["prediction"]["cone_angle_deg"] == pytest.approx(15.0, rel=1e-9)
+    assert info["gap_inner_mm"] >= 0.5
+    assert len(layout(design)[0].grooves) >= 2
+    assert store.exists()
+    with pytest.raises(GroovemorphError, match="out of reach"):
+        design_cone(cone_target(12.0, 36.0, angle=math.radians(80.0)), law, time=300.0)

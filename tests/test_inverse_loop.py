@@ -1,0 +1,69 @@
+"""The design loops' correction step on a stand-in for the simulation with a known bias:
+the "achieved" shape is the model's with a fixed factor on the bending (and, for the helix,
+a fixed helix-angle offset, Fig. 3C). One correction step must then hit the target exactly
+(reference: the secant through the origin is exact for a proportional bias; 1e-8)."""
+import math
+
+import pytest
+
+from _inverse_fake import fake_law, spec
+from groovemorph.inverse import FabricationLimits, cone_target, helix_target
+from groovemorph.inverse import loop
+from groovemorph.solve.simulate import SolverSettings
+
+RUN = {"dim": 2, "dofs": 0, "wall_time_s": 0.0}
+
+
+def test_curvature_correction_step(monkeypatch, tmp_path):
+    law = fake_law()
+
+    def fake(design, settings, out, time=None, half=True):
+        g = design.grooves[0]
+        return {"kappa_b_per_mm": 0.8 * law.kappa(g.width, g.gap, g.depth, time)}, RUN
+
+    monkeypatch.setattr(loop, "measure_curvature", fake)
+    design, rep = loop.curvature_loop(law, 0.012, 300.0, FabricationLimits(), {"width": 1.5, "depth": 1.0},
+                                      SolverSettings(), tmp_path, correct=True)
+    its = rep["iterations"]
+    assert its[0]["comparison"]["kappa_b"]["rel_error"] == pytest.approx(-0.2, rel=1e-9)
+    assert its[1]["comparison"]["kappa_b"]["rel_error"] == pytest.approx(0.0, abs=1e-8)
+    assert rep["chosen_iteration"] == 1 and rep["within_tolerance"]
+    assert design.grooves[0].gap < its[0]["design"]["gap_mm"]     # more bending needs a smaller gap (Eq. 2)
+
+
+def test_helix_correction_step(monkeypatch, tmp_path):
+    law = fake_law()
+    target = helix_target(0.5, 15.0, 80.0)
+    offset = math.radians(5.0)
+
+    def fake(design, settings, out):
+        g = design.grooves[0]
+        k = 0.9 * law.kappa(g.width, g.gap, g.depth, design.protocol.end_time)
+        gamma = math.pi / 2 - g.angle + offset
+        return {"kappa_b_per_mm": k, "helix_angle_deg": math.degrees(gamma),
+                "pitch_mm": 2 * math.pi / k * math.sin(gamma), "loops": 80.0 * k / (2 * math.pi)}, RUN
+
+    monkeypatch.setattr(loop, "measure_helix", fake)
+    design, rep = loop.helix_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+                                  results_dir=tmp_path, correct=True)
+    final = rep["final"]
+    assert abs(rep["iterations"][0]["comparison"]["pitch"]["rel_error"]) > 0.1
+    assert final["pitch"]["rel_error"] == pytest.approx(0.0, abs=1e-8)
+    assert final["loops"]["rel_error"] == pytest.approx(0.0, abs=1e-8)
+    assert math.degrees(design.grooves[0].angle) == pytest.approx(math.degrees(target.groove_angle) + 5.0, rel=1e-9)
+
+
+def test_cone_correction_step(monkeypatch, tmp_path):
+    law = fake_law(spec("pdms", 1.5), widths=(1.0,), gaps=(1.5, 3.0, 6.5), depths=(0.75,))
+    target = cone_target(12.0, 36.0, angle=math.radians(15.0))
+    A = law.a_table(1.0, 0.75).at(300.0)
+
+    def fake(design, settings, out):
+        a = math.degrees(math.atan(0.7 * A / design.grooves[0].angular_period))   # Eq. 5 with 0.7 A
+        return {"cone_angle_fit_deg": a}, RUN
+
+    monkeypatch.setattr(loop, "measure_cone", fake)
+    design, rep = loop.cone_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+                                 results_dir=tmp_path, correct=True)
+    assert rep["final"]["cone_angle"]["rel_error"] == pytest.approx(0.0, abs=1e-8)
+    assert design.grooves[0].angular_period == pytest.approx(0.7 * A / math.tan(target.cone_angle), rel=1e-9)
