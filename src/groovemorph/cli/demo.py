@@ -4,6 +4,9 @@ from __future__ import annotations
 NAME = "demo"
 HELP = "run the built-in example (Movie S2 PDMS strip, 2D, swell then deswell)"
 DEMO_SIZE, DEMO_MIN_SIZE = 0.5, 1 / 64  # mm
+#: groove-bottom corner radius of the demo [mm]: with 0.1 mm (the simulate default) the coarse
+#: demo mesh stalls at 575 s on a near-singular Jacobian; with 0.2 mm it runs through
+DEMO_CORNER_RADIUS = 0.2
 
 
 def add_args(p):
@@ -25,9 +28,10 @@ def run(args) -> int:
         print(f"groovemorph demo: {design.name}: PDMS strip 25.5 x 5 x 2 mm, grooves 1.5 mm wide, 1.5 mm apart, "
               f"1 mm deep; {' then '.join(f'{s.kind} {s.duration:.0f} s' for s in design.protocol.stages)}")
     # half model (the strip is symmetric about x = L/2) on a coarse graded section: bulk 0.5 mm,
-    # first layer 1/64 mm (the dried skin of the deswell stage needs it); its peak curvature lies
-    # ~30 % below the converged one (docs/convergence.md); `simulate` uses the converged default
-    # mesh (bulk 0.25 mm, first layer 1/128 mm)
-    design = dataclasses.replace(design, symmetry=Symmetry(x=True))
+    # first layer 1/64 mm (the dried skin of the deswell stage needs it), groove corners rounded
+    # with 0.2 mm; with rounded corners this mesh is within ~1 % of the refined solution
+    # (docs/convergence.md)
+    design = dataclasses.replace(design, symmetry=Symmetry(x=True),
+                                 mesh=dataclasses.replace(design.mesh, corner_radius=DEMO_CORNER_RADIUS))
     result = run_design(design, args.out, dim=2, size=DEMO_SIZE, min_size=DEMO_MIN_SIZE, quiet=args.quiet)
     return report(result, as_json=args.json)
