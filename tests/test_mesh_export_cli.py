@@ -9,7 +9,7 @@ import pytest
 from groovemorph.cli import main
 from groovemorph.design import Design, GrooveGroup, Rectangle, Sheet, Symmetry, load
 from groovemorph.materials import preset
-from groovemorph.mesh import dof_count, mesh_2d, mesh_3d, write_vtu
+from groovemorph.mesh import section_area, dof_count, mesh_2d, mesh_3d, write_vtu
 from groovemorph.mesh.export import REGION_TAGS
 from groovemorph.viz.design_plot import plot_design, section_profile
 
@@ -38,11 +38,13 @@ def test_vtu_2d_section_points_are_x_z_0(tmp_path):
     assert len(tri) == mesh.ne and set(reg) == {REGION_TAGS["sheet"]}
     (lines, lreg), = _cells(back, "line")
     assert set(lreg) == {REGION_TAGS["exposed"], REGION_TAGS["symmetry_x"]}
-    # triangle areas add up to the section area (L T - 8 w d) / 2 = 19.5 mm^2
+    # triangle areas add up to the exact section area (sharp: (L T - 8 w d) / 2 = 19.5 mm^2,
+    # plus the rounded groove-bottom corners)
     p = back.points[tri]
     area = 0.5 * np.abs((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
                         - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
-    assert area.sum() == pytest.approx(19.5, rel=1e-9)
+    assert area.sum() == pytest.approx(section_area(strip(half=True)), rel=1e-9)
+    assert section_area(strip(half=True)) > 19.5
 
 
 def test_vtu_3d_tetra_volume(tmp_path):
