@@ -64,12 +64,18 @@ def measure_curvature(design, settings, out, time=None, half=True):
             "half_model": bool(half)}, run
 
 
+def _measure_3d(design, settings, out, kind):
+    """3D run of ``design``; the analysis's ``kind`` block ("helix", "cone") and the run."""
+    _, rep, run = _simulate(design, dataclasses.replace(settings, dim=3), out)
+    block = rep["measures"].get(kind)
+    if not block:
+        raise GroovemorphError(f"verification: the analysis found no {kind} in {out}")
+    return block, run
+
+
 def measure_helix(design, settings, out):
     """3D run of a helix strip; the analysis's helix fit at the protocol's end."""
-    result, rep, run = _simulate(design, dataclasses.replace(settings, dim=3), out)
-    hx = rep["measures"].get("helix")
-    if not hx:
-        raise GroovemorphError(f"verification: the analysis found no helix in {out}")
+    hx, run = _measure_3d(design, settings, out, "helix")
     f = hx["fit"]
     gamma = f["gamma"]
     return {"time_s": hx["time_s"], "pitch_mm": f["pitch"], "loops": f["loops"], "radius_mm": f["radius"],
@@ -79,10 +85,7 @@ def measure_helix(design, settings, out):
 
 def measure_cone(design, settings, out):
     """3D run of an annulus sector; the analysis's cone fit and Eq. 6 heights at the end."""
-    result, rep, run = _simulate(design, dataclasses.replace(settings, dim=3), out)
-    cn = rep["measures"].get("cone")
-    if not cn:
-        raise GroovemorphError(f"verification: the analysis found no cone in {out}")
+    cn, run = _measure_3d(design, settings, out, "cone")
     m = cn["measures"]
     fit = m.get("cone") or {}
     deg = lambda a: None if a is None else abs(math.degrees(a))  # noqa: E731

@@ -191,14 +191,15 @@ def _notch_tool_points(n: Notch, T: float, e: float):
 
 def _rounded_corners(design: Design, n: Notch, pts, corners, r):
     """Indices of the bottom corners that get a fillet (clear of clips, the symmetry cut and
-    the ends by the tangent length) with their polyline fillets."""
-    o = check_sectionable(design)
-    cuts = [0.0, o.length, *[c for c in n.x_clip if math.isfinite(c)]]
-    if design.symmetry.x:
-        cuts.append(o.length / 2)
+    the ends by the tangent length) with their polyline fillets. ``design`` is sectionable
+    (its callers checked)."""
     out = {}
     if r <= 0:
         return out
+    length = design.sheet.outline.length
+    cuts = [0.0, length, *[c for c in n.x_clip if math.isfinite(c)]]
+    if design.symmetry.x:
+        cuts.append(length / 2)
     for i in corners:
         a, v, c = pts[i - 1], pts[i], pts[(i + 1) % len(pts)]
         fpts, area, t = _fillet_geometry(a, v, c, r)
