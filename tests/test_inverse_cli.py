@@ -101,20 +101,24 @@ def test_bad_input_is_one_line_exit_2(argv, msg, tmp_path, pasta_cache, capsys):
 @pytest.mark.slow
 def test_curvature_design_loop_verified_by_simulation(tmp_path, capsys):
     """Reduced size: PDMS, h = 1.5 mm, w = 1 mm, d = 0.75 mm, two gaps, 2D half model on a
-    coarse mesh, 150 s. The target is the law's curvature half-way between the gaps at 120 s;
-    the verification run of the designed strip must land within 10 % (the issue's bar)."""
-    from groovemorph.inverse.strip_law import StripCache, StripSpec, build_strip_law, default_solver_settings
+    coarse mesh (bulk 0.5 mm, first layer 1/32 mm, corners rounded with 0.2 mm), 100 s. The
+    target is the law's curvature half-way between the gaps at 80 s; the verification run of
+    the designed strip must land within 10 % (the issue's bar)."""
+    from groovemorph.inverse.strip_law import StripCache, StripSpec, build_strip_law
     from groovemorph.materials import preset
+    from groovemorph.solve.simulate import SolverSettings
 
     cache = tmp_path / "cache"
     common = ["--material", "pdms", "--thickness", "1.5mm", "--widths", "1mm", "--depths", "0.75mm",
-              "--gaps", "1.5mm,4mm", "--law-end", "150 s", "--cache", str(cache)]
-    law = build_strip_law(StripSpec(preset("pdms"), 1.5, 150.0), (1.0,), (1.5, 4.0), (0.75,),
-                          default_solver_settings(), StripCache(cache), log=lambda m: None)
-    target = law.kappa(1.0, 2.75, 0.75, 120.0)
-    assert law.kappa(1.0, 4.0, 0.75, 120.0) < target < law.kappa(1.0, 1.5, 0.75, 120.0)
+              "--gaps", "1.5mm,4mm", "--law-end", "100 s", "--law-min-size", "0.03125mm",
+              "--corner-radius", "0.2mm", "--cache", str(cache)]
+    settings = SolverSettings(dim=2, size=0.5, min_size=0.03125, frames=20, checkpoint_every=0)
+    law = build_strip_law(StripSpec(preset("pdms"), 1.5, 100.0, corner_radius=0.2), (1.0,), (1.5, 4.0), (0.75,),
+                          settings, StripCache(cache), log=lambda m: None)
+    target = law.kappa(1.0, 2.75, 0.75, 80.0)
+    assert law.kappa(1.0, 4.0, 0.75, 80.0) < target < law.kappa(1.0, 1.5, 0.75, 80.0)
     out = tmp_path / "strip.toml"
-    rc = main(["design", "curvature", "--target", f"{target!r}/mm", "--time", "120 s", *common,
+    rc = main(["design", "curvature", "--target", f"{target!r}/mm", "--time", "80 s", *common,
                "--out", str(out), "--verify", "--json"])
     assert rc == 0
     rep = json.loads(capsys.readouterr().out)

@@ -2,6 +2,8 @@
 layer of prisms, its two y faces held at u_y = 0 and sealed (no solvent flux), is the plane-strain
 problem solved with 3D kinematics, 3D supports and the prism quadrature. Its solution must be
 the 2D one, up to the time-step controller."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -18,6 +20,9 @@ def test_plane_strain_section_equals_constrained_prism_slab():
     """Reference: the 2D plane-strain run; tolerance 1e-4 of the peak on the whole history (the
     time-step controllers of the two runs pick slightly different steps)."""
     d = shorten(load(example_path("movie_s2_strip")), 120.0)
+    # sharp groove corners (0.1 mm fillets would force tiny elements into this uniform section;
+    # the cross-check is of the 3D code path, not of the corners)
+    d = dataclasses.replace(d, mesh=dataclasses.replace(d.mesh, corner_radius=0.0))
     mesh2 = mesh_2d(d, size=0.5, min_size=0.5)
     mesh3 = extrude_section(mesh2, width=0.5, end_name="symmetry_y")
     r2 = simulate(d, SolverSettings(dim=2), mesh=mesh2)

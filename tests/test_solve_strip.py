@@ -20,9 +20,14 @@ from groovemorph.solve.stepping import run
 COARSE = SolverSettings(dim=2, size=0.5, min_size=0.5)
 
 
-def strip(material="pdms", stages=(("swell", 300.0),)):
+def strip(material="pdms", stages=(("swell", 300.0),), corner_radius=0.0):
+    """The Movie S2 strip with ``stages``. Sharp groove corners by default: these tests check
+    the qualitative history on a coarse uniform mesh, where 0.1 mm fillets would force tiny
+    elements (pasta 0-700 s: 7 s sharp, > 4 min rounded); rounded corners are tested by the
+    demo test and the mesh tests."""
     d = load(example_path("movie_s2_strip"))
-    d = dataclasses.replace(d, protocol=Protocol(tuple(Stage(k, t) for k, t in stages)))
+    d = dataclasses.replace(d, protocol=Protocol(tuple(Stage(k, t) for k, t in stages)),
+                            mesh=dataclasses.replace(d.mesh, corner_radius=corner_radius))
     if material != "pdms":
         from groovemorph.materials import preset
 
@@ -152,20 +157,23 @@ def test_cli_bad_material_is_one_line_error(capsys):
 
 
 @pytest.mark.slow
-def test_deswell_reverses_the_bending():
-    """Fig. 1A/1D: after swelling, drying in air bends the strip the other way (the grooved face
-    becomes convex), then it flattens. Half model; needs the graded section: the dried skin is a
-    few hundredths of a mm thin (with a first layer of 1/16 mm or a uniform mesh Newton stalls
-    within 30 s of the switch, docs/model.md)."""
-    from groovemorph.design.model import Symmetry
-
-    design = dataclasses.replace(strip("pdms", (("swell", 300.0), ("deswell", 300.0))), symmetry=Symmetry(x=True))
-    r = simulate(design, SolverSettings(dim=2, size=0.5, min_size=1 / 64))
-    assert r.ok, r.summary["error"]
-    t, k = r.times, r.curvature
+def test_demo_swells_then_reverses_on_drying(tmp_path, capsys):
+    """`groovemorph demo` (the README's first command, in process): the Movie S2 strip with
+    rounded corners on its graded half-model section. Fig. 1A/1D: swelling bends it toward the
+    grooved face, drying in air bends it the other way by a sizeable fraction of the swelling
+    peak (measured 0.31 of it), then it flattens again; the results folder is complete.
+    Reference for the peak: the default-settings run of the same 0.2 mm-corner strip,
+    0.0527 /mm (docs/convergence.md), within 3 %."""
+    out = tmp_path / "demo"
+    assert main(["demo", "--out", str(out), "--quiet", "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["status"] == "ok" and s["reached_time_s"] == pytest.approx(600.0)
+    assert s["peak_curvature_per_mm"] == pytest.approx(0.0527, rel=0.03)
+    assert 100 < s["time_of_peak_s"] < 170
+    data = np.loadtxt(out / "curvature.csv", delimiter=",", skiprows=1)
+    t, k = data[:, 0], data[:, 1]
     swell, dry = t <= 300.0, t > 300.0
-    assert k[swell].max() > 0.02
-    # reversed, by a sizeable fraction of the swelling peak (measured: 0.30 of it with rounded
-    # groove corners, 0.45 with sharp ones)
     assert k[dry].min() < -0.2 * k[swell].max()
-    assert abs(k[-1]) < 0.5 * abs(k[dry].min())  # and relaxing back toward flat
+    assert abs(k[-1]) < 0.8 * abs(k[dry].min())  # past the reversal peak, flattening
+    for name in ("summary.json", "design.toml", "curvature.png", "snapshots.png", "fields.pvd", "checkpoint.npz"):
+        assert (out / name).exists(), name

@@ -1,12 +1,23 @@
-"""groovemorph demo: the Movie S2 PDMS strip in 2D, swell then deswell, with plot and summary."""
+"""groovemorph demo: the Movie S2 PDMS strip in 2D, swell then deswell, with plot and summary.
+
+The demo trades some accuracy for speed, every choice measured on this strip (docs/convergence.md,
+"The demo"): a half model on a coarse graded section, groove corners rounded with 0.2 mm, 5 min
+in solvent then 5 min in air (the paper's Movie S2 runs longer; the bending peaks at ~2 min and
+the reversal ~2 min after the switch, so both fit), time-step tolerances 6x the defaults and
+a Newton tolerance of 1e-5 (about 1.5 min on one core of the 2-core reference machine). Its swelling peak lies within 1 % of the default settings' run
+of the same 0.2 mm-corner strip; `groovemorph simulate` is the tool for numbers.
+"""
 from __future__ import annotations
 
 NAME = "demo"
 HELP = "run the built-in example (Movie S2 PDMS strip, 2D, swell then deswell)"
-DEMO_SIZE, DEMO_MIN_SIZE = 0.5, 1 / 64  # mm
+DEMO_SIZE, DEMO_MIN_SIZE = 0.5, 1 / 64  # mm: bulk, first layer (the dried skin needs <= 1/64)
 #: groove-bottom corner radius of the demo [mm]: with 0.1 mm (the simulate default) the coarse
 #: demo mesh stalls at 575 s on a near-singular Jacobian; with 0.2 mm it runs through
 DEMO_CORNER_RADIUS = 0.2
+DEMO_STAGES = (("swell", 300.0), ("deswell", 300.0))  # s
+#: time-step and Newton tolerances (the defaults: u 2e-3 x thickness, J^s 1e-2, Newton 1e-7)
+DEMO_U_TOL, DEMO_JS_TOL, DEMO_NEWTON_TOL = 2.4e-2, 6e-2, 1e-5
 
 
 def add_args(p):
@@ -15,23 +26,37 @@ def add_args(p):
     p.add_argument("--json", action="store_true")
 
 
-def run(args) -> int:
+def demo_design():
+    """The Movie S2 example as the demo runs it: half model, 0.2 mm corners, 5 + 5 min."""
     import dataclasses
 
-    from ..design.model import Symmetry
     from ..design import load
+    from ..design.model import Protocol, Stage, Symmetry
     from ..examples import example_path
-    from .run_design import report, run_design
 
     design = load(example_path("movie_s2_strip"))
+    return dataclasses.replace(design, symmetry=Symmetry(x=True),
+                               mesh=dataclasses.replace(design.mesh, corner_radius=DEMO_CORNER_RADIUS),
+                               protocol=Protocol(tuple(Stage(k, t) for k, t in DEMO_STAGES),
+                                                 design.protocol.switch_width))
+
+
+def demo_stepping():
+    from ..solve.newton import NewtonSettings
+    from ..solve.stepping import StepSettings
+
+    return StepSettings(u_tol=DEMO_U_TOL, js_tol=DEMO_JS_TOL,
+                        newton=NewtonSettings(tol=DEMO_NEWTON_TOL, rtol=DEMO_NEWTON_TOL))
+
+
+def run(args) -> int:
+    from .run_design import report, run_design
+
+    design = demo_design()
     if not args.quiet:
         print(f"groovemorph demo: {design.name}: PDMS strip 25.5 x 5 x 2 mm, grooves 1.5 mm wide, 1.5 mm apart, "
-              f"1 mm deep; {' then '.join(f'{s.kind} {s.duration:.0f} s' for s in design.protocol.stages)}")
-    # half model (the strip is symmetric about x = L/2) on a coarse graded section: bulk 0.5 mm,
-    # first layer 1/64 mm (the dried skin of the deswell stage needs it), groove corners rounded
-    # with 0.2 mm; with rounded corners this mesh is within ~1 % of the refined solution
-    # (docs/convergence.md)
-    design = dataclasses.replace(design, symmetry=Symmetry(x=True),
-                                 mesh=dataclasses.replace(design.mesh, corner_radius=DEMO_CORNER_RADIUS))
-    result = run_design(design, args.out, dim=2, size=DEMO_SIZE, min_size=DEMO_MIN_SIZE, quiet=args.quiet)
+              f"1 mm deep; {' then '.join(f'{s.kind} {s.duration:.0f} s' for s in design.protocol.stages)} "
+              f"(2D half model, coarse mesh: about 1.5 min)")
+    result = run_design(design, args.out, dim=2, size=DEMO_SIZE, min_size=DEMO_MIN_SIZE, quiet=args.quiet,
+                        stepping=demo_stepping())
     return report(result, as_json=args.json)

@@ -7,14 +7,16 @@ from ..design.model import shorten
 from ._common import print_json
 
 
-def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=False, quiet=False):
+def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=False, quiet=False, stepping=None):
+    """``stepping``: StepSettings (None = the defaults)."""
     from ..physics.protocol import boundary_potential
     from ..solve.simulate import SolverSettings, simulate
+    from ..solve.stepping import StepSettings
     from ..viz.plots import plot_curvature
 
     if end is not None:
         design = shorten(design, end)
-    settings = SolverSettings(dim=dim, size=size, min_size=min_size)
+    settings = SolverSettings(dim=dim, size=size, min_size=min_size, stepping=stepping or StepSettings())
     result = simulate(design, settings, out=out, resume=resume, quiet=quiet)
     starts = boundary_potential(design.material, design.protocol).stage_starts()[1:]
     plot_curvature(result.times, result.curvature, result.curvature_fit, path=f"{out}/curvature.png",
