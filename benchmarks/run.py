@@ -56,8 +56,9 @@ def case_list(args) -> list[Case]:
         end2, end3 = 60.0, 30.0
         sizes3 = [1.0]
     else:
-        # DOFs (P2/P1/P1): 30k, 37k, 78k, 213k; the mesher's default is (0.25 mm, 1/128 mm)
-        two_d = [("default", None, None), ("layers256", 0.25, 1 / 256), ("fine", 0.125, 1 / 256),
+        # DOFs (P2/P1/P1) with the default 0.1 mm corner fillets: coarse 16k (within ~1.2 % of the
+        # refined peak, docs/convergence.md), default 48k (the mesher's (0.25 mm, 1/128 mm)), ...
+        two_d = [("coarse", 0.5, 1 / 64), ("default", None, None), ("layers256", 0.25, 1 / 256), ("fine", 0.125, 1 / 256),
                  ("finer", 0.0625, 1 / 512)]
         end2, end3 = 600.0, 360.0
         # quarter model DOFs: 6k, 24k, 45k, then larger (groove size = min(size / 1.5, 0.5 mm))

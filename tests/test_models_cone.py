@@ -112,3 +112,24 @@ def test_cli_cone_bad_radii(capsys):
     rc = main(["model", "cone", "--angle-period", "10deg", "--inner-radius", "30mm", "--outer-radius", "10mm",
                "--A", "0.05"])
     assert rc == 2 and "radii" in capsys.readouterr().err
+
+
+def test_cli_cone_reads_A_from_a_table_store(tmp_path, capsys):
+    """model cone --a-table: A(t) interpolated linearly in the stored table (exact arithmetic),
+    then Eq. 5 tan(alpha) = A / dtheta; 'peak' picks the largest A; a missing key is one line."""
+    store = tmp_path / "A.json"
+    save_A_table(ATable("pasta", 1.0, 1.0, 2.0, (60.0, 120.0, 480.0), (0.02, 0.04, 0.03), (0.99, 0.98, 0.97)), store)
+    common = ["model", "cone", "--a-table", str(store), "--material", "pasta", "--width", "1mm", "--depth", "1mm",
+              "--thickness", "2mm", "--inner-radius", "12mm", "--outer-radius", "36mm", "--json"]
+    assert main([*common, "--time", "90 s", "--cone-angle", "20deg"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["A"] == pytest.approx(0.03, rel=1e-12) and out["time_s"] == 90.0
+    assert math.radians(out["angle_period_deg"]) == pytest.approx(0.03 / math.tan(math.radians(20)), rel=1e-12)
+    assert main([*common, "--time", "peak", "--angle-period", "10deg"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["A"] == 0.04 and out["time_s"] == 120.0
+    assert math.tan(math.radians(out["cone_angle_deg"])) == pytest.approx(0.04 / math.radians(10), rel=1e-12)
+    assert main(["model", "cone", "--a-table", str(store), "--material", "pasta", "--inner-radius", "12mm",
+                 "--outer-radius", "36mm", "--cone-angle", "20deg"]) == 2
+    err = capsys.readouterr().err
+    assert "--a-table needs --width, --depth, --thickness" in err and "Traceback" not in err

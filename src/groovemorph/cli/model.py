@@ -3,6 +3,9 @@
     groovemorph model helix --length 80mm --angle 30deg --curvature "0.078 1/mm" [--helix-angle 40deg] [--json]
     groovemorph model cone --angle-period 10deg --inner-radius 10mm --outer-radius 30mm --A 0.05 [--json]
     groovemorph model cone --height 5mm --inner-radius 10mm --outer-radius 30mm --A 0.05   (inverse)
+    groovemorph model cone --a-table A_tables.json --material pasta --width 1mm --depth 1mm \
+        --thickness 2mm --time "8 min" --cone-angle 20deg --inner-radius 12mm --outer-radius 36mm
+        (A(t) read from a store written by `groovemorph design cone|law --a-table`)
 
 Every quantity needs its unit (A is dimensionless).
 """
@@ -31,7 +34,16 @@ def add_args(parser):
     h.set_defaults(_model=_run_helix)
 
     c = sub.add_parser("cone", help="conical frustum from an annulus sector with radial grooves (Eqs. 2-6)")
-    c.add_argument("--A", required=True, dest="A", help="A(t) of Eq. 2 (dimensionless), e.g. 0.05")
+    source = c.add_mutually_exclusive_group(required=True)
+    source.add_argument("--A", dest="A", help="A(t) of Eq. 2 (dimensionless), e.g. 0.05")
+    source.add_argument("--a-table", metavar="JSON", help="read A(t) from this A-table store (with --material, "
+                        "--width, --depth, --thickness and --time)")
+    c.add_argument("--material", help="with --a-table: the material the table is for (e.g. pasta)")
+    c.add_argument("--width", help="with --a-table: groove width w, e.g. 1mm")
+    c.add_argument("--depth", help="with --a-table: groove depth d, e.g. 1mm")
+    c.add_argument("--thickness", help="with --a-table: sheet thickness h, e.g. 2mm")
+    c.add_argument("--wall-tilt", default="0 deg", help="with --a-table: groove wall tilt (default 0 deg)")
+    c.add_argument("--time", help="with --a-table: time, e.g. '8 min', or 'peak' (largest A; default)")
     target = c.add_mutually_exclusive_group(required=True)
     target.add_argument("--angle-period", help="angle period dtheta of the radial grooves, e.g. 10deg")
     target.add_argument("--cone-angle", help="inverse: target cone angle alpha -> dtheta")
@@ -66,8 +78,30 @@ def _run_helix(args) -> int:
     return 0
 
 
+def _A_from_table(args) -> tuple[float, dict]:
+    """A and its provenance from the --a-table store."""
+    from ..errors import GroovemorphError
+    from ..models import load_A_table
+
+    missing = [f"--{n}" for n in ("material", "width", "depth", "thickness") if getattr(args, n) is None]
+    if missing:
+        raise GroovemorphError(f"--a-table needs {', '.join(missing)} to pick the table")
+    table = load_A_table(args.a_table, args.material, parse(args.width, "length", "--width"),
+                         parse(args.depth, "length", "--depth"), parse(args.thickness, "length", "--thickness"),
+                         parse(args.wall_tilt, "angle", "--wall-tilt"))
+    if args.time is None or str(args.time).strip().lower() == "peak":
+        t, A = table.peak()
+    else:
+        t = parse(args.time, "time", "--time")
+        A = table.at(t)
+    return A, {"A_table": table.key, "time_s": t}
+
+
 def _run_cone(args) -> int:
-    A = parse(args.A, "dimensionless", "--A")
+    if args.a_table is not None:
+        A, provenance = _A_from_table(args)
+    else:
+        A, provenance = parse(args.A, "dimensionless", "--A"), {}
     s1 = parse(args.inner_radius, "length", "--inner-radius")
     s2 = parse(args.outer_radius, "length", "--outer-radius")
     if args.angle_period is not None:
@@ -78,13 +112,14 @@ def _run_cone(args) -> int:
         dtheta = angle_period_for(A, height=parse(args.height, "length", "--height"),
                                   inner_radius=s1, outer_radius=s2)
     pred = predict_cone(A, dtheta, s1, s2)
-    out = pred.to_dict()
+    out = {**pred.to_dict(), **provenance}
     if args.sector_angle is not None:
         out["wrap_angle_deg"] = math.degrees(pred.wrap_angle(parse(args.sector_angle, "angle", "--sector-angle")))
     if args.json:
         print(json.dumps(out, indent=2))
         return 0
-    print(f"conical frustum (Eqs. 2-6): A = {A:g}, s1 = {s1:g} mm, s2 = {s2:g} mm")
+    print(f"conical frustum (Eqs. 2-6): A = {A:g}, s1 = {s1:g} mm, s2 = {s2:g} mm"
+          + (f" (A from {provenance['A_table']!r} at t = {provenance['time_s']:g} s)" if provenance else ""))
     print(f"  angle period  {out['angle_period_deg']:.4g} deg")
     print(f"  cone angle    {out['cone_angle_deg']:.4g} deg")
     print(f"  height        {pred.height:.4g} mm")
