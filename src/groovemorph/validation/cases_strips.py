@@ -308,10 +308,12 @@ def run_fig3b(ctx) -> CaseResult:
             f"peak {pk['value']:.4f} /mm at {pk['time_s']:.0f} s; 0.078 /mm "
             + (f"reached at {t_reach:.0f} s" if math.isfinite(t_reach) else "never reached"))
     why = (f"within {FIG3B_TOL:.0%} of the paper's 0.078 /mm" if status == "match" else
-           "lower than the paper. Possible contributors: our 2D meshes are not converged in the bulk size and too "
-           "stiff (the peak rose 23 % per halving of h, docs/convergence.md); the paper's 0.078 /mm is what Eq. 1 "
-           "needs for one loop of the 3D L = 80.4 mm strip, read off its Fig. 3B curve (a FEniCS run), not a "
-           "measurement. Not tuned: Table S1 as given")
+           "lower than the paper at 56 s (our 2D mesh is converged with the rounded groove corners, "
+           "docs/convergence.md: the strip bends later, not much less). Possible contributors: the groove-corner "
+           "radius, which the paper does not give (0.1 mm here; 0.2 mm lowers the Movie S2 peak by 18 %, sharp "
+           "corners are mesh-dependent); 2D plane strain vs the paper's 3D strip (T = 5 mm, free side faces); the "
+           "paper's 0.078 /mm is what Eq. 1 needs for one loop of the 3D L = 80.4 mm strip, read off its Fig. 3B "
+           "curve (a FEniCS run), not a measurement. Not tuned: Table S1 as given")
     png = plots.histories(ctx.out, "fig3b_kappa.png", [("end-tangent (paper's method)", t, k),
                           ("circle fit", t, run["curvature_fit"])], hlines=[(PAPER_KAPPA_56, "paper: 0.078 /mm at 56 s")],
                           vlines=[(56.0, "t = 56 s")], title="Fig. 3B: PDMS strip beta = 90 deg, L = 21.5 mm")
