@@ -2,7 +2,11 @@
 
 The paper photographs strips from the side and measures the outline of the smooth face
 (Supplementary Text). In 2D that is the bottom (or top, for bottom grooves) edge of the
-section; in 3D the edge of that face at y = 0. Vertices are ordered by reference x.
+section; in 3D the edge of that face at y = min. Outlines without a straight edge along x there
+(an annulus sector centred on the x axis) use the smooth-face vertices nearest the face's
+mid-line y = mean instead: a side-view proxy that keeps ``curvature.csv`` defined; the shape
+measures of such sheets (cone heights, curvature maps) come from ``groovemorph analyze``.
+Vertices are ordered by reference x.
 """
 from __future__ import annotations
 
@@ -17,9 +21,12 @@ class MeasureLine:
         d = problem.dim
         tol = 1e-7 * max(1.0, float(np.ptp(pts[:, 0])))
         face_z = 0.0 if grooved_side > 0 else thickness
-        sel = np.abs(pts[:, d - 1] - face_z) < tol
+        face = np.abs(pts[:, d - 1] - face_z) < tol
+        sel = face.copy()
         if d == 3:
             sel &= np.abs(pts[:, 1] - pts[:, 1].min()) < tol
+            if np.count_nonzero(sel) < 3 and np.count_nonzero(face) >= 3:
+                sel = self._mid_line(pts, face)
         idx = np.where(sel)[0]
         self.vertices = idx[np.argsort(pts[idx, 0])]
         self.reference = pts[self.vertices]
@@ -27,6 +34,17 @@ class MeasureLine:
         self.problem = problem
         if len(self.vertices) < 3:
             raise ValueError("the measurement line has fewer than 3 vertices")
+
+    @staticmethod
+    def _mid_line(pts, face, fraction=0.05):
+        """Smooth-face vertices within the closest ``fraction`` (at least 3) of the face's mean y."""
+        idx = np.where(face)[0]
+        dist = np.abs(pts[idx, 1] - pts[idx, 1].mean())
+        keep = max(3, int(np.ceil(fraction * idx.size)))
+        chosen = idx[np.argsort(dist)[:keep]]
+        sel = np.zeros(len(pts), dtype=bool)
+        sel[chosen] = True
+        return sel
 
     def deformed(self, x) -> np.ndarray:
         u, _, _ = self.problem.split(x)
