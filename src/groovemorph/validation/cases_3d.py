@@ -84,7 +84,7 @@ def run_fig3d(ctx) -> CaseResult:
            "on its own (finer) mesh while the helix runs on a coarse 3D mesh (docs/convergence.md: coarse meshes are "
            "stiffer), and the L = 30 mm strips make less than one loop, where the helix fit is poorly conditioned")
     png = plots.points_vs_model(ctx.out, "fig3d_pitch.png", sim, model, ylabel="helix pitch p [mm]",
-                                title=f"Fig. 3D: PDMS strips L = {HELIX_LENGTH:g} mm, 3D coarse vs Eq. 1")
+                                title=f"Fig. 3D: PDMS strips L = {HELIX_LENGTH:g} mm, 3D coarse vs Eq. 1", logy=True)
     return CaseResult("fig3d-helix", "match" if ok else "differs", ours, why, numbers=nums,
                       runs=[_run_line(r) for r in [ref] + runs], plots=[png])
 

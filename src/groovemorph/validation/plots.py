@@ -69,10 +69,13 @@ def inverse_period(out, name, gaps, width, kappas, A, r2, *, title=None):
     return _save(fig, out, name)
 
 
-def points_vs_model(out, name, sim, model, *, xlabel="t [s]", ylabel, title=None):
-    """Simulated marks vs model dashed lines (Fig. 3D / 4D style): sim, model = [(label, x, y)]."""
+def points_vs_model(out, name, sim, model, *, xlabel="t [s]", ylabel, title=None, logy=False):
+    """Simulated marks vs model dashed lines (Fig. 3D / 4D style): sim, model = [(label, x, y)];
+    ``logy`` for quantities spanning decades (a helix pitch diverges as the strip starts to coil)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    if logy:
+        ax.set_yscale("log")
     for i, (label, x, y) in enumerate(sim):
         ax.plot(x, y, "o", ms=4, color=f"C{i}", label=label)
     for i, (label, x, y) in enumerate(model):
