@@ -56,10 +56,11 @@ def case_list(args) -> list[Case]:
         end2, end3 = 60.0, 30.0
         sizes3 = [1.0]
     else:
-        # DOFs (P2/P1/P1) with the default 0.1 mm corner fillets: coarse 16k (within ~1.2 % of the
-        # refined peak, docs/convergence.md), default 48k (the mesher's (0.25 mm, 1/128 mm)), ...
-        two_d = [("coarse", 0.5, 1 / 64), ("default", None, None), ("layers256", 0.25, 1 / 256), ("fine", 0.125, 1 / 256),
-                 ("finer", 0.0625, 1 / 512)]
+        # DOFs (P2/P1/P1, full strip) with the default 0.1 mm corner fillets: coarse 32k (within
+        # ~1.2 % of the refined peak, docs/convergence.md), default 48k (the mesher's 0.25 mm,
+        # 1/128 mm), then the refinements
+        two_d = [("coarse", 0.5, 1 / 64), ("default", None, None), ("layers256", 0.25, 1 / 256),
+                 ("fine", 0.125, 1 / 256), ("finer", 0.0625, 1 / 512)]
         end2, end3 = 600.0, 360.0
         # quarter model DOFs: 6k, 24k, 45k, then larger (groove size = min(size / 1.5, 0.5 mm))
         sizes3 = [1.0, 0.5, 0.35, 0.25, 0.18, 0.14]
@@ -417,9 +418,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="groovemorph benchmark (issue 7): one table, ours vs DOLFINx")
     ap.add_argument("--quick", action="store_true", help="tiny meshes and short end times (a smoke run)")
     ap.add_argument("--no-peer", action="store_true", help="skip the DOLFINx peer")
-    ap.add_argument("--2d-max-dofs", dest="max_dofs_2d", type=int, default=40000,
-                    help="run 2D meshes up to this many DOFs (default 40000: the default mesh and its "
-                         "1/256 mm layer refinement; 100000 adds the 78k mesh, 250000 the 213k one)")
+    ap.add_argument("--2d-max-dofs", dest="max_dofs_2d", type=int, default=60000,
+                    help="run 2D meshes up to this many DOFs (default 60000: with the rounded groove corners "
+                         "the coarse 32k and the default 48k mesh; larger values add the refinements)")
     ap.add_argument("--3d-max-dofs", dest="max_dofs_3d", type=int, default=30000,
                     help="run 3D resolutions up to this many DOFs (default 30000; ~250000 is the issue's target)")
     ap.add_argument("--symmetry-3d", default="quarter", choices=("none", "half", "quarter"),

@@ -1,5 +1,6 @@
 """``groovemorph design`` in-process on a synthetic strip-law cache (no simulation), plus one
 reduced-size slow test that builds a real coarse 2D law and verifies a curvature design."""
+import dataclasses
 import json
 import math
 
@@ -104,15 +105,14 @@ def test_curvature_design_loop_verified_by_simulation(tmp_path, capsys):
     coarse mesh (bulk 0.5 mm, first layer 1/32 mm, corners rounded with 0.2 mm), 100 s. The
     target is the law's curvature half-way between the gaps at 80 s; the verification run of
     the designed strip must land within 10 % (the issue's bar)."""
-    from groovemorph.inverse.strip_law import StripCache, StripSpec, build_strip_law
+    from groovemorph.inverse.strip_law import StripCache, StripSpec, build_strip_law, default_solver_settings
     from groovemorph.materials import preset
-    from groovemorph.solve.simulate import SolverSettings
 
     cache = tmp_path / "cache"
     common = ["--material", "pdms", "--thickness", "1.5mm", "--widths", "1mm", "--depths", "0.75mm",
               "--gaps", "1.5mm,4mm", "--law-end", "100 s", "--law-min-size", "0.03125mm",
               "--corner-radius", "0.2mm", "--cache", str(cache)]
-    settings = SolverSettings(dim=2, size=0.5, min_size=0.03125, frames=20, checkpoint_every=0)
+    settings = dataclasses.replace(default_solver_settings(), min_size=0.03125)   # what --law-min-size makes
     law = build_strip_law(StripSpec(preset("pdms"), 1.5, 100.0, corner_radius=0.2), (1.0,), (1.5, 4.0), (0.75,),
                           settings, StripCache(cache), log=lambda m: None)
     target = law.kappa(1.0, 2.75, 0.75, 80.0)

@@ -4,8 +4,9 @@ The demo trades some accuracy for speed, every choice measured on this strip (do
 "The demo"): a half model on a coarse graded section, groove corners rounded with 0.2 mm, 5 min
 in solvent then 5 min in air (the paper's Movie S2 runs longer; the bending peaks at ~2 min and
 the reversal ~2 min after the switch, so both fit), time-step tolerances 6x the defaults and
-a Newton tolerance of 1e-5 (about 1.5 min on one core of the 2-core reference machine). Its swelling peak lies within 1 % of the default settings' run
-of the same 0.2 mm-corner strip; `groovemorph simulate` is the tool for numbers.
+a Newton tolerance of 1e-5 (about 1.5 min on one core of the 2-core reference machine). Its
+swelling peak lies within 1 % of the default settings' run of the same 0.2 mm-corner strip;
+`groovemorph simulate` is the tool for numbers.
 """
 from __future__ import annotations
 

@@ -73,7 +73,6 @@ class GelProblem:
         self.dt = ngs.Parameter(1.0)
         self.damping = ngs.Parameter(0.0)  #: set to damping_value on stabilized retries
         self.damping_value = self._damping(disc.stabilization)
-        self.factorization = None  #: the Newton solver's reusable factorized Jacobian (newton.py)
         self.form = gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=disc.compile,
                               axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling,
                               mixed=disc.mixed, damping=self.damping)
@@ -86,10 +85,7 @@ class GelProblem:
 
     def stabilize(self, on: bool) -> bool:
         """Switch the viscous stabilization of the mechanics on or off; True if it is on."""
-        value = self.damping_value if on else 0.0
-        if value != self.damping.Get():
-            self.factorization = None  # the Jacobian changes
-        self.damping.Set(value)
+        self.damping.Set(self.damping_value if on else 0.0)
         return on and self.damping_value > 0
 
     def _damping(self, fraction: float) -> float:

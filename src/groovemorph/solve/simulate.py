@@ -128,9 +128,6 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
                 writer(t, st, force=(t >= end * (1 - 1e-12)))
                 if settings.checkpoint_every and st.step % settings.checkpoint_every == 0:
                     ckpt.save(out, recent, log.rows, problem.ndof, writer.frames)
-                    # a checkpoint is a restart point: drop the reusable Jacobian here too, so a
-                    # run resumed from it takes exactly the iterations of the uninterrupted one
-                    problem.factorization = None
             if bar is not None:
                 bar.update(round(t - bar.n, 6))
                 bar.set_postfix_str(f"dt={st.dt:.3g}s newton={st.newton_iterations} kappa={k:.4f}/mm")
@@ -152,7 +149,6 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "steps": state.step if state else 0,
         "newton_iterations": state.total_newton_iterations if state else 0,
         "rejected_steps": state.rejected if state else 0,
-        "jacobian_factorizations": state.total_factorizations if state else 0,
         "end_time_s": end, "reached_time_s": state.t if state else 0.0,
         "wall_time_s": time.perf_counter() - wall0,
         "design": _design_dict(design),

@@ -48,7 +48,6 @@ class State:
     error: float = 0.0               #: estimated local error of the step (1 = tolerance)
     dt_next: float = 0.0             #: the step the controller will try next [s]
     history: bool = True             #: the next step extrapolates from this and the previous state
-    total_factorizations: int = 0    #: Jacobians assembled and factorized so far
 
 
 def _quadratic(s0: State, s1: State, s2: State, t: float) -> np.ndarray:
@@ -100,7 +99,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
     else:
         state, prev = start, (previous if start.history else None)
         dt = start.dt_next or start.dt or dt
-    total_its, rejected, total_lu = state.total_newton_iterations, state.rejected, state.total_factorizations
+    total_its, rejected = state.total_newton_iterations, state.rejected
     prev2: State | None = previous2 if (start is not None and prev is not None and previous.history) else None
     while state.t < end_time * (1 - 1e-12):
         next_stop = min(s for s in stops if s > state.t * (1 + 1e-12) + 1e-12)
@@ -127,7 +126,6 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
                 stabilize(stabilized)
             x_new, rep = newton(problem, x_start, scales, settings.newton)
             total_its += rep.iterations
-            total_lu += rep.factorizations
             err = 0.0
             if rep.converged and prev is not None and state.dt > 0:
                 e = (dt / (dt + state.dt)) * (x_new - x_pred)
@@ -153,7 +151,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
                     f"(step {dt:.3g} s, {attempts} attempts): {reason}", time=state.t, reason=reason)
         # next step size from the error estimate (grow at most grow_max)
         grow = settings.grow_max if err == 0.0 else min(settings.grow_max, max(0.2, 0.9 / math.sqrt(max(err, 1e-12))))
-        if rep.factorizations > 6:  # a hard step (fresh Jacobians; cheap reused ones do not count)
+        if rep.iterations > 6:
             grow = min(grow, 1.0)
         dt_next = dt * grow
         prev2, prev = prev, state
@@ -161,6 +159,6 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
             dt_next = settings.dt_initial or first_t_d / 50.0  # a stage switch: restart small
             prev = prev2 = None
         state = State(t_new, dt, state.step + 1, x_new, rep.iterations, total_its, rejected, err, dt_next,
-                      history=prev is not None, total_factorizations=total_lu)
+                      history=prev is not None)
         yield state.t, state
         dt = dt_next
