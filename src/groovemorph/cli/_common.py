@@ -20,6 +20,38 @@ def quantity(kind: str, flag: str):
     return convert
 
 
+def threads_arg(text):
+    """argparse type: a thread count >= 1."""
+    import argparse
+
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"--threads must be a whole number >= 1, got {text!r}")
+    return n
+
+
+def free_cores(cap: int = 4) -> int:
+    """Cores this process may use, at most ``cap`` (assembly of 2D sections gains little beyond)."""
+    import os
+
+    try:
+        n = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        n = os.cpu_count() or 1
+    return max(1, min(cap, n))
+
+
+def add_run_options(p, default_threads: int = 1) -> None:
+    """--threads and --linear-solver of the commands that run one simulation."""
+    p.add_argument("--threads", type=threads_arg, default=default_threads,
+                   help=f"threads for assembly (default {default_threads}; a single run may use every free core)")
+    p.add_argument("--linear-solver", choices=("auto", "umfpack", "pardiso"), default="auto",
+                   help="sparse direct solver (default auto: MKL Pardiso when installed, else UMFPACK)")
+
+
 def add_kinds(parser, dest: str, kinds: dict, extra=None) -> None:
     """Sub-subcommands ("fit compression", "design helix"): ``kinds`` maps a name to
     (help, add_args(p), run(args)); ``extra(p, kind)`` adds options shared by the kinds."""

@@ -4,7 +4,9 @@ The demo trades some accuracy for speed, every choice measured on this strip (do
 "The demo"): a half model on a coarse graded section, groove corners rounded with 0.2 mm, 5 min
 in solvent then 5 min in air (the paper's Movie S2 runs longer; the bending peaks at ~2 min and
 the reversal ~2 min after the switch, so both fit), time-step tolerances 6x the defaults and
-a Newton tolerance of 1e-5 (about 1.5 min on one core of the 2-core reference machine). Its
+a Newton tolerance of 1e-5. On the 2-core reference machine it takes 57 s with both cores
+(assembly on 2 threads, UMFPACK) and 39 s with MKL Pardiso (``pip install groovemorph[pardiso]``);
+82 s on one core. Its
 swelling peak lies within 1 % of the default settings' run of the same 0.2 mm-corner strip;
 `groovemorph simulate` is the tool for numbers.
 """
@@ -22,7 +24,10 @@ DEMO_U_TOL, DEMO_JS_TOL, DEMO_NEWTON_TOL = 2.4e-2, 6e-2, 1e-5
 
 
 def add_args(p):
+    from ._common import add_run_options, free_cores
+
     p.add_argument("--out", default="groovemorph-demo", help="results folder (default ./groovemorph-demo)")
+    add_run_options(p, default_threads=free_cores())
     p.add_argument("--quiet", action="store_true")
     p.add_argument("--json", action="store_true")
 
@@ -57,7 +62,8 @@ def run(args) -> int:
     if not args.quiet:
         print(f"groovemorph demo: {design.name}: PDMS strip 25.5 x 5 x 2 mm, grooves 1.5 mm wide, 1.5 mm apart, "
               f"1 mm deep; {' then '.join(f'{s.kind} {s.duration:.0f} s' for s in design.protocol.stages)} "
-              f"(2D half model, coarse mesh: about 1.5 min)")
+              f"(2D half model, coarse mesh, {args.threads} thread(s): about a minute)")
     result = run_design(design, args.out, dim=2, size=DEMO_SIZE, min_size=DEMO_MIN_SIZE, quiet=args.quiet,
-                        stepping=demo_stepping())
+                        stepping=demo_stepping(), threads=args.threads,
+                        linear_solver=args.linear_solver)
     return report(result, as_json=args.json)

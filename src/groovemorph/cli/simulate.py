@@ -6,7 +6,7 @@ HELP = "simulate swelling/deswelling of a design; writes a results folder"
 
 
 def add_args(p):
-    from ._common import quantity
+    from ._common import add_run_options, quantity
 
     p.add_argument("design", help="design TOML file")
     p.add_argument("--out", required=True, help="results folder")
@@ -15,6 +15,7 @@ def add_args(p):
     p.add_argument("--min-size", type=quantity("length", "--min-size"), help="element size at exposed faces (2D)")
     p.add_argument("--end", type=quantity("time", "--end"), help="stop at this time (shortens the protocol)")
     p.add_argument("--resume", action="store_true", help="continue from the folder's last checkpoint")
+    add_run_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print summary.json")
 
@@ -25,5 +26,6 @@ def run(args) -> int:
 
     design = load(args.design)
     result = run_design(design, args.out, dim=args.dim, size=args.size, min_size=args.min_size,
-                        end=args.end, resume=args.resume, quiet=args.quiet)
+                        end=args.end, resume=args.resume, quiet=args.quiet,
+                        threads=args.threads, linear_solver=args.linear_solver)
     return report(result, as_json=args.json)

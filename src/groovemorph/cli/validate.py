@@ -13,6 +13,8 @@ DESCRIPTION = (
 
 
 def add_args(p):
+    from ._common import free_cores, threads_arg
+
     p.add_argument("--quick", action="store_true", help="reduced sizes: coarse 2D meshes, 2 values per sweep, no 3D")
     p.add_argument("--out", default="validation_out", help="output folder (default ./validation_out)")
     p.add_argument("--only", metavar="ID[,ID]", action="append",
@@ -22,6 +24,9 @@ def add_args(p):
                    help="rewrite DIR/validation.md from the stored rows (DIR/cache/cases.json), run nothing")
     p.add_argument("--keep-raw", action="store_true", help="keep the raw results folders in DIR/cache/raw")
     p.add_argument("--json", action="store_true", help="print the rows of this run as JSON")
+    p.add_argument("--threads", type=threads_arg, default=free_cores(),
+                   help=f"assembly threads per simulation (default: the free cores, here {free_cores()}); "
+                        "results agree to round-off whatever the count, so cached runs are reused")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
 
@@ -41,7 +46,7 @@ def run(args) -> int:
         return 0
     log = None if (args.quiet or args.json) else (lambda msg: print(msg, file=sys.stderr, flush=True))
     results, stored, md, ctx = run_validation(args.out, quick=args.quick, only=args.only, keep_raw=args.keep_raw,
-                                              log=log)
+                                              log=log, threads=args.threads)
     if args.json:
         from ._common import print_json
         from ..analysis.report import json_safe

@@ -14,6 +14,7 @@ instead of 835 iterations on the demo, 238 s instead of 221 s.
 """
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -50,12 +51,30 @@ class NewtonFailed(Exception):
     pass
 
 
+@contextlib.contextmanager
+def task_manager(threads: int):
+    """NGSolve's task manager with ``threads`` threads around a block (nothing for 1)."""
+    if threads <= 1:
+        yield
+        return
+    import ngsolve as ngs
+
+    ngs.SetNumThreads(threads)
+    with ngs.TaskManager():
+        yield
+
+
 def newton(problem, x: np.ndarray, scales: np.ndarray, settings: NewtonSettings = NewtonSettings()):
     """Solve the step equations starting from ``x`` (boundary values already set).
 
     Returns (x_new, NewtonReport); ``scales`` holds a typical magnitude per dof for the
-    increment test. ``x`` is not modified.
+    increment test. ``x`` is not modified. Runs on ``problem.disc.threads`` threads.
     """
+    with task_manager(problem.disc.threads):
+        return _newton(problem, x, scales, settings)
+
+
+def _newton(problem, x, scales, settings):
     form, fd = problem.form, problem.freedofs
     gvec = problem.gf.vec
     res = gvec.CreateVector()
@@ -79,7 +98,7 @@ def newton(problem, x: np.ndarray, scales: np.ndarray, settings: NewtonSettings 
         gvec.FV().NumPy()[:] = x
         form.AssembleLinearization(gvec)
         try:
-            inv = form.mat.Inverse(fd, inverse=problem.disc.linear_solver)
+            inv = problem.factorize()
         except Exception as exc:  # factorization breakdown
             return x, NewtonReport(False, it, tuple(history), f"linear solver failed: {exc}")
         dx = (inv * res).Evaluate().FV().NumPy().copy()

@@ -8,11 +8,13 @@ reaction (a free body), so the deformed shape is unaffected.
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import ngsolve as ngs
 import numpy as np
 
+from ..errors import GroovemorphError
 from ..materials import Material
 from ..physics.gel import as_made_potential
 from .forms import gel_forms, vertex_masses
@@ -24,7 +26,16 @@ class Discretization:
     #: compile coefficient functions: True = NGSolve Compile (free, ~2x faster assembly),
     #: "real" = C++ compilation (~30 s once, another ~2x; pays for long runs), False = none
     compile: bool | str = True
-    linear_solver: str = "umfpack"
+    #: sparse direct solver: "auto" = MKL Pardiso when MKL is installed (``pip install
+    #: groovemorph[pardiso]``, ~1 GB), else UMFPACK; or name one ("umfpack", "pardiso"). With
+    #: refactorization (see GelProblem.factorize) the demo took 39 s with Pardiso, 57 s with
+    #: UMFPACK (2 threads; identical steps and curvatures to 1e-12)
+    linear_solver: str = "auto"
+    #: threads of NGSolve's task manager during Newton (assembly and residuals run in parallel;
+    #: UMFPACK factorizes on one thread either way). On the 2-core machine 2 threads halved the
+    #: demo's assembly (0.086 -> 0.044 s); 1 (default) is right when processes share the cores
+    #: (tests, sweeps, benchmarks)
+    threads: int = 1
     #: evaluate the elastic part of Eq. 5, -K ln(J^e)/J^s, at the vertices with the mixing part
     #: (True, default) or at Gauss points (False: less mesh-dependent -- on the pasta strip the
     #: peak changed 18 % from h = 0.5 to 0.25 mm instead of 30 % -- but Newton stalled on a
@@ -42,6 +53,28 @@ class Discretization:
     stabilization: float = 1e-4
 
 
+@functools.cache
+def pardiso_available() -> bool:
+    """True when NGSolve can load MKL Pardiso (probed on a 1 x 1 matrix)."""
+    m = ngs.la.SparseMatrixd.CreateFromCOO([0], [0], [1.0], 1, 1)
+    try:
+        m.Inverse(inverse="pardiso")
+    except Exception:
+        return False
+    return True
+
+
+def resolve_linear_solver(name: str) -> str:
+    """The sparse direct solver a Discretization's ``linear_solver`` stands for."""
+    if name == "auto":
+        return "pardiso" if pardiso_available() else "umfpack"
+    if name == "pardiso" and not pardiso_available():
+        raise GroovemorphError("linear solver 'pardiso' needs MKL: pip install 'groovemorph[pardiso]' (or use 'umfpack')")
+    if name not in ("umfpack", "pardiso"):
+        raise GroovemorphError(f"unknown linear solver {name!r}: use auto, umfpack or pardiso")
+    return name
+
+
 class GelProblem:
     """NGSolve objects for a gel problem. ``vec`` methods move numpy copies in and out."""
 
@@ -50,6 +83,7 @@ class GelProblem:
         """``axisymmetric``: ``mesh`` is the (r, z) half-section of a body of revolution, its
         axis r = 0 named "axis" (u_r = 0 there, no flux)."""
         self.mesh, self.material, self.disc = mesh, material, disc
+        self.linear_solver = resolve_linear_solver(disc.linear_solver)  #: the one actually used
         self.dim = mesh.dim
         self.axisymmetric = axisymmetric
         if axisymmetric and self.dim != 2:
@@ -82,6 +116,22 @@ class GelProblem:
         self.range_u, self.range_mu, self.range_w = (self.X.Range(i) for i in range(3))
         self.range_p = self.X.Range(3) if disc.mixed else None
         self.exposed_vertices = self._boundary_vertices("exposed")
+        self._inverse = None
+
+    def factorize(self):
+        """The factorized Jacobian ``form.mat`` as assembled last. The sparsity pattern never
+        changes, so the first call analyses it and later calls only refactorize numerically
+        (NGSolve ``Update``: UMFPACK 0.082 instead of 0.104 s on the demo's 13.9k dofs, MKL
+        Pardiso 0.031 instead of 0.125 s). Raises what the linear solver raises."""
+        if self._inverse is None:
+            self._inverse = self.form.mat.Inverse(self.freedofs, inverse=self.linear_solver)
+            return self._inverse
+        try:
+            self._inverse.Update()
+        except Exception:
+            self._inverse = None  # a breakdown leaves the factorization unusable: analyse afresh next time
+            raise
+        return self._inverse
 
     def stabilize(self, on: bool) -> bool:
         """Switch the viscous stabilization of the mechanics on or off; True if it is on."""

@@ -153,7 +153,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "wall_time_s": time.perf_counter() - wall0,
         "design": _design_dict(design),
         "material": _material_dict(design.material),
-        "solver": settings_dict(settings),
+        "solver": {**settings_dict(settings), "linear_solver_used": problem.linear_solver},
         "version": __version__,
         "provenance": {"python": platform.python_version(), "ngsolve": _ngsolve_version(), "machine": platform.machine(),
                        "node": platform.node()},

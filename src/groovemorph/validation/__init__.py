@@ -19,9 +19,9 @@ def all_cases() -> list[Case]:
     return sorted(cases_strips.CASES + cases_disk_period.CASES + cases_3d.CASES, key=lambda c: c.order)
 
 
-def run_validation(out, quick: bool = False, only=None, keep_raw: bool = False, log=None):
+def run_validation(out, quick: bool = False, only=None, keep_raw: bool = False, log=None, threads: int = 1):
     """Run the (selected) cases into ``out``, update OUT/cache/cases.json and write the report.
-    Returns (results of this run [CaseResult], all stored rows {id: dict}, report path, Context)."""
+    ``threads``: assembly threads per simulation (not part of the cache key). Returns (results of this run [CaseResult], all stored rows {id: dict}, report path, Context)."""
     from pathlib import Path
 
     from .report import write_report
@@ -29,7 +29,7 @@ def run_validation(out, quick: bool = False, only=None, keep_raw: bool = False, 
 
     cases = all_cases()
     chosen = select(cases, only, quick)
-    ctx = Context(out, quick, keep_raw=keep_raw, log=log)
+    ctx = Context(out, quick, keep_raw=keep_raw, log=log, threads=threads)
     results = run_cases(chosen, ctx)
     stored = merge_results(Path(out) / "cache" / "cases.json", results, "quick" if quick else "full")
     md = write_report(out, cases, stored, header_note=_NOTE)

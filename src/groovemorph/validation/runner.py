@@ -89,8 +89,9 @@ def _mirror_x_ok(design) -> bool:
 class Context:
     """What a case's ``run`` gets: the mode, the output folder and cached simulations."""
 
-    def __init__(self, out, quick: bool, keep_raw: bool = False, log=None):
+    def __init__(self, out, quick: bool, keep_raw: bool = False, log=None, threads: int = 1):
         self.out = Path(out)
+        self.threads = threads    # assembly threads of every simulation; results agree to round-off
         self.quick = quick
         self.keep_raw = keep_raw
         self.cache = self.out / "cache"
@@ -153,6 +154,11 @@ class Context:
             return SolverSettings(dim=2, size=QUICK_SIZE, min_size=mins, frames=0, checkpoint_every=0)
         return SolverSettings(dim=2, frames=0, checkpoint_every=0)
 
+    def _threaded(self, settings):
+        """``settings`` on this context's threads (applied after the cache key is made)."""
+        disc = dataclasses.replace(settings.discretization, threads=self.threads)
+        return dataclasses.replace(settings, discretization=disc)
+
     # -- runs --------------------------------------------------------------------------
     def strip(self, design, label: str, half: bool = True, extract=None, frames: int = 0) -> dict:
         """2D plane-strain run of a strip with beta = 90 deg grooves, as a half model (x = L/2
@@ -172,7 +178,7 @@ class Context:
 
             raw = self.cache / "raw" / key if (extract is not None or self.keep_raw) else None
             try:
-                res = simulate(design, settings, out=raw)
+                res = simulate(design, self._threaded(settings), out=raw)
             except GroovemorphError as exc:
                 return {"status": "failed", "error": str(exc), "times": [], "curvature": [], "curvature_fit": [],
                         "summary": {}, "mesh": _mesh_text(settings, None, design)}
@@ -229,7 +235,7 @@ class Context:
 
             raw = self.cache / "raw" / key
             try:
-                res = simulate(design, settings, out=raw)
+                res = simulate(design, self._threaded(settings), out=raw)
             except GroovemorphError as exc:
                 return {"status": "failed", "error": str(exc), "times": [], "curvature": [], "summary": {},
                         "mesh": _mesh_text(settings, None, design)}

@@ -1,0 +1,85 @@
+"""The linear algebra under Newton: refactorization with a fixed sparsity pattern, threads and
+the choice of direct solver change nothing but round-off (cross-checks between two independent
+computations of the same quantity)."""
+import dataclasses
+
+import numpy as np
+import pytest
+
+from groovemorph.cli.demo import demo_design
+from groovemorph.design.model import shorten
+from groovemorph.errors import GroovemorphError
+from groovemorph.solve.problem import Discretization, GelProblem, pardiso_available, resolve_linear_solver
+from groovemorph.solve.simulate import SolverSettings, build_mesh, simulate
+
+SETTINGS = SolverSettings(dim=2, size=0.5, min_size=1 / 16, frames=1, checkpoint_every=0)
+
+
+@pytest.fixture(scope="module")
+def design():
+    """The demo strip (half model, 0.2 mm corners), first 60 s: the ramp, where steps are hardest."""
+    return shorten(demo_design(), 60.0)
+
+
+def _state(problem, scale):
+    """A deformed, partly swollen state: the as-made one plus ``scale`` times a fixed pattern."""
+    x = problem.initial_vector()
+    rng = np.random.default_rng(7)
+    u = slice(problem.range_u.start, problem.range_u.stop)
+    x[u] += scale * 1e-3 * rng.standard_normal(u.stop - u.start)
+    return x
+
+
+def _jacobian_solve(problem, x, fresh):
+    problem.gf.vec.FV().NumPy()[:] = x
+    problem.gf_old.vec.FV().NumPy()[:] = problem.initial_vector()
+    problem.form.AssembleLinearization(problem.gf.vec)
+    rhs = problem.gf.vec.CreateVector()
+    problem.form.Apply(problem.gf.vec, rhs)
+    if fresh:
+        inv = problem.form.mat.Inverse(problem.freedofs, inverse=problem.linear_solver)
+    else:
+        inv = problem.factorize()
+    return (inv * rhs).Evaluate().FV().NumPy().copy()
+
+
+def test_refactorization_solves_the_new_jacobian(design):
+    """Reference: a fresh factorization of the same Jacobian; tolerance 1e-10 relative. The
+    updated factorization must use the new matrix: the two states' increments differ by far more."""
+    problem = GelProblem(build_mesh(design, SETTINGS), design.material)
+    problem.dt.Set(1.0)
+    first = _jacobian_solve(problem, _state(problem, 1.0), fresh=False)   # analyses the pattern
+    updated = _jacobian_solve(problem, _state(problem, 3.0), fresh=False)  # numeric refactorization only
+    exact = _jacobian_solve(problem, _state(problem, 3.0), fresh=True)
+    assert np.linalg.norm(updated - exact) < 1e-10 * np.linalg.norm(exact)
+    assert np.linalg.norm(first - exact) > 1e-3 * np.linalg.norm(exact)
+
+
+def test_two_threads_reproduce_one(design):
+    """Reference: the single-threaded run; the threaded one takes the same steps and Newton
+    iterations and its curvature history agrees to 1e-8 relative (parallel assembly only
+    reorders sums)."""
+    one = simulate(design, SETTINGS)
+    two = simulate(design, dataclasses.replace(SETTINGS, discretization=Discretization(threads=2)))
+    assert one.ok and two.ok
+    assert (one.summary["steps"], one.summary["newton_iterations"]) == (two.summary["steps"], two.summary["newton_iterations"])
+    np.testing.assert_allclose(two.curvature, one.curvature, rtol=1e-8, atol=1e-8 * np.abs(one.curvature).max())
+
+
+@pytest.mark.skipif(not pardiso_available(), reason="MKL Pardiso not installed (pip install 'groovemorph[pardiso]')")
+def test_pardiso_reproduces_umfpack(design):
+    """Reference: the UMFPACK run; Pardiso's curvature history agrees to 1e-8 relative."""
+    um = simulate(design, dataclasses.replace(SETTINGS, discretization=Discretization(linear_solver="umfpack")))
+    pa = simulate(design, dataclasses.replace(SETTINGS, discretization=Discretization(linear_solver="pardiso")))
+    assert pa.summary["solver"]["linear_solver_used"] == "pardiso"
+    np.testing.assert_allclose(pa.curvature, um.curvature, rtol=1e-8, atol=1e-8 * np.abs(um.curvature).max())
+
+
+def test_linear_solver_names():
+    assert resolve_linear_solver("auto") == ("pardiso" if pardiso_available() else "umfpack")
+    assert resolve_linear_solver("umfpack") == "umfpack"
+    with pytest.raises(GroovemorphError, match="unknown linear solver"):
+        resolve_linear_solver("superlu")
+    if not pardiso_available():
+        with pytest.raises(GroovemorphError, match=r"pip install 'groovemorph\[pardiso\]'"):
+            resolve_linear_solver("pardiso")
