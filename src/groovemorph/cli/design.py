@@ -62,6 +62,9 @@ def _add_common(p, design=True):
     p.add_argument("--verify", action="store_true", help="simulate the design and report target vs achieved")
     p.add_argument("--correct", action="store_true", help="with --verify: one correction step when off by > 10 %%")
     p.add_argument("--verify-size", help="verification mesh bulk size (2D default: --law-size; 3D default 1 mm)")
+    from ._common import add_run_options, free_cores
+
+    add_run_options(p, default_threads=free_cores())  # of the verification runs
 
 
 def _length(text, flag):
@@ -144,10 +147,14 @@ def _verify_settings(args, law_settings, dim):
         if args.correct:
             raise GroovemorphError("--correct needs --verify")
         return None
+    from ..solve.problem import Discretization
+
+    disc = Discretization(threads=args.threads, linear_solver=args.linear_solver)  # round-off only
     if dim == 2:
         size = _length(args.verify_size, "--verify-size") or law_settings.size
-        return dataclasses.replace(law_settings, size=size, frames=60)
-    return SolverSettings(dim=3, size=_length(args.verify_size, "--verify-size") or 1.0, frames=12, checkpoint_every=0)
+        return dataclasses.replace(law_settings, size=size, frames=60, discretization=disc)
+    return SolverSettings(dim=3, size=_length(args.verify_size, "--verify-size") or 1.0, frames=12, checkpoint_every=0,
+                          discretization=disc)
 
 
 def _write(args, out, design, report) -> int:

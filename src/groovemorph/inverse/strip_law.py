@@ -135,11 +135,11 @@ def strip_design(spec: StripSpec, width: float, gap: float, depth: float, name: 
 
 
 def _inputs(spec, width, gap, depth, settings) -> dict:
-    from ..solve.simulate import settings_dict
+    from ..solve.simulate import key_settings_dict
 
     radius = effective_corner_radius(strip_design(spec, width, gap, depth))
     return {**spec.key_data(), "width_mm": _clean(width), "gap_mm": _clean(gap), "depth_mm": _clean(depth),
-            "corner_radius_mm": radius, "solver": settings_dict(settings)}
+            "corner_radius_mm": radius, "solver": key_settings_dict(settings)}
 
 
 def sample_key(spec: StripSpec, width: float, gap: float, depth: float, settings) -> str:
@@ -409,10 +409,10 @@ def build_strip_law(spec: StripSpec, widths, gaps, depths, settings=None, cache:
 
 def _write_law_file(law: StripLaw, cache: StripCache, settings) -> None:
     """law_<key>.json / .csv: the grid and its samples' peaks, one file per table."""
-    from ..solve.simulate import settings_dict
+    from ..solve.simulate import key_settings_dict
 
     head = {**law.spec.key_data(), "widths_mm": law.widths, "gaps_mm": law.gaps, "depths_mm": law.depths,
-            "solver": settings_dict(settings)}
+            "solver": key_settings_dict(settings)}
     key = hashlib.sha256(json.dumps(head, sort_keys=True).encode()).hexdigest()[:16]
     cache.path.mkdir(parents=True, exist_ok=True)
     data = {"format": "groovemorph-strip-law", "version": 1, "key": key, **head, "samples": law.rows()}

@@ -181,6 +181,10 @@ class GelProblem:
                 ref = hi[other] if on_plane else lo[other]
                 sel &= np.abs(pts[:, other] - ref) < tol
             idx = np.where(sel)[0]
+            if len(idx) < 2 and d == 3 and not on_plane:
+                # no straight bottom edge there (a ring, a sector touching y = min at one point):
+                # any two bottom vertices apart along axis_free do, with c found off their line
+                idx = np.where(bottom)[0]
             if len(idx) < 2:
                 raise ValueError("cannot place the rigid-motion supports: too few vertices on the bottom edge")
             return idx

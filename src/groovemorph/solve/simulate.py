@@ -75,6 +75,19 @@ def settings_dict(settings: SolverSettings) -> dict:
     return json.loads(json.dumps(dataclasses.asdict(settings), default=str))
 
 
+#: Discretization fields that change results by round-off only (tests/test_solve_linear.py)
+ROUNDOFF_ONLY = ("threads", "linear_solver")
+
+
+def key_settings_dict(settings: SolverSettings) -> dict:
+    """``settings_dict`` without the round-off-only fields: what cache keys of runs hash, so a
+    run made on two threads or with Pardiso is reused by one on one thread with UMFPACK."""
+    d = settings_dict(settings)
+    for name in ROUNDOFF_ONLY:
+        d["discretization"].pop(name, None)
+    return d
+
+
 def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=None, resume: bool = False,
              quiet: bool = True, mesh=None) -> Result:
     """Run the design's protocol and return the Result; with ``out``, write the results folder

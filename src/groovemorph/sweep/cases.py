@@ -115,11 +115,11 @@ def _digest(obj) -> str:
 def case_id(design, settings) -> str:
     """Stable id of (normalized design, solver settings); the design's name does not count."""
     from ..design import to_dict
-    from ..solve.simulate import settings_dict
+    from ..solve.simulate import key_settings_dict
 
     d = to_dict(design)
     d.pop("name", None)
-    return _digest({"design": d, "solver": settings_dict(settings)})
+    return _digest({"design": d, "solver": key_settings_dict(settings)})
 
 
 def expand(spec: SweepSpec) -> list[Case]:

@@ -262,9 +262,9 @@ class Context:
 
 
 def _settings_dict(settings) -> dict:
-    from ..solve.simulate import settings_dict
+    from ..solve.simulate import key_settings_dict
 
-    d = settings_dict(settings)
+    d = key_settings_dict(settings)
     d.pop("checkpoint_every", None)
     return d
 
