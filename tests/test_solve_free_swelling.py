@@ -53,3 +53,32 @@ def test_block_reaches_free_swelling_equilibrium(cube, name, end, mixed):
         p = st.x[prob.range_p.start:prob.range_p.stop]
         p_exact = -mat.shear_modulus * (eq.stretch ** 2 - 1)
         assert np.abs(p - p_exact).max() < 1e-6 * mat.shear_modulus
+
+
+def test_full_ring_swells_freely():
+    """A full annulus (no straight bottom edge: the rigid-motion supports fall back to bottom
+    vertices apart along x) swells freely: reference the analytic free-swelling state, 1e-6
+    relative on J^s, and the deformed ring is the as-made one stretched by lambda and moved
+    rigidly to 1e-6 of its outer radius -- supports that constrained the deformation would
+    leave stresses and a non-uniform J^s."""
+    from netgen.occ import Axes, Cylinder, Z
+
+    ax = Axes((0, 0, 0), Z)
+    body = Cylinder(ax, 5.0, 1.0) - Cylinder(ax, 3.0, 1.0)
+    body.faces.name = "exposed"
+    mesh = ngs.Mesh(OCCGeometry(body).GenerateMesh(maxh=1.5))
+    mat = PRESETS["pdms"]
+    prob = GelProblem(mesh, mat, Discretization())
+    end = 2e5
+    bc = boundary_potential(mat, Protocol((Stage("swell", end),)))
+    for _, st in run(prob, bc, end, StepSettings(dt_max=end / 10), thickness=1.0):
+        pass
+    eq = free_swelling(mat)
+    assert np.abs(prob.swelling_ratio(st.x) / eq.swelling_ratio - 1).max() < 1e-6
+    u, _, _ = prob.split(st.x)
+    a = eq.stretch * prob.vertex_points()
+    b = prob.vertex_points() + u
+    a, b = a - a.mean(axis=0), b - b.mean(axis=0)
+    w, _, vt = np.linalg.svd(b.T @ a)
+    rot = w @ vt  # best rotation a -> b: the supports may shift and turn the ring rigidly
+    assert np.abs(a @ rot.T - b).max() < 1e-6 * eq.stretch * 5.0
