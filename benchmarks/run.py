@@ -91,7 +91,7 @@ class _Timer:
 def _instrument_linear_solves():
     """Time every NGSolve matrix Inverse (factorization) and every application of an inverse
     (forward/back substitution) by wrapping BaseMatrix.Inverse: the returned inverse is a
-    Python BaseMatrix that times its Mult. Also times BilinearForm.AssembleLinearization
+    Python BaseMatrix that times its Mult and its Update (refactorization). Also times BilinearForm.AssembleLinearization
     (Jacobian assembly) and BilinearForm.Apply (residuals)."""
     import ngsolve as ngs
 
@@ -117,6 +117,12 @@ def _instrument_linear_solves():
 
         def CreateColVector(self):
             return self.inv.CreateColVector()
+
+        def Update(self):  # numeric refactorization (GelProblem.factorize)
+            t0 = time.perf_counter()
+            self.inv.Update()
+            timer.factor_s += time.perf_counter() - t0
+            timer.factorizations += 1
 
         def Mult(self, x, y):
             t0 = time.perf_counter()

@@ -211,7 +211,7 @@ def run_fig6(ctx) -> CaseResult:
             f"{100 * kstats.get('negative_fraction', float('nan')):.0f} % of the area negative")
     why = "K < 0: a saddle (curvatures of opposite sign along x and y)" if ok else "K is not negative: no saddle in our run"
     why += (f"; reduced to a {SADDLE_SIDE:g} mm square (quarter model; paper 30 mm), 0-{SADDLE_END:.0f} s; the other "
-            "Fig. 6 shapes (helices, wing, ring, twist) are not run by the suite on this machine")
+            "Fig. 6 shapes: rows fig6ab-developable and fig6c-twist")
     pngs = []
     if "K" in ex:
         pngs.append(plots.surface_map(ctx.out, "fig6_saddle_K.png", ex["points"], ex["triangles"], ex["K"],

@@ -26,6 +26,10 @@ END, GROOVE_SIZE = 240.0, 0.35      # s, mm
 DEVELOPABLE_RHO = 0.25               # |rho| below this: zero Gaussian curvature (6A/B)
 TWIST_RHO = -0.5                     # rho below this: negative Gaussian curvature (6C)
 MIN_BEND = 0.01                      # 1/mm: a patch flatter than this has no shape to classify
+#: patch radius [mm], one for every shape: small against the distance over which a cone's
+#: curvature changes (its apex, ~12 mm away on the wing), large enough for >= 12 mid-surface
+#: points on the coarse meshes (27-48 at 2 mm); rho at twice the radius is reported as well
+PATCH = 2.0
 
 
 def _mesh():
@@ -67,11 +71,11 @@ def twist_design():
 
 #: shape -> (design, figure, reference patch centre (x, y) [mm], patch radius [mm], label)
 SHAPES = {
-    "helix": (helix_design, "6A", (10.0, 2.5), 4.0, "pasta strip 20 x 5 mm, grooves at 45 deg"),
-    "wing": (wing_design, "6B", (7.0, 2.5), 4.0, "wing 30 x 10 mm, quarter model"),
-    "ring": (ring_design, "6B", (8.0 * math.cos(math.pi / 4), 8.0 * math.sin(math.pi / 4)), 2.0,
+    "helix": (helix_design, "6A", (10.0, 2.5), PATCH, "pasta strip 20 x 5 mm, grooves at 45 deg"),
+    "wing": (wing_design, "6B", (7.0, 2.5), PATCH, "wing 30 x 10 mm, quarter model"),
+    "ring": (ring_design, "6B", (8.0 * math.cos(math.pi / 4), 8.0 * math.sin(math.pi / 4)), PATCH,
              "ring r = 6-10 mm, four groups"),
-    "twist": (twist_design, "6C", (7.5, 3.0), 3.0, "twist strip 15 x 6 mm"),
+    "twist": (twist_design, "6C", (7.5, 3.0), PATCH, "twist strip 15 x 6 mm"),
 }
 
 
@@ -118,6 +122,7 @@ def _run_shapes(ctx, names):
         if run.get("status") == "ok" and "points" in ex:
             try:
                 fits[name] = patch_quadric(ex["points"], ex["ref"], centre, radius)
+                fits[name]["rho_twice_the_patch"] = patch_quadric(ex["points"], ex["ref"], centre, 2 * radius)["rho"]
             except ValueError as exc:
                 fits[name] = {"error": str(exc)}
     return runs, fits
@@ -136,7 +141,8 @@ def _picture(ctx, name, run):
 def _describe(name, f):
     if "error" in f:
         return f"{name}: {f['error']}"
-    return (f"{name}: k = {f['k_big_per_mm']:+.4f}, {f['k_small_per_mm']:+.4f} /mm, rho = {f['rho']:+.2f}")
+    return (f"{name}: k = {f['k_big_per_mm']:+.4f}, {f['k_small_per_mm']:+.4f} /mm, rho = {f['rho']:+.2f} "
+            f"({f['rho_twice_the_patch']:+.2f} on a {2 * PATCH:g} mm patch)")
 
 
 def _classify(case_id, names, claim_ok, ok_text, bad_text, ctx) -> CaseResult:
@@ -150,7 +156,8 @@ def _classify(case_id, names, claim_ok, ok_text, bad_text, ctx) -> CaseResult:
                                                        for n in missing),
                           why="the mid-surface patch could not be measured", runs=[_run_line(r) for r in runs.values()])
     verdict = {n: abs(fits[n]["k_big_per_mm"]) >= MIN_BEND and claim_ok(fits[n]["rho"]) for n in names}
-    ours = (f"patch quadric of the mid-surface at {END:.0f} s -- " + "; ".join(_describe(n, fits[n]) for n in names))
+    ours = (f"quadric of the mid-surface over a {PATCH:g} mm patch at {END:.0f} s -- "
+            + "; ".join(_describe(n, fits[n]) for n in names))
     ok = all(verdict.values())
     why = ok_text if ok else bad_text + ": " + ", ".join(n for n, v in verdict.items() if not v)
     why += (f"; reduced outlines (see runs), coarse tetrahedra (bulk {SIZE_3D:g} mm, grooves {GROOVE_SIZE:g} mm), "

@@ -13,8 +13,8 @@ NOT_COVERED = (
     "Fig. 2B measured curves, Fig. S2A/S3 photographs: the text gives no numbers, so only the stated trends are checked.",
     "Fig. 3C (simulated helix snapshots, gamma) and Fig. 3E/F (experiments): not compared.",
     "Fig. 4E/F (cut vs uncut sector: the cut one bends more): not run (3D, too expensive here).",
-    "Fig. 5 (rose, cup, frangipani) and Fig. 6A/6B/6C-twist (helices, wing, ring, twist): not run (3D, too "
-    "expensive on a 2-core machine); only the saddle is checked.",
+    "Fig. 5 (rose, cup, frangipani): not run (3D, too expensive on a 2-core machine). The Fig. 6 shapes run at "
+    "reduced size (rows fig6ab-developable, fig6-saddle, fig6c-twist).",
     "Collision and self-locking (Fig. S2A, S4) and the 20 % relaxation of cooked dough: our solver has no contact "
     "and no viscoplasticity.",
 )
