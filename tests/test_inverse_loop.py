@@ -67,3 +67,18 @@ def test_cone_correction_step(monkeypatch, tmp_path):
                                  results_dir=tmp_path, correct=True)
     assert rep["final"]["cone_angle"]["rel_error"] == pytest.approx(0.0, abs=1e-8)
     assert design.grooves[0].angular_period == pytest.approx(0.7 * A / math.tan(target.cone_angle), rel=1e-9)
+
+
+@pytest.mark.parametrize("achieved_deg,note", [(89.96, "is no cone"), (80.0, "correction step out of reach")])
+def test_cone_correction_that_cannot_be_made_keeps_the_first_run(monkeypatch, tmp_path, achieved_deg, note):
+    """A verified sector that curled into a cylinder (fit alpha -> 90 deg, as the coarse 3D run
+    of docs/inverse.md did) or a correction beyond the fabrication limits ends the loop with a
+    note: the first design and its comparison are reported, not lost to an error."""
+    law = fake_law(spec("pdms", 1.5), widths=(1.0,), gaps=(1.5, 3.0, 6.5), depths=(0.75,))
+    target = cone_target(12.0, 36.0, angle=math.radians(15.0))
+    monkeypatch.setattr(loop, "measure_cone", lambda design, settings, out: ({"cone_angle_fit_deg": achieved_deg}, RUN))
+    design, rep = loop.cone_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+                                 results_dir=tmp_path, correct=True)
+    assert note in rep["note"]
+    assert len(rep["iterations"]) == 1 and rep["chosen_iteration"] == 0 and not rep["within_tolerance"]
+    assert rep["final"]["cone_angle"]["achieved"] == pytest.approx(achieved_deg)

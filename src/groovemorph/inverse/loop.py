@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 
 from ..design.model import Protocol, Stage
+from ..errors import GroovemorphError
 from .cone import ConeTarget, design_cone
 from .curvature import solve_curvature
 from .helix import HelixTarget, design_helix
@@ -41,7 +42,9 @@ def curvature_loop(law: StripLaw, target: float, time: float | None, limits: Fab
               "limits": limits.to_dict(), "law": _law_info(law, cache), "iterations": []}
     scale, designs = 1.0, []
     for it in range(2 if correct else 1):
-        sol = solve_curvature(law, target / scale, time, limits, **fixed)
+        sol = _corrected(it, report, lambda: solve_curvature(law, target / scale, time, limits, **fixed))
+        if sol is None:
+            break
         design = strip_design(law.spec, sol.width, sol.gap, sol.depth, name=name, end_time=sol.time, half=False)
         entry = {"design": {**sol.to_dict(), "length_mm": design.sheet.outline.length}, "kappa_scale": scale}
         designs.append(design)
@@ -61,6 +64,18 @@ def curvature_loop(law: StripLaw, target: float, time: float | None, limits: Fab
             report["note"] = "no correction: the verified curvature has the wrong sign"
             break
     return _finish(report, designs, ["kappa_b"], tolerance)
+
+
+def _corrected(it, report, make):
+    """``make()`` for iteration ``it``; a correction (it > 0) that is out of reach ends the loop
+    with a note instead of an error, so the verified first design and its report are kept."""
+    try:
+        return make()
+    except GroovemorphError as exc:
+        if it == 0:
+            raise
+        report["note"] = f"correction step out of reach: {exc}"
+        return None
 
 
 def _finish(report, designs, names, tolerance):
@@ -86,7 +101,11 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
     scale, offset, designs = 1.0, 0.0, []
     pairs = [("pitch", "pitch_mm", "pitch_mm"), ("loops", "loops", "loops")]
     for it in range(2 if correct else 1):
-        design, sol, pred = design_helix(target, law, limits, time, strip_width, name, scale, offset, **fixed)
+        made = _corrected(it, report, lambda: design_helix(target, law, limits, time, strip_width, name, scale,
+                                                           offset, **fixed))
+        if made is None:
+            break
+        design, sol, pred = made
         beta = design.grooves[0].angle
         entry = {"design": {**sol.to_dict(), "groove_angle_deg": math.degrees(beta), "strip_width_mm": strip_width},
                  "prediction_eq1": pred, "kappa_scale": scale, "gamma_offset_deg": math.degrees(offset)}
@@ -107,6 +126,10 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
     return _finish(report, designs, ["pitch", "loops"], tolerance)
 
 
+#: a cone fit this close to 90 deg is a cylinder (apex at infinity): nothing to scale A(t) by
+DEGENERATE_CONE_DEG = 85.0
+
+
 def cone_loop(law: StripLaw, target: ConeTarget, time: float | None, limits: FabricationLimits, fixed: dict,
               verify_settings=None, results_dir=None, name: str = "cone_design", correct: bool = False,
               tolerance: float = TOLERANCE, cache=None, a_store=None):
@@ -118,7 +141,11 @@ def cone_loop(law: StripLaw, target: ConeTarget, time: float | None, limits: Fab
     pairs = [("cone_angle", "cone_angle_deg", "cone_angle_fit_deg"), ("height_centre", "height_mm", "height_centre_mm"),
              ("height_edge", "height_mm", "height_edge_mm")]
     for it in range(2 if correct else 1):
-        design, info = design_cone(target, law, limits, time, name, scale, a_store=a_store, **fixed)
+        made = _corrected(it, report, lambda: design_cone(target, law, limits, time, name, scale, a_store=a_store,
+                                                          **fixed))
+        if made is None:
+            break
+        design, info = made
         designs.append(design)
         entry = {"design": info}
         report["iterations"].append(entry)
@@ -131,6 +158,10 @@ def cone_loop(law: StripLaw, target: ConeTarget, time: float | None, limits: Fab
         a = achieved["cone_angle_fit_deg"]
         if not a:
             report["note"] = "no correction: the verification gave no cone fit"
+            break
+        if a >= DEGENERATE_CONE_DEG:
+            report["note"] = (f"no correction: the verified sector is no cone (fit alpha = {a:.1f} deg, the limit of a "
+                              "cylinder: it curls about an axis in its plane)")
             break
         scale = math.tan(math.radians(a)) / math.tan(target.cone_angle)   # achieved / model tan(alpha)
     return _finish(report, designs, ["cone_angle"], tolerance)

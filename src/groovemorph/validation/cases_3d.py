@@ -138,9 +138,17 @@ def run_fig4cd(ctx) -> CaseResult:
     ours = (f"at {t[i_end]:.0f} s: height centre {abs(hc[i_end]):.2f} mm, edge {abs(he[i_end]):.2f} mm, Eq. 6 "
             f"{h6[i_end]:.2f} mm (median |centre - Eq. 6| = {100 * rel_c:.0f} %); edge higher than centre: "
             f"{'yes' if edge_larger else 'no'}")
+    fit = cn.get("measures", {}).get("cone") or {}
+    if "alpha" in fit and np.any(keep):
+        a6 = math.degrees(math.asin(min(1.0, h6[i_end] / (CONE_RADII[1] - CONE_RADII[0]))))
+        ours += (f"; cone fit at {cn.get('time_s', t[i_end]):.0f} s: alpha = {abs(math.degrees(fit['alpha'])):.0f} deg "
+                 f"(rms {fit.get('rms', math.nan):.2f} mm) vs Eq. 5 {a6:.0f} deg")
+    more = bool(np.nanmedian(np.abs(hc[keep]) - h6[keep]) > 0) if np.any(keep) else False
     why = (f"centre height within {HEIGHT_TOL:.0%} of Eq. 6 (A(t) from the Fig. 4B strips)" if ok else
-           "heights differ from Eq. 6 by more than the tolerance: A(t) comes from 2D strips on their own mesh, the "
-           "sector runs on a coarse 3D mesh (stiffer, docs/convergence.md)")
+           f"the 3D sector bends {'more' if more else 'less'} than Eq. 6 with A(t) of the Fig. 4B strips. A(t) comes "
+           "from 2D strips with rounded groove corners (0.1 mm), the sector from a coarse 3D mesh with sharp ones "
+           "(a singularity that raises the bending, docs/convergence.md); Eq. 6 also takes the as-made radii, "
+           "while the swelling sheet grows")
     why += f"; sector reduced to {CONE_RADII[0]:g}-{CONE_RADII[1]:g} mm over {CONE_ANGLE_DEG:g} deg (paper: 12-36 mm, 180 deg)"
     png = plots.points_vs_model(ctx.out, "fig4d_cone_heights.png",
                                 [("centre (3D)", t[keep], np.abs(hc[keep])), ("edge (3D)", t[keep], np.abs(he[keep]))],

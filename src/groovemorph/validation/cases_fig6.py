@@ -79,6 +79,16 @@ SHAPES = {
 }
 
 
+#: what we suspect when a reduced shape does not show the paper's geometry (not tested)
+SUSPECTS = {
+    "ring": "reduced to a 4 mm wide annulus on a 2 mm sheet -- the paper's is 10 mm wide -- it is no thin sheet, "
+            "and its four quadrants, bending in alternating directions, constrain each other",
+    "wing": "the fan's curvature changes over the patch (apex ~12 mm away)",
+    "helix": "a 20 mm strip makes a fraction of a turn at 240 s",
+    "twist": "a 15 x 6 mm strip, 0-240 s of cooking",
+}
+
+
 def shape_picture(raw, design) -> dict:
     """Mid-surface of the last frame (deformed and reference points, triangles) and its
     pointwise Gaussian curvature."""
@@ -159,7 +169,8 @@ def _classify(case_id, names, claim_ok, ok_text, bad_text, ctx) -> CaseResult:
     ours = (f"quadric of the mid-surface over a {PATCH:g} mm patch at {END:.0f} s -- "
             + "; ".join(_describe(n, fits[n]) for n in names))
     ok = all(verdict.values())
-    why = ok_text if ok else bad_text + ": " + ", ".join(n for n, v in verdict.items() if not v)
+    why = ok_text if ok else bad_text + ": " + "; ".join(f"{n} ({SUSPECTS.get(n, 'no suspect named')})"
+                                                         for n, v in verdict.items() if not v)
     why += (f"; reduced outlines (see runs), coarse tetrahedra (bulk {SIZE_3D:g} mm, grooves {GROOVE_SIZE:g} mm), "
             f"0-{END:.0f} s of cooking (the paper's samples: 10-12 min)")
     pngs = [p for n in names for p in _picture(ctx, n, runs[n])]
