@@ -167,7 +167,8 @@ def _write(args, out, design, report) -> int:
     write_report(out.with_suffix(".design.json"), report)
     files = [str(out), str(out.with_suffix(".design.json"))]
     if "final" in report:
-        summary = {k: report[k] for k in ("kind", "target", "final", "within_tolerance", "tolerance", "chosen_iteration")}
+        summary = {k: report[k] for k in ("kind", "target", "final", "within_tolerance", "tolerance", "chosen_iteration",
+                                          "note") if k in report}
         summary["iterations"] = [{k: it.get(k) for k in ("design", "achieved", "comparison", "run")}
                                  for it in report["iterations"]]
         write_report(out.with_suffix(".verify.json"), summary)
@@ -201,6 +202,8 @@ def _write(args, out, design, report) -> int:
     if "final" in report:
         print(f"  within {100 * report['tolerance']:g} %: {'yes' if report['within_tolerance'] else 'NO'}"
               f" (run {report['chosen_iteration']} kept)")
+    if report.get("note"):
+        print(f"  note: {report['note']}")
     print("  wrote " + ", ".join(files))
     return 0
 
