@@ -5,8 +5,8 @@ The demo trades some accuracy for speed, every choice measured on this strip (do
 in solvent then 5 min in air (the paper's Movie S2 runs longer; the bending peaks at ~2 min and
 the reversal ~2 min after the switch, so both fit), time-step tolerances 6x the defaults and
 a Newton tolerance of 1e-5. On the 2-core reference machine it takes 57 s with both cores
-(assembly on 2 threads, UMFPACK) and 39 s with MKL Pardiso (``pip install groovemorph[pardiso]``);
-82 s on one core. Its
+(assembly on 2 threads, UMFPACK) and 39 s with MKL Pardiso (installed with groovemorph on x86_64);
+82 s with UMFPACK on one core. Its
 swelling peak lies within 1 % of the default settings' run of the same 0.2 mm-corner strip;
 `groovemorph simulate` is the tool for numbers.
 """
