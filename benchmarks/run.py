@@ -236,7 +236,11 @@ def child(spec_path: str, out_path: str) -> int:
     t0 = time.perf_counter()
     mesh = _mesh(case, design)
     mesh_s = time.perf_counter() - t0
-    result = simulate(design, SolverSettings(dim=case.dim, size=case.size, min_size=case.min_size), mesh=mesh)
+    from groovemorph.solve.problem import Discretization
+
+    disc = Discretization(threads=spec.get("ours_threads", 1), compile=spec.get("ours_compile", True))
+    result = simulate(design, SolverSettings(dim=case.dim, size=case.size, min_size=case.min_size,
+                                             discretization=disc), mesh=mesh)
     s = result.summary
     with open(work / "curvature.csv", "w", newline="") as fh:
         w = csv.writer(fh)
@@ -304,7 +308,8 @@ def _row(problem, **kw):
 def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
     work.mkdir(parents=True, exist_ok=True)
     spec = work / "spec.json"
-    spec.write_text(json.dumps({"case": asdict(case), "work": str(work)}))
+    spec.write_text(json.dumps({"case": asdict(case), "work": str(work), "ours_threads": args.ours_threads,
+                                "ours_compile": "real" if args.ours_compile == "real" else True}))
     res_path = work / "ours.json"
     rc, rss, cpu = _spawn([sys.executable, str(Path(__file__).resolve()), "--child", str(spec), str(res_path)],
                         work / "ours.log", env)
@@ -412,12 +417,13 @@ def table_markdown(rows) -> str:
     return "\n".join(out)
 
 
-def machine_line(threads) -> str:
+def machine_line(threads, ours_threads=1, ours_compile="true") -> str:
     import ngsolve
 
     return (f"{platform.node()} {platform.machine()}, {os.cpu_count()} cores (shared), "
             f"python {platform.python_version()}, NGSolve {ngsolve.__version__}, "
-            f"threads per process {threads or 'default'}, load average {os.getloadavg()[0]:.2f} at start")
+            f"threads per process {threads or 'default'} (ours: task manager {ours_threads}, compile {ours_compile}), "
+            f"load average {os.getloadavg()[0]:.2f} at start")
 
 
 def main(argv=None) -> int:
@@ -434,6 +440,11 @@ def main(argv=None) -> int:
     ap.add_argument("--only", help="comma-separated substrings of case names to run (e.g. pdms-2d-default)")
     ap.add_argument("--threads", type=int, default=1,
                     help="OMP/OpenBLAS/MKL threads per process (default 1: the machine is shared; 0 = leave unset)")
+    ap.add_argument("--ours-threads", type=int, default=1,
+                    help="NGSolve task-manager threads of our runs (default 1, like the single-process peer; "
+                         "2 = ours on both cores of the issue's 2-core machine)")
+    ap.add_argument("--ours-compile", choices=("true", "real"), default="true",
+                    help="our coefficient-function compilation: NGSolve Compile (default) or C++ ('real', ~30 s once)")
     ap.add_argument("--peer-predictor", action="store_true",
                     help="the peer starts Newton from the linear extrapolation, as ours (default: last state)")
     ap.add_argument("--out", help="folder for table.csv, table.md, table.txt and the per-case files")
@@ -445,7 +456,7 @@ def main(argv=None) -> int:
     env = _env(args.threads)
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="groovemorph-bench-"))
     out.mkdir(parents=True, exist_ok=True)
-    print(f"machine: {machine_line(args.threads)}", flush=True)
+    print(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile)}", flush=True)
     peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else peer_available(env)
     print(f"peer: {peer_msg}" if peer_ok else f"peer skipped: {peer_msg}", flush=True)
     rows = []
@@ -477,7 +488,7 @@ def main(argv=None) -> int:
     text = table_text(rows)
     print()
     print(text)
-    (out / "table.txt").write_text(f"machine: {machine_line(args.threads)}\n\n{text}\n")
+    (out / "table.txt").write_text(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile)}\n\n{text}\n")
     (out / "table.md").write_text(table_markdown(rows) + "\n")
     with open(out / "table.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=[k for _, k, _ in COLUMNS])
