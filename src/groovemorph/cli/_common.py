@@ -44,10 +44,15 @@ def free_cores(cap: int = 4) -> int:
     return max(1, min(cap, n))
 
 
+def add_threads_option(p, default: int = 1, scope: str = "a single run may use every free core") -> None:
+    """--threads: NGSolve task-manager threads for assembly (results agree to round-off)."""
+    p.add_argument("--threads", type=threads_arg, default=default,
+                   help=f"threads for assembly (default {default}; {scope})")
+
+
 def add_run_options(p, default_threads: int = 1) -> None:
     """--threads and --linear-solver of the commands that run one simulation."""
-    p.add_argument("--threads", type=threads_arg, default=default_threads,
-                   help=f"threads for assembly (default {default_threads}; a single run may use every free core)")
+    add_threads_option(p, default_threads)
     p.add_argument("--linear-solver", choices=("auto", "umfpack", "pardiso"), default="auto",
                    help="sparse direct solver (default auto: MKL Pardiso when installed, else UMFPACK)")
 

@@ -13,7 +13,7 @@ DESCRIPTION = (
 
 
 def add_args(p):
-    from ._common import free_cores, threads_arg
+    from ._common import add_threads_option, free_cores
 
     p.add_argument("--quick", action="store_true", help="reduced sizes: coarse 2D meshes, 2 values per sweep, no 3D")
     p.add_argument("--out", default="validation_out", help="output folder (default ./validation_out)")
@@ -24,9 +24,8 @@ def add_args(p):
                    help="rewrite DIR/validation.md from the stored rows (DIR/cache/cases.json), run nothing")
     p.add_argument("--keep-raw", action="store_true", help="keep the raw results folders in DIR/cache/raw")
     p.add_argument("--json", action="store_true", help="print the rows of this run as JSON")
-    p.add_argument("--threads", type=threads_arg, default=free_cores(),
-                   help=f"assembly threads per simulation (default: the free cores, here {free_cores()}); "
-                        "results agree to round-off whatever the count, so cached runs are reused")
+    add_threads_option(p, free_cores(), "per simulation: the free cores; results agree to round-off "
+                                         "whatever the count, so cached runs are reused")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
 
