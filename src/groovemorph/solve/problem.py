@@ -26,8 +26,8 @@ class Discretization:
     #: compile coefficient functions: True = NGSolve Compile (free, ~2x faster assembly),
     #: "real" = C++ compilation (~30 s once, another ~2x; pays for long runs), False = none
     compile: bool | str = True
-    #: sparse direct solver: "auto" = MKL Pardiso when MKL is installed (``pip install
-    #: groovemorph[pardiso]``, ~1 GB), else UMFPACK; or name one ("umfpack", "pardiso"). With
+    #: sparse direct solver: "auto" = MKL Pardiso when MKL loads (a dependency on x86_64, ~1 GB),
+    #: else UMFPACK; or name one ("umfpack", "pardiso"). With
     #: refactorization (see GelProblem.factorize) the demo took 39 s with Pardiso, 57 s with
     #: UMFPACK (2 threads; identical steps and curvatures to 1e-12)
     linear_solver: str = "auto"
