@@ -82,3 +82,57 @@ def test_cone_correction_that_cannot_be_made_keeps_the_first_run(monkeypatch, tm
     assert note in rep["note"]
     assert len(rep["iterations"]) == 1 and rep["chosen_iteration"] == 0 and not rep["within_tolerance"]
     assert rep["final"]["cone_angle"]["achieved"] == pytest.approx(achieved_deg)
+
+
+def test_correction_scale_is_exact_for_a_power_law():
+    """Reference: y = a m^b. One point: the through-origin secant (exact only for b = 1); two
+    points: the log-log secant recovers a and b, so the rescaled model hits the target to 1e-12.
+    A saturating measure (slope outside [0.2, 5]) falls back to the closest run's ratio."""
+    from groovemorph.inverse.verify import correction_scale
+
+    a, b, target = 2.2, 0.7, 1.0
+    y = lambda m: a * m ** b  # noqa: E731
+    assert correction_scale([(0.5, y(0.5))], target) == pytest.approx(y(0.5) / 0.5, rel=1e-12)
+    s = correction_scale([(0.5, y(0.5)), (0.3, y(0.3))], target)
+    assert y(target / s) == pytest.approx(target, rel=1e-12)
+    flat = [(0.5, 3.0), (0.3, 2.99)]                        # b ~ 0.006: saturated
+    assert correction_scale(flat, target) == pytest.approx(2.99 / 0.3, rel=1e-12)
+    with pytest.raises(Exception, match="positive and finite"):
+        correction_scale([(0.5, -1.0)], target)
+
+
+def test_cone_loop_with_several_corrections_converges_on_a_power_law_bias(monkeypatch, tmp_path):
+    """Achieved tan(alpha) = 1.5 (A / Delta theta)^0.8 (not proportional: one through-origin
+    step misses): the second correction (log-log secant through runs 0 and 1) is exact, so
+    run 2 hits the target to 1e-8 and is the one kept."""
+    law = fake_law(spec("pdms", 1.5), widths=(1.0,), gaps=(1.5, 3.0, 6.5), depths=(0.75,))
+    target = cone_target(12.0, 36.0, angle=math.radians(20.0))
+    A = law.a_table(1.0, 0.75).at(300.0)
+
+    def fake(design, settings, out):
+        m = A / design.grooves[0].angular_period
+        return {"cone_angle_fit_deg": math.degrees(math.atan(1.5 * m ** 0.8))}, RUN
+
+    monkeypatch.setattr(loop, "measure_cone", fake)
+    _, rep = loop.cone_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+                            results_dir=tmp_path, correct=3, tolerance=1e-9)
+    errs = [abs(i["comparison"]["cone_angle"]["rel_error"]) for i in rep["iterations"]]
+    assert len(errs) == 3 and errs[1] > 1e-4                # through-origin step: not exact for b != 1
+    assert errs[2] == pytest.approx(0.0, abs=1e-8)
+    assert rep["chosen_iteration"] == 2 and rep["within_tolerance"]
+
+
+def test_loop_stops_after_the_requested_number_of_corrections(monkeypatch, tmp_path):
+    law = fake_law()
+    calls = []
+
+    def fake(design, settings, out, time=None, half=True):
+        calls.append(out)
+        g = design.grooves[0]
+        return {"kappa_b_per_mm": 1.2 * law.kappa(g.width, g.gap, g.depth, time) ** 1.05}, RUN
+
+    monkeypatch.setattr(loop, "measure_curvature", fake)
+    _, rep = loop.curvature_loop(law, 0.012, 300.0, FabricationLimits(), {"width": 1.5, "depth": 1.0},
+                                 SolverSettings(), tmp_path, correct=2, tolerance=1e-12)
+    assert len(rep["iterations"]) == 3 == len(calls)
+    assert [c.name for c in calls] == ["iter_0", "iter_1", "iter_2"]

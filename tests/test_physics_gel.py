@@ -3,8 +3,9 @@ import numpy as np
 import pytest
 
 from groovemorph.materials import PRESETS
-from groovemorph.physics.gel import (as_made_potential, cauchy_stress, chemical_potential, first_piola,
-                                     free_energy, free_energy_F, free_swelling)
+from groovemorph.physics.gel import (as_made_potential, cauchy_stress, chemical_potential, elastic_energy,
+                                     elastic_potential, first_piola, free_energy, free_energy_F, free_swelling,
+                                     mixing_energy, mixing_potential)
 
 MATERIALS = list(PRESETS.values())
 
@@ -43,6 +44,20 @@ def test_chemical_potential_is_derivative_of_free_energy(mat):
         fd = (free_energy_F(mat, F, js + h) - free_energy_F(mat, F, js - h)) / (2 * h)
         mu = chemical_potential(mat, np.linalg.det(F), js)
         assert abs(mu - fd) <= 1e-7 * max(1.0, abs(mu))
+
+
+@pytest.mark.parametrize("mat", MATERIALS, ids=lambda m: m.name)
+def test_potential_parts_are_derivatives_of_their_energies(mat):
+    """The two parts of Eq. 5 the forms use separately: d(mixing)/dJ^s and d(elastic)/dJ^s;
+    reference: central differences, tolerance 1e-7 relative."""
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        F, js = random_state(rng)
+        J, I1, h = np.linalg.det(F), np.trace(F.T @ F), 1e-6 * js
+        fd_mix = (mixing_energy(mat, js + h) - mixing_energy(mat, js - h)) / (2 * h)
+        fd_el = (elastic_energy(mat, I1, J, js + h) - elastic_energy(mat, I1, J, js - h)) / (2 * h)
+        assert abs(mixing_potential(mat, js) - fd_mix) <= 1e-7 * max(1.0, abs(fd_mix))
+        assert abs(elastic_potential(mat, J, js) - fd_el) <= 1e-7 * max(1.0, abs(fd_el))
 
 
 @pytest.mark.parametrize("mat", MATERIALS, ids=lambda m: m.name)

@@ -8,7 +8,9 @@
 Every design reads (and if needed fills, with coarse 2D strip simulations) the strip-law
 cache (--cache, default $GROOVEMORPH_CACHE or ~/.cache/groovemorph/strip_law). ``--verify``
 runs the design (2D for a curvature, 3D for a helix or a cone) and writes target vs achieved
-to <out stem>.verify.json; ``--correct`` adds one correction step when off by > 10 %.
+to <out stem>.verify.json; ``--correct [N]`` adds up to N correction steps (default 1) while
+off by > 10 %. Finished verification runs in <out stem>_verify/iter_K are reused when the
+design and settings are the same (an interrupted loop resumes).
 """
 from __future__ import annotations
 
@@ -60,8 +62,11 @@ def _add_common(p, design=True):
     p.add_argument("--depth", help="hold the groove depth at this value")
     p.add_argument("--name", help="design name (default: the --out stem)")
     p.add_argument("--verify", action="store_true", help="simulate the design and report target vs achieved")
-    p.add_argument("--correct", action="store_true", help="with --verify: one correction step when off by > 10 %%")
+    p.add_argument("--correct", nargs="?", type=int, const=1, default=0, metavar="N",
+                   help="with --verify: up to N correction steps (default 1) while off by > 10 %%")
     p.add_argument("--verify-size", help="verification mesh bulk size (2D default: --law-size; 3D default 1 mm)")
+    p.add_argument("--verify-groove-size", help="3D verification mesh size in and around the grooves "
+                                                "(default 0.375 mm, as the validation's 3D runs)")
     from ._common import add_run_options, free_cores
 
     add_run_options(p, default_threads=free_cores())  # of the verification runs
@@ -143,6 +148,8 @@ def _verify_settings(args, law_settings, dim):
 
     from ..solve.simulate import SolverSettings
 
+    if args.correct < 0:
+        raise GroovemorphError(f"--correct {args.correct}: the number of correction steps must be >= 0")
     if not args.verify:
         if args.correct:
             raise GroovemorphError("--correct needs --verify")
@@ -155,6 +162,23 @@ def _verify_settings(args, law_settings, dim):
         return dataclasses.replace(law_settings, size=size, frames=60, discretization=disc)
     return SolverSettings(dim=3, size=_length(args.verify_size, "--verify-size") or 1.0, frames=12, checkpoint_every=0,
                           discretization=disc)
+
+
+#: 3D verification: element size in and around the grooves [mm] (validation.cases_3d.GROOVE_SIZE_3D)
+VERIFY_GROOVE_SIZE = 0.375
+
+
+def _verify_mesh(args):
+    """MeshSettings of 3D verification runs (written into the design file too, so that
+    ``groovemorph simulate DESIGN.toml --dim 3`` repeats the verification's mesh)."""
+    from ..design.model import MeshSettings
+
+    if not args.verify:
+        return None
+    size = _length(args.verify_groove_size, "--verify-groove-size") or VERIFY_GROOVE_SIZE
+    if not size > 0:
+        raise GroovemorphError(f"--verify-groove-size {args.verify_groove_size}: must be > 0")
+    return MeshSettings(groove_size=size)
 
 
 def _write(args, out, design, report) -> int:
@@ -197,8 +221,11 @@ def _write(args, out, design, report) -> int:
             continue
         parts = [f"{n} {c['achieved']:.4g} vs {c['target']:.4g} ({100 * c['rel_error']:+.1f} %)"
                  for n, c in i["comparison"].items() if c["achieved"] is not None and c["rel_error"] is not None]
-        print(f"  verified (run {k}, {i['run']['dim']}D, {i['run']['dofs']} dofs, {i['run']['wall_time_s']:.0f} s): "
-              + ", ".join(parts))
+        r, di = i["run"], i["design"]
+        knob = (f"Delta theta {di['angle_period_deg']:.4g} deg" if "angle_period_deg" in di else
+                f"g {di['gap_mm']:.4g} mm" + (f", beta {di['groove_angle_deg']:.4g} deg" if "groove_angle_deg" in di else ""))
+        print(f"  verified (run {k}: {knob}; {r['dim']}D, {r['dofs']} dofs, {r['wall_time_s']:.0f} s"
+              + (", reused" if r.get("reused") else "") + "): " + ", ".join(parts))
     if "final" in report:
         print(f"  within {100 * report['tolerance']:g} %: {'yes' if report['within_tolerance'] else 'NO'}"
               f" (run {report['chosen_iteration']} kept)")
@@ -244,7 +271,8 @@ def _run_helix(args) -> int:
     law, cache, settings = _law(args)
     design, report = helix_loop(law, target, _time(args.time), _limits(args), _fixed(args),
                                 parse(args.strip_width, "length", "--strip-width"), _verify_settings(args, settings, 3),
-                                out.parent / f"{out.stem}_verify", name, args.correct, cache=cache.path)
+                                out.parent / f"{out.stem}_verify", name, args.correct, cache=cache.path,
+                                mesh=_verify_mesh(args))
     return _write(args, out, design, report)
 
 
@@ -274,7 +302,7 @@ def _run_cone(args) -> int:
     store = Path(args.a_table) if args.a_table else cache.path / "A_tables.json"
     design, report = cone_loop(law, target, _time(args.time), _limits(args), _fixed(args, ("width", "depth")),
                                _verify_settings(args, settings, 3), out.parent / f"{out.stem}_verify", name,
-                               args.correct, cache=cache.path, a_store=store)
+                               args.correct, cache=cache.path, a_store=store, mesh=_verify_mesh(args))
     return _write(args, out, design, report)
 
 

@@ -1,6 +1,6 @@
 """The design loops behind ``groovemorph design``: target -> design (geometric model + strip
-law) -> optional verification by simulation -> optional one correction step (see
-:mod:`.verify`). Each returns (final design, JSON-ready report)."""
+law) -> optional verification by simulation -> optional correction steps (``correct``: how
+many; see :mod:`.verify`). Each returns (final design, JSON-ready report)."""
 from __future__ import annotations
 
 import dataclasses
@@ -14,7 +14,7 @@ from .curvature import solve_curvature
 from .helix import HelixTarget, design_helix
 from .limits import FabricationLimits
 from .strip_law import StripLaw, strip_design
-from .verify import TOLERANCE, compare, measure_cone, measure_curvature, measure_helix, within
+from .verify import TOLERANCE, compare, correction_scale, measure_cone, measure_curvature, measure_helix, within
 
 
 def _law_info(law: StripLaw, cache) -> dict:
@@ -33,15 +33,23 @@ def _best(iterations, names):
     return min(range(len(iterations)), key=lambda i: err(iterations[i]))
 
 
+def _steps(correct) -> int:
+    """Number of runs: 1 + the correction steps (``correct``: bool or int >= 0)."""
+    n = int(correct)
+    if n < 0:
+        raise GroovemorphError(f"correction steps: {correct!r} must be >= 0")
+    return 1 + n
+
+
 def curvature_loop(law: StripLaw, target: float, time: float | None, limits: FabricationLimits, fixed: dict,
-                   verify_settings=None, results_dir=None, name: str = "curvature_design", correct: bool = False,
+                   verify_settings=None, results_dir=None, name: str = "curvature_design", correct: int = 0,
                    half: bool = True, tolerance: float = TOLERANCE, cache=None):
     """A strip whose bending curvature is ``target`` [1/mm] at ``time`` [s] (None: at its
     peak). With ``verify_settings`` the design is run in 2D into ``results_dir``/iter_N."""
     report = {"kind": "curvature", "target": {"kappa_b_per_mm": target, "time_s": time, "at_peak": time is None},
               "limits": limits.to_dict(), "law": _law_info(law, cache), "iterations": []}
-    scale, designs = 1.0, []
-    for it in range(2 if correct else 1):
+    scale, designs, points, runs = 1.0, [], [], _steps(correct)
+    for it in range(runs):
         sol = _corrected(it, report, lambda: solve_curvature(law, target / scale, time, limits, **fixed))
         if sol is None:
             break
@@ -57,12 +65,13 @@ def curvature_loop(law: StripLaw, target: float, time: float | None, limits: Fab
                                           time=time, half=half)
         entry.update(achieved=achieved, run=run,
                      comparison=compare({"kappa": target}, achieved, [("kappa_b", "kappa", "kappa_b_per_mm")]))
-        if within(entry["comparison"], ["kappa_b"], tolerance) or not correct or it == 1:
+        if within(entry["comparison"], ["kappa_b"], tolerance) or it == runs - 1:
             break
-        scale = achieved["kappa_b_per_mm"] / sol.kappa   # achieved / law, near this design
-        if not scale > 0:
+        if not achieved["kappa_b_per_mm"] > 0:
             report["note"] = "no correction: the verified curvature has the wrong sign"
             break
+        points.append((sol.kappa, achieved["kappa_b_per_mm"]))   # (law, achieved) kappa_b
+        scale = correction_scale(points, target)
     return _finish(report, designs, ["kappa_b"], tolerance)
 
 
@@ -76,6 +85,10 @@ def _corrected(it, report, make):
             raise
         report["note"] = f"correction step out of reach: {exc}"
         return None
+
+
+def _with_mesh(design, mesh):
+    return design if mesh is None else dataclasses.replace(design, mesh=mesh)
 
 
 def _finish(report, designs, names, tolerance):
@@ -93,19 +106,21 @@ def _finish(report, designs, names, tolerance):
 
 def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: FabricationLimits, fixed: dict,
                strip_width: float = 5.0, verify_settings=None, results_dir=None, name: str = "helix_design",
-               correct: bool = False, tolerance: float = TOLERANCE, cache=None):
+               correct: int = 0, tolerance: float = TOLERANCE, cache=None, mesh=None):
     """A strip of ``target.length`` that coils into ``target.loops`` turns of ``target.pitch``
-    at ``time`` [s] (None: the predicted peak of its bending). Verification: 3D."""
+    at ``time`` [s] (None: the predicted peak of its bending). Verification: 3D, with the
+    design's mesh settings replaced by ``mesh`` (a MeshSettings) if given."""
     report = {"kind": "helix", "target": target.to_dict(), "limits": limits.to_dict(),
               "law": _law_info(law, cache), "iterations": []}
-    scale, offset, designs = 1.0, 0.0, []
+    scale, offset, designs, points, runs = 1.0, 0.0, [], [], _steps(correct)
     pairs = [("pitch", "pitch_mm", "pitch_mm"), ("loops", "loops", "loops")]
-    for it in range(2 if correct else 1):
+    for it in range(runs):
         made = _corrected(it, report, lambda: design_helix(target, law, limits, time, strip_width, name, scale,
                                                            offset, **fixed))
         if made is None:
             break
         design, sol, pred = made
+        design = _with_mesh(design, mesh)
         beta = design.grooves[0].angle
         entry = {"design": {**sol.to_dict(), "groove_angle_deg": math.degrees(beta), "strip_width_mm": strip_width},
                  "prediction_eq1": pred, "kappa_scale": scale, "gamma_offset_deg": math.degrees(offset)}
@@ -115,13 +130,14 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
             break
         achieved, run = measure_helix(design, verify_settings, Path(results_dir) / f"iter_{it}")
         entry.update(achieved=achieved, run=run, comparison=compare(target.to_dict(), achieved, pairs))
-        if within(entry["comparison"], ["pitch", "loops"], tolerance) or not correct or it == 1:
+        if within(entry["comparison"], ["pitch", "loops"], tolerance) or it == runs - 1:
             break
         k_ach, g_ach = achieved["kappa_b_per_mm"], achieved["helix_angle_deg"]
         if not (k_ach and k_ach > 0 and g_ach is not None):
             report["note"] = "no correction: the verification gave no usable helix fit"
             break
-        scale = k_ach / sol.kappa                       # achieved / law kappa_b
+        points.append((sol.kappa, k_ach))               # (law, achieved) kappa_b
+        scale = correction_scale(points, target.kappa_b)
         offset += math.radians(g_ach) - target.helix_angle
     return _finish(report, designs, ["pitch", "loops"], tolerance)
 
@@ -131,21 +147,24 @@ DEGENERATE_CONE_DEG = 85.0
 
 
 def cone_loop(law: StripLaw, target: ConeTarget, time: float | None, limits: FabricationLimits, fixed: dict,
-              verify_settings=None, results_dir=None, name: str = "cone_design", correct: bool = False,
-              tolerance: float = TOLERANCE, cache=None, a_store=None):
+              verify_settings=None, results_dir=None, name: str = "cone_design", correct: int = 0,
+              tolerance: float = TOLERANCE, cache=None, a_store=None, mesh=None):
     """An annulus sector that morphs into a frustum of ``target.cone_angle`` at ``time`` [s]
-    (None: the time of the largest A(t)). Verification: 3D, cone fit of the analysis."""
+    (None: the time of the largest A(t)). Verification: 3D, cone fit of the analysis, with
+    the design's mesh settings replaced by ``mesh`` (a MeshSettings) if given."""
     report = {"kind": "cone", "target": target.to_dict(), "limits": limits.to_dict(),
               "law": _law_info(law, cache), "A_store": None if a_store is None else str(a_store), "iterations": []}
-    scale, designs = 1.0, []
+    scale, designs, points, runs = 1.0, [], [], _steps(correct)
+    tan_target = math.tan(target.cone_angle)
     pairs = [("cone_angle", "cone_angle_deg", "cone_angle_fit_deg"), ("height_centre", "height_mm", "height_centre_mm"),
              ("height_edge", "height_mm", "height_edge_mm")]
-    for it in range(2 if correct else 1):
+    for it in range(runs):
         made = _corrected(it, report, lambda: design_cone(target, law, limits, time, name, scale, a_store=a_store,
                                                           **fixed))
         if made is None:
             break
         design, info = made
+        design = _with_mesh(design, mesh)
         designs.append(design)
         entry = {"design": info}
         report["iterations"].append(entry)
@@ -153,7 +172,7 @@ def cone_loop(law: StripLaw, target: ConeTarget, time: float | None, limits: Fab
             break
         achieved, run = measure_cone(design, verify_settings, Path(results_dir) / f"iter_{it}")
         entry.update(achieved=achieved, run=run, comparison=compare(target.to_dict(), achieved, pairs))
-        if within(entry["comparison"], ["cone_angle"], tolerance) or not correct or it == 1:
+        if within(entry["comparison"], ["cone_angle"], tolerance) or it == runs - 1:
             break
         a = achieved["cone_angle_fit_deg"]
         if not a:
@@ -163,6 +182,7 @@ def cone_loop(law: StripLaw, target: ConeTarget, time: float | None, limits: Fab
             report["note"] = (f"no correction: the verified sector is no cone (fit alpha = {a:.1f} deg, the limit of a "
                               "cylinder: it curls about an axis in its plane)")
             break
-        scale = math.tan(math.radians(a)) / math.tan(target.cone_angle)   # achieved / model tan(alpha)
+        points.append((tan_target / scale, math.tan(math.radians(a))))   # (law A / Delta theta, achieved) tan(alpha)
+        scale = correction_scale(points, tan_target)
     return _finish(report, designs, ["cone_angle"], tolerance)
 

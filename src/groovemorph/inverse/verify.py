@@ -2,13 +2,18 @@
 for a helix or a cone), measure the result with :mod:`groovemorph.analysis` exactly as
 ``groovemorph analyze`` does, and report target vs achieved with relative errors.
 
-One correction step (``correct=True``, taken when an error exceeds ``tolerance``, 10 % by
-default, the issue's bar): the first run gives the ratio c of achieved to predicted
-bending; assuming achieved = c x model near the design (a secant through the origin: for
-Eq. 2 and the gap, kappa ~ 1/(g + w)), the design is re-solved for target / c and run
-again. For a helix the helix angle gets its own offset (Fig. 3C: the simulated gamma is
-not pi/2 - beta): beta_1 = beta_0 + (gamma_0 - gamma_target). For a cone c = tan(alpha_0) /
-tan(alpha_model) rescales A(t) (Eq. 5).
+Correction steps (``correct=N``, taken while an error exceeds ``tolerance``, 10 % by
+default, the issue's bar): each run gives a pair (m, y) of the model's unscaled prediction
+m of the bending measure (kappa_b for a strip or a helix, tan(alpha) for a cone, Eq. 5) and
+the achieved y. The next design is re-solved for the m at which y = target
+(:func:`correction_scale`): after one run by the secant through the origin (y = c m, exact
+for a proportional bias; for Eq. 2 and the gap, kappa ~ 1/(g + w)), after two or more by
+the secant in log-log through the last two runs (y = a m^b, exact for a power law). For a
+helix the helix angle gets its own offset (Fig. 3C: the simulated gamma is not pi/2 - beta):
+beta_k+1 = beta_k + (gamma_k - gamma_target).
+
+A finished run in the results folder whose stored design and solver settings equal the ones
+asked for is reused, not recomputed (an interrupted design loop resumes).
 """
 from __future__ import annotations
 
@@ -16,6 +21,8 @@ import dataclasses
 import json
 import math
 from pathlib import Path
+
+import numpy as np
 
 from ..errors import GroovemorphError
 
@@ -28,21 +35,57 @@ def rel_error(achieved, target):
     return (achieved - target) / target if target else None
 
 
+def finished_run(design, settings, out) -> dict | None:
+    """summary.json of a finished (status ok) run of ``design`` with ``settings`` in ``out``,
+    or None: same design (as stored in summary.json), same solver settings up to the
+    round-off-only ones (threads, linear solver), same package version."""
+    from .. import __version__
+    from ..io.results import _clean
+    from ..solve.simulate import ROUNDOFF_ONLY, _design_dict, key_settings_dict
+
+    def plain(x):
+        return json.loads(json.dumps(_clean(x)))
+
+    f = Path(out) / "summary.json"
+    if not f.is_file():
+        return None
+    try:
+        s = json.loads(f.read_text())
+    except (OSError, ValueError):
+        return None
+    solver = {k: v for k, v in (s.get("solver") or {}).items() if k != "linear_solver_used"}
+    disc = dict(solver.get("discretization") or {})
+    for name in ROUNDOFF_ONLY:
+        disc.pop(name, None)
+    solver["discretization"] = disc
+    same = (s.get("status") == "ok" and s.get("version") == __version__
+            and s.get("design") == plain(_design_dict(design)) and solver == plain(key_settings_dict(settings)))
+    return s if same else None
+
+
 def _simulate(design, settings, out):
+    """Run ``design`` into ``out`` (or reuse a finished identical run there) and analyse it:
+    (summary, curvature history (t, kappa), analysis report, run info)."""
     from ..analysis.report import analyze_results
     from ..analysis.results import open_results
+    from ..io.results import read_curvature
     from ..solve.simulate import simulate
 
-    result = simulate(design, settings, out=out)
-    s = result.summary
-    rep = analyze_results(open_results(out), time=design.protocol.end_time)
+    s = finished_run(design, settings, out)
+    reused = s is not None
+    if reused:
+        t, k, _ = read_curvature(out)
+    else:
+        result = simulate(design, settings, out=out)
+        s, t, k = result.summary, result.times, result.curvature
     run = {"results": str(out), "status": s["status"], "error": s["error"], "dim": s["dim"], "dofs": s["dofs"],
            "steps": s["steps"], "reached_time_s": s["reached_time_s"], "wall_time_s": s["wall_time_s"],
-           "solver": s["solver"]}
+           "solver": s["solver"], "reused": reused}
     if s["status"] != "ok":
         raise GroovemorphError(f"verification run failed ({out}): {s['error']}")
+    rep = analyze_results(open_results(out), time=design.protocol.end_time)
     (Path(out) / "analysis.json").write_text(json.dumps(rep, indent=2))
-    return result, rep, run
+    return s, (np.atleast_1d(t), np.atleast_1d(k)), rep, run
 
 
 def measure_curvature(design, settings, out, time=None, half=True):
@@ -52,21 +95,21 @@ def measure_curvature(design, settings, out, time=None, half=True):
     from ..design.model import Symmetry
 
     run_design = dataclasses.replace(design, symmetry=Symmetry(x=bool(half)))
-    result, rep, run = _simulate(run_design, dataclasses.replace(settings, dim=2), out)
+    summary, (_, history), rep, run = _simulate(run_design, dataclasses.replace(settings, dim=2), out)
     sc = rep["measures"]["strip_curvature"]
     if time is None:
         kappa, t = sc["peak_curvature_per_mm"], sc["time_of_peak_s"]
-        per_step = result.summary["peak_curvature_per_mm"]
+        per_step = summary["peak_curvature_per_mm"]
     else:
         t, kappa = sc["time_s"][-1], sc["curvature_per_mm"][-1]
-        per_step = float(result.curvature[-1])
+        per_step = float(history[-1])
     return {"kappa_b_per_mm": kappa, "time_s": t, "kappa_b_per_step_per_mm": per_step,
             "half_model": bool(half)}, run
 
 
 def _measure_3d(design, settings, out, kind):
     """3D run of ``design``; the analysis's ``kind`` block ("helix", "cone") and the run."""
-    _, rep, run = _simulate(design, dataclasses.replace(settings, dim=3), out)
+    _, _, rep, run = _simulate(design, dataclasses.replace(settings, dim=3), out)
     block = rep["measures"].get(kind)
     if not block:
         raise GroovemorphError(f"verification: the analysis found no {kind} in {out}")
@@ -94,6 +137,28 @@ def measure_cone(design, settings, out):
             "height_centre_mm": None if m.get("height_centre") is None else abs(m["height_centre"]),
             "height_edge_mm": None if m.get("height_edge") is None else abs(m["height_edge"]),
             "fit_rms_mm": fit.get("rms")}, run
+
+
+def correction_scale(points, target: float) -> float:
+    """The factor s by which the next design's model must be scaled (the design is re-solved
+    for a model value target / s) so that the achieved measure hits ``target``, from
+    ``points`` = [(m, y), ...]: unscaled model prediction and achieved value of every run so
+    far (all > 0; module docstring). One point: s = y / m. Two or more: y = a m^b through the
+    last two, m* = (target / a)^(1/b), s = target / m*; a slope b outside [0.2, 5] (noise, a
+    measure that saturates) falls back to the through-origin secant of the run closest to the
+    target."""
+    pts = [(float(m), float(y)) for m, y in points]
+    if not pts or any(not (m > 0 and y > 0 and math.isfinite(m) and math.isfinite(y)) for m, y in pts):
+        raise GroovemorphError(f"correction: model and achieved values must be positive and finite, got {pts}")
+    closest = min(pts, key=lambda p: abs(math.log(p[1] / target)))
+    if len(pts) >= 2:
+        (m0, y0), (m1, y1) = pts[-2], pts[-1]
+        if m0 != m1:
+            b = math.log(y1 / y0) / math.log(m1 / m0)
+            if 0.2 <= b <= 5.0:
+                m_star = m1 * (target / y1) ** (1.0 / b)
+                return target / m_star
+    return closest[1] / closest[0]
 
 
 def compare(target: dict, achieved: dict, pairs) -> dict:

@@ -51,12 +51,17 @@ def free_energy_F(mat: Material, F, js):
     return free_energy(mat, np.trace(F.T @ F), np.linalg.det(F), js)
 
 
+def piola_from(mat: Material, F, FinvT, J, js, log=np.log):
+    """P = G (F - F^-T) + K ln(J/J^s) F^-T [MPa] from F, F^-T and J = det F: the one formula
+    behind :func:`first_piola` (numpy) and the NGSolve forms (pass ``log=ngs.log``). In plane
+    strain the 2 x 2 blocks are exact (F33 = 1)."""
+    return mat.shear_modulus * (F - FinvT) + mat.bulk_modulus * log(J / js) * FinvT
+
+
 def first_piola(mat: Material, F, js):
     """P = d psi / dF [MPa] (numpy, 3x3)."""
     F = np.asarray(F, dtype=float)
-    J = np.linalg.det(F)
-    FinvT = np.linalg.inv(F).T
-    return mat.shear_modulus * (F - FinvT) + mat.bulk_modulus * np.log(J / js) * FinvT
+    return piola_from(mat, F, np.linalg.inv(F).T, np.linalg.det(F), js)
 
 
 def cauchy_stress(mat: Material, F, js):
@@ -67,11 +72,20 @@ def cauchy_stress(mat: Material, F, js):
     return (mat.shear_modulus * (B - np.eye(3)) + mat.bulk_modulus * np.log(J / js) * np.eye(3)) / J
 
 
-def chemical_potential(mat: Material, J, js, log=np.log):
-    """mu~ = (mu - mu0)/Omega = d psi / d J^s [MPa] (Eq. 5)."""
+def mixing_potential(mat: Material, js, log=np.log):
+    """Flory-Huggins part of mu~: (R theta/Omega)[ln(1 - phi) + phi + chi phi^2] [MPa]."""
     phi = mat.phi0 / js
-    return (mat.rt_over_omega * (log(1.0 - phi) + phi + mat.chi * phi * phi)
-            - mat.bulk_modulus * log(J / js) / js)
+    return mat.rt_over_omega * (log(1.0 - phi) + phi + mat.chi * phi * phi)
+
+
+def elastic_potential(mat: Material, J, js, log=np.log):
+    """Elastic part of mu~: -K ln(J^e)/J^s [MPa]."""
+    return -mat.bulk_modulus * log(J / js) / js
+
+
+def chemical_potential(mat: Material, J, js, log=np.log):
+    """mu~ = (mu - mu0)/Omega = d psi / d J^s [MPa] (Eq. 5): mixing + elastic part."""
+    return mixing_potential(mat, js, log) + elastic_potential(mat, J, js, log)
 
 
 def as_made_potential(mat: Material) -> float:

@@ -10,8 +10,13 @@ Backward Euler from (u_n, w_n) to (u, mu~, w) over dt; test functions (v, q, r):
   solvent balance (Eq. 4) int (J^s - J^s_n)/dt q  [lumped]  +  int M Grad mu~ . Grad q  = 0
   constitutive (Eq. 5)    int (mu~ - dpsi/dJ^s(F, J^s)) r   [lumped]                  = 0
 
-with P = dpsi/dF and dpsi/dJ^s taken from the one free energy of physics.gel by NGSolve's
-symbolic differentiation, and the Piola mobility (Omega J_R = -M Grad mu~)
+with P = dpsi/dF and dpsi/dJ^s of the one free energy of physics.gel: in closed form
+(physics.gel.piola_from, mixing_potential, elastic_potential: checked against finite differences of the energy
+there, and against NGSolve's symbolic differentiation of it here, tests/test_solve_forms.py),
+or, for the axisymmetric and mixed variants, by symbolic differentiation of the energy. The
+closed form gives the same residual and Jacobian to round-off and assembles the Jacobian 30 %
+(2D) to 40 % (3D) faster: its expression tree is smaller for NGSolve's automatic
+linearization. The Piola mobility (Omega J_R = -M Grad mu~)
 
   M = D (J^s - phi0) / (R theta / Omega) C^-1,    from m = D c / (R theta), c = c_R / J.
 
@@ -26,7 +31,8 @@ from __future__ import annotations
 import ngsolve as ngs
 
 from ..materials import Material
-from ..physics.gel import elastic_energy, mixing_energy, network_energy
+from ..physics.gel import (elastic_energy, elastic_potential, mixing_energy, mixing_potential, network_energy,
+                           piola_from)
 
 
 def lumped(mesh) -> ngs.comp.DifferentialSymbol:
@@ -55,8 +61,11 @@ def swelling_ratio(material: Material, w):
 
 def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compile_cf: bool = False,
               axisymmetric: bool = False, lumped_coupling: bool = True, mixed: bool = False,
-              damping=None):
+              damping=None, closed_form: bool = True):
     """The nonlinear BilinearForm of one backward-Euler step (residual + exact linearization).
+
+    ``closed_form``: P and mu~ from their closed forms (module docstring; plane strain and 3D
+    without the mixed pressure); False: by NGSolve's symbolic differentiation of psi.
 
     ``axisymmetric``: a 2D mesh in (r, z) = (x, y) of a body of revolution; the hoop stretch
     F_thth = 1 + u_r / r joins the kinematics and every integral is weighted by r (per radian).
@@ -79,33 +88,18 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
         (u, mu, w), (v, q, r) = X.TnT()
     u_old, w_old = gf_old.components[0], gf_old.components[2]
     F, _, _ = kinematics(u, dim)
-    Fv = F.MakeVariable()
     js = swelling_ratio(material, w)
-    jsv = js.MakeVariable()
+    weight = lumped_weight = 1.0
+    if closed_form and not (axisymmetric or mixed):
+        J = ngs.Det(F)
+        P = piola_from(material, F, ngs.Inv(F).trans, J, js, log=ngs.log)
+        mu_mix = mixing_potential(material, js, log=ngs.log)            # Eq. 5, two parts
+        mu_el = elastic_potential(material, J, js, log=ngs.log)
+    else:
+        P, mu_mix, mu_el, extra = _differentiated(material, F, js, dim, mesh, u, axisymmetric,
+                                                  p if mixed else None)
     if axisymmetric:
-        radius = ngs.x
-        # hoop stretch; on the axis (lumped terms are evaluated at vertices) its limit F_rr
-        eps = 1e-9 * max(abs(p[0]) for p in (v.point for v in mesh.vertices)) or 1e-12
-        safe_r = ngs.IfPos(radius - eps, radius, 1.0)
-        hoop = ngs.IfPos(radius - eps, 1.0 + u[0] / safe_r, 1.0 + ngs.Grad(u)[0, 0]).MakeVariable()
-        I1 = ngs.InnerProduct(Fv, Fv) + hoop * hoop
-        jac = ngs.Det(Fv) * hoop
-        centroid_r = ngs.GridFunction(ngs.L2(mesh, order=0))
-        centroid_r.Set(ngs.x)
-        weight, lumped_weight = radius, centroid_r
-    else:
-        I1 = ngs.InnerProduct(Fv, Fv) + (1.0 if dim == 2 else 0.0)
-        jac = ngs.Det(Fv)
-        weight = lumped_weight = 1.0
-    if mixed:
-        pv = p.MakeVariable()
-        psi_el = (network_energy(material, I1, jac, log=ngs.log)
-                  + pv * ngs.log(jac / jsv) - pv * pv / (2.0 * material.bulk_modulus))
-    else:
-        psi_el = elastic_energy(material, I1, jac, jsv, log=ngs.log)
-    psi_mix = mixing_energy(material, jsv, log=ngs.log)
-    P = psi_el.Diff(Fv)
-    mu_mix, mu_el = psi_mix.Diff(jsv), psi_el.Diff(jsv)
+        weight, lumped_weight = extra["weight"], extra["lumped_weight"]
     C = F.trans * F
     mobility = material.diffusivity * (js - material.phi0) / material.rt_over_omega
     flux_term = mobility * ngs.InnerProduct(ngs.Inv(C) * ngs.Grad(mu), ngs.Grad(q))
@@ -117,7 +111,7 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     dxl = lumped(mesh)
     mech = ngs.InnerProduct(P, ngs.Grad(v))
     if axisymmetric:
-        mech = mech + psi_el.Diff(hoop) * v[0] / safe_r
+        mech = mech + extra["hoop_stress"] * v[0] / extra["safe_r"]
     a += c(mech * weight) * ngs.dx
     a += c((js - swelling_ratio(material, w_old)) / dt * q * lumped_weight) * dxl
     a += c(flux_term * weight) * ngs.dx
@@ -131,8 +125,41 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     if damping is not None:
         a += c(damping / dt * ngs.InnerProduct(u - u_old, v) * weight) * ngs.dx
     if mixed:  # p = K ln J^e, weakly (Gauss points)
-        a += c(psi_el.Diff(pv) * s * weight) * ngs.dx
+        a += c(extra["pressure_equation"] * s * weight) * ngs.dx
     return a
+
+
+def _differentiated(material, F, js, dim, mesh, u, axisymmetric, p):
+    """P, the mixing and elastic parts of mu~ (and what the axisymmetric/mixed terms need) by
+    NGSolve's symbolic differentiation of psi (physics.gel) with respect to F and J^s."""
+    Fv = F.MakeVariable()
+    jsv = js.MakeVariable()
+    extra = {}
+    if axisymmetric:
+        radius = ngs.x
+        # hoop stretch; on the axis (lumped terms are evaluated at vertices) its limit F_rr
+        eps = 1e-9 * max(abs(pt[0]) for pt in (v.point for v in mesh.vertices)) or 1e-12
+        safe_r = ngs.IfPos(radius - eps, radius, 1.0)
+        hoop = ngs.IfPos(radius - eps, 1.0 + u[0] / safe_r, 1.0 + ngs.Grad(u)[0, 0]).MakeVariable()
+        I1 = ngs.InnerProduct(Fv, Fv) + hoop * hoop
+        jac = ngs.Det(Fv) * hoop
+        centroid_r = ngs.GridFunction(ngs.L2(mesh, order=0))
+        centroid_r.Set(ngs.x)
+        extra.update(weight=radius, lumped_weight=centroid_r, safe_r=safe_r)
+    else:
+        I1 = ngs.InnerProduct(Fv, Fv) + (1.0 if dim == 2 else 0.0)
+        jac = ngs.Det(Fv)
+    if p is not None:
+        pv = p.MakeVariable()
+        psi_el = (network_energy(material, I1, jac, log=ngs.log)
+                  + pv * ngs.log(jac / jsv) - pv * pv / (2.0 * material.bulk_modulus))
+        extra["pressure_equation"] = psi_el.Diff(pv)
+    else:
+        psi_el = elastic_energy(material, I1, jac, jsv, log=ngs.log)
+    if axisymmetric:
+        extra["hoop_stress"] = psi_el.Diff(hoop)
+    psi_mix = mixing_energy(material, jsv, log=ngs.log)
+    return psi_el.Diff(Fv), psi_mix.Diff(jsv), psi_el.Diff(jsv), extra
 
 
 def vertex_masses(X, axisymmetric: bool = False) -> "np.ndarray":

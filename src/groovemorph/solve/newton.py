@@ -10,7 +10,12 @@ next iteration (one residual evaluation per iteration instead of two).
 
 Measured and not adopted (docs/convergence.md, "The demo"): reusing factorized Jacobians
 across iterations and steps (modified Newton): 590 instead of 835 factorizations but 1827
-instead of 835 iterations on the demo, 238 s instead of 221 s.
+instead of 835 iterations on the demo, 238 s instead of 221 s. Also stopping on the
+contraction estimate theta/(1 - theta)|dx_k| < tol (Deuflhard; Hairer & Wanner II, IV.8),
+theta = |dx_k|/|dx_k-1|: on the demo mesh, default stepping, 0-300 s swell, 278 -> 277
+iterations at tol 1e-7 (the second increment is rarely 1e-2 of the first: the start is
+already close and the first two iterations contract only ~0.1), 263 at tol 1e-6 (-5 %,
+balance error 1.5e-10), 240 at 1e-5 (balance error 3e-7, beyond the 1e-8 the tests hold).
 """
 from __future__ import annotations
 
@@ -45,6 +50,7 @@ class NewtonReport:
     iterations: int
     residuals: tuple[float, ...] = field(default=())
     reason: str = ""
+    increments: tuple[float, ...] = field(default=())   #: largest scaled increment per iteration
 
 
 class NewtonFailed(Exception):
@@ -94,6 +100,7 @@ def _newton(problem, x, scales, settings):
     if not np.isfinite(r0):
         return x, NewtonReport(False, 0, (r0,), "residual of the initial guess is not finite")
     history = [r0]
+    incs = []
     for it in range(1, settings.max_iterations + 1):
         gvec.FV().NumPy()[:] = x
         form.AssembleLinearization(gvec)
@@ -120,8 +127,9 @@ def _newton(problem, x, scales, settings):
             residual_norm(x)  # ``res`` must hold R(x), the right-hand side of the next iteration
         history.append(r_new)
         inc = alpha * np.max(np.abs(dx) / scales)
+        incs.append(float(inc))
         stagnated = r_new <= floor and r_new > 0.5 * history[-2]
         if alpha == 1.0 and (inc < settings.tol or r_new <= settings.rtol * r0 or stagnated):
-            return x, NewtonReport(True, it, tuple(history))
-    return x, NewtonReport(False, settings.max_iterations, tuple(history),
+            return x, NewtonReport(True, it, tuple(history), increments=tuple(incs))
+    return x, NewtonReport(False, settings.max_iterations, tuple(history), increments=tuple(incs), reason=
                            f"no convergence in {settings.max_iterations} iterations (residual {history[-1]:.3g}, started {r0:.3g})")

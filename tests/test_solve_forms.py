@@ -1,0 +1,56 @@
+"""The step equations built from the closed-form P and mu~ (physics.gel.piola_from,
+mixing_potential, elastic_potential; the default) against the ones NGSolve derives by
+symbolic differentiation of the free energy: two independent computations of the same
+residual and Jacobian. Reference: agreement to round-off (1e-12 relative) at a perturbed,
+swollen state, in plane strain and 3D, with both placements of the elastic coupling."""
+import numpy as np
+import ngsolve as ngs
+import pytest
+import scipy.sparse as sp
+
+from groovemorph.inverse.strip_law import StripSpec, strip_design
+from groovemorph.materials import preset
+from groovemorph.solve.forms import gel_forms
+from groovemorph.solve.problem import Discretization, GelProblem
+from groovemorph.solve.simulate import SolverSettings, build_mesh
+
+
+def _mesh(dim):
+    """A two-groove PDMS strip (2D section, or 3D solid 2 mm wide), coarse."""
+    sp_ = StripSpec(material=preset("pdms"), thickness=1.5, end_time=10.0, n_grooves=2, strip_width=2.0)
+    design = strip_design(sp_, 1.0, 1.5, 0.75, name="forms", half=False)
+    return build_mesh(design, SolverSettings(dim=dim, size=0.5 if dim == 2 else 1.0, min_size=0.125 if dim == 2 else None))
+
+
+def _csr(m):
+    rows, cols, vals = m.COO()
+    return sp.csr_matrix((np.array(vals), (np.array(rows), np.array(cols))), shape=(m.height, m.width))
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("lumped", [True, False])
+def test_closed_form_equals_symbolic_derivative(dim, lumped):
+    mat = preset("pdms")
+    mesh = _mesh(dim)
+    pb = GelProblem(mesh, mat, Discretization(lumped_coupling=lumped))
+    rng = np.random.default_rng(7)
+    x = pb.initial_vector()
+    for rg, amp in ((pb.range_u, 1e-3), (pb.range_mu, 0.1), (pb.range_w, 0.3)):
+        x[rg.start:rg.stop] += amp * rng.random(rg.stop - rg.start)
+    pb.gf_old.vec.FV().NumPy()[:] = pb.initial_vector()
+    pb.dt.Set(3.0)
+    pb.damping.Set(1e-3)
+    forms = [gel_forms(pb.X, mat, pb.gf_old, pb.dt, dim, compile_cf=True, lumped_coupling=lumped,
+                       damping=pb.damping, closed_form=cf) for cf in (True, False)]
+    g = pb.gf.vec
+    g.FV().NumPy()[:] = x
+    res, mats = [], []
+    for a in forms:
+        r = g.CreateVector()
+        a.Apply(g, r)
+        res.append(r.FV().NumPy().copy())
+        a.AssembleLinearization(g)
+        mats.append(_csr(a.mat))
+    assert np.all(np.isfinite(res[0])) and np.linalg.norm(res[0]) > 0
+    assert np.linalg.norm(res[0] - res[1]) <= 1e-12 * np.linalg.norm(res[1])
+    assert sp.linalg.norm(mats[0] - mats[1]) <= 1e-12 * sp.linalg.norm(mats[1])
