@@ -87,7 +87,9 @@ def test_cone_correction_that_cannot_be_made_keeps_the_first_run(monkeypatch, tm
 def test_correction_scale_is_exact_for_a_power_law():
     """Reference: y = a m^b. One point: the through-origin secant (exact only for b = 1); two
     points: the log-log secant recovers a and b, so the rescaled model hits the target to 1e-12.
-    A saturating measure (slope outside [0.2, 5]) falls back to the closest run's ratio."""
+    A measure that saturates or responds against the model (slope outside [0.2, 5]; as the 3D
+    cone of docs/inverse.md did) falls back to the last run's ratio, which moves the design on
+    instead of repeating one already run."""
     from groovemorph.inverse.verify import correction_scale
 
     a, b, target = 2.2, 0.7, 1.0
@@ -97,6 +99,9 @@ def test_correction_scale_is_exact_for_a_power_law():
     assert y(target / s) == pytest.approx(target, rel=1e-12)
     flat = [(0.5, 3.0), (0.3, 2.99)]                        # b ~ 0.006: saturated
     assert correction_scale(flat, target) == pytest.approx(2.99 / 0.3, rel=1e-12)
+    against = [(1.0, 1.43), (0.7, 1.61)]                    # b < 0: less model, more achieved
+    s = correction_scale(against, target)
+    assert s == pytest.approx(1.61 / 0.7, rel=1e-12) and target / s < 0.7  # further than run 1
     with pytest.raises(Exception, match="positive and finite"):
         correction_scale([(0.5, -1.0)], target)
 

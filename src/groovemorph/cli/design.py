@@ -226,6 +226,9 @@ def _write(args, out, design, report) -> int:
                 f"g {di['gap_mm']:.4g} mm" + (f", beta {di['groove_angle_deg']:.4g} deg" if "groove_angle_deg" in di else ""))
         print(f"  verified (run {k}: {knob}; {r['dim']}D, {r['dofs']} dofs, {r['wall_time_s']:.0f} s"
               + (", reused" if r.get("reused") else "") + "): " + ", ".join(parts))
+        if (i.get("achieved") or {}).get("outer_rim"):
+            print(f"    signed cone angle {i['achieved']['cone_angle_fit_signed_deg']:+.4g} deg: outer rim "
+                  f"{i['achieved']['outer_rim']} (fit rms {i['achieved']['fit_rms_mm']:.3g} mm)")
     if "final" in report:
         print(f"  within {100 * report['tolerance']:g} %: {'yes' if report['within_tolerance'] else 'NO'}"
               f" (run {report['chosen_iteration']} kept)")

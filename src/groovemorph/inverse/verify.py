@@ -132,7 +132,12 @@ def measure_cone(design, settings, out):
     m = cn["measures"]
     fit = m.get("cone") or {}
     deg = lambda a: None if a is None else abs(math.degrees(a))  # noqa: E731
-    return {"time_s": cn["time_s"], "cone_angle_fit_deg": deg(fit.get("alpha")),
+    a = fit.get("alpha")
+    # the target is an angle magnitude; the sign says which way the sector went (analysis.cone:
+    # > 0 when the outer rim rises towards the grooved top face)
+    return {"time_s": cn["time_s"], "cone_angle_fit_deg": deg(a),
+            "cone_angle_fit_signed_deg": None if a is None else math.degrees(a),
+            "outer_rim": None if not a else ("towards the grooved face" if a > 0 else "away from the grooved face"),
             "cone_angle_centre_deg": deg(m.get("alpha_centre")), "cone_angle_edge_deg": deg(m.get("alpha_edge")),
             "height_centre_mm": None if m.get("height_centre") is None else abs(m["height_centre"]),
             "height_edge_mm": None if m.get("height_edge") is None else abs(m["height_edge"]),
@@ -144,13 +149,13 @@ def correction_scale(points, target: float) -> float:
     for a model value target / s) so that the achieved measure hits ``target``, from
     ``points`` = [(m, y), ...]: unscaled model prediction and achieved value of every run so
     far (all > 0; module docstring). One point: s = y / m. Two or more: y = a m^b through the
-    last two, m* = (target / a)^(1/b), s = target / m*; a slope b outside [0.2, 5] (noise, a
-    measure that saturates) falls back to the through-origin secant of the run closest to the
-    target."""
+    last two, m* = (target / a)^(1/b), s = target / m*. A slope b outside [0.2, 5] (a measure
+    that saturates, or responds against the model) falls back to the through-origin secant
+    of the last run, s = y_last / m_last: it moves the design on in the model's direction and
+    never repeats a design already run (unless that run hit the target)."""
     pts = [(float(m), float(y)) for m, y in points]
     if not pts or any(not (m > 0 and y > 0 and math.isfinite(m) and math.isfinite(y)) for m, y in pts):
         raise GroovemorphError(f"correction: model and achieved values must be positive and finite, got {pts}")
-    closest = min(pts, key=lambda p: abs(math.log(p[1] / target)))
     if len(pts) >= 2:
         (m0, y0), (m1, y1) = pts[-2], pts[-1]
         if m0 != m1:
@@ -158,7 +163,7 @@ def correction_scale(points, target: float) -> float:
             if 0.2 <= b <= 5.0:
                 m_star = m1 * (target / y1) ** (1.0 / b)
                 return target / m_star
-    return closest[1] / closest[0]
+    return pts[-1][1] / pts[-1][0]
 
 
 def compare(target: dict, achieved: dict, pairs) -> dict:

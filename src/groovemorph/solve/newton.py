@@ -81,10 +81,10 @@ def newton(problem, x: np.ndarray, scales: np.ndarray, settings: NewtonSettings 
 
 
 def _newton(problem, x, scales, settings):
-    form, fd = problem.form, problem.freedofs
+    form = problem.form
     gvec = problem.gf.vec
     res = gvec.CreateVector()
-    free = np.array(fd, dtype=bool)
+    free = problem.free_mask
     x = x.copy()
 
     def residual_norm(xv):

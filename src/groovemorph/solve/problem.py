@@ -111,6 +111,7 @@ class GelProblem:
                               axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling,
                               mixed=disc.mixed, damping=self.damping)
         self.freedofs = self._freedofs(sym)
+        self.free_mask = np.array(self.freedofs, dtype=bool)  #: freedofs as a numpy mask
         self.masses = vertex_masses(self.X, axisymmetric)
         self.nv = mesh.nv
         self.range_u, self.range_mu, self.range_w = (self.X.Range(i) for i in range(3))
