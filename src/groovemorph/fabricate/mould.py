@@ -55,15 +55,22 @@ def _manifold():
 
 
 def _cross_section(geom):
-    """shapely (multi)polygon -> manifold3d CrossSection (holes kept, even-odd filling)."""
+    """shapely (multi)polygon -> manifold3d CrossSection. Exteriors are oriented
+    counter-clockwise and holes clockwise, so the positive fill rule (winding number > 0: the
+    only one manifold3d >= 4 offers, the default of earlier versions' FillRule) keeps the holes."""
+    from shapely.geometry.polygon import orient
+
     m3d = _manifold()
     contours = []
     for poly in getattr(geom, "geoms", [geom]):
         if poly.geom_type != "Polygon" or poly.is_empty:
             continue
+        poly = orient(poly, sign=1.0)
         for ring in [poly.exterior, *poly.interiors]:
             contours.append(np.asarray(ring.coords, float)[:-1])
-    return m3d.CrossSection(contours, m3d.FillRule.EvenOdd)
+    if hasattr(m3d, "FillRule"):   # manifold3d < 4
+        return m3d.CrossSection(contours, m3d.FillRule.Positive)
+    return m3d.CrossSection(contours)
 
 
 def _prism(geom, z0, z1):
