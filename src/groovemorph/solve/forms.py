@@ -14,8 +14,8 @@ with P = dpsi/dF and dpsi/dJ^s of the one free energy of physics.gel: in closed 
 (physics.gel.piola_from, mixing_potential, elastic_potential: checked against finite differences of the energy
 there, and against NGSolve's symbolic differentiation of it here, tests/test_solve_forms.py),
 or, for the axisymmetric and mixed variants, by symbolic differentiation of the energy. The
-closed form gives the same residual and Jacobian to round-off and assembles the Jacobian 30 %
-(2D) to 40 % (3D) faster: its expression tree is smaller for NGSolve's automatic
+closed form gives the same residual and Jacobian to round-off and assembles the Jacobian
+17-22 % faster (docs/convergence.md): its expression tree is smaller for NGSolve's automatic
 linearization. The Piola mobility (Omega J_R = -M Grad mu~)
 
   M = D (J^s - phi0) / (R theta / Omega) C^-1,    from m = D c / (R theta), c = c_R / J.
