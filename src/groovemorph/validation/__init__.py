@@ -38,7 +38,7 @@ def run_validation(out, quick: bool = False, only=None, keep_raw: bool = False, 
 
 _NOTE = ("Each row names the mode it last ran in (quick: coarse 2D meshes, two values per sweep, no 3D; "
          "full: the solver's default 2D mesh, coarse 3D). Simulations are cached in `cache/runs/` (compact "
-         "JSON, one file per run, keyed also by a fingerprint of the solver code, shown as `code` per run): "
+         "JSON, one file per run, keyed also by a fingerprint of the solver code without its comments and docstrings, shown as `code` per run): "
          "rerunning `groovemorph validate --out DIR` recomputes only what is missing or stale; "
          "`--report-only` rewrites this file from the stored rows.")
 

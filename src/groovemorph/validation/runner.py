@@ -51,8 +51,25 @@ CODE_PARTS = ("solve", "mesh", "physics", "materials", "design/layout.py", "desi
 _FINGERPRINT = None
 
 
+def normalized_source(text: str) -> str:
+    """Python source without comments, docstrings and layout (``ast.unparse`` of the parse
+    tree with the docstrings removed): what the code fingerprint hashes, so that editing a
+    comment does not invalidate hours of cached validation runs."""
+    import ast
+
+    tree = ast.parse(text)
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and body
+                and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant)
+                and isinstance(body[0].value.value, str)):
+            node.body = body[1:] or [ast.Pass()]
+    return ast.unparse(tree)
+
+
 def code_fingerprint() -> str:
-    """Short hash of the solver/mesher/physics sources (CODE_PARTS) as they are on disk now."""
+    """Short hash of the solver/mesher/physics sources (CODE_PARTS) as they are on disk now,
+    comments and docstrings left out (:func:`normalized_source`)."""
     global _FINGERPRINT
     if _FINGERPRINT is None:
         root = Path(__file__).resolve().parent.parent
@@ -63,7 +80,7 @@ def code_fingerprint() -> str:
             for f in files:
                 if f.is_file():
                     h.update(str(f.relative_to(root)).encode())
-                    h.update(f.read_bytes())
+                    h.update(normalized_source(f.read_text(encoding="utf-8")).encode())
         _FINGERPRINT = h.hexdigest()[:12]
     return _FINGERPRINT
 
