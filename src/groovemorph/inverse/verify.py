@@ -41,10 +41,7 @@ def finished_run(design, settings, out) -> dict | None:
     round-off-only ones (threads, linear solver), same package version."""
     from .. import __version__
     from ..io.results import _clean
-    from ..solve.simulate import ROUNDOFF_ONLY, _design_dict, key_settings_dict
-
-    def plain(x):
-        return json.loads(json.dumps(_clean(x)))
+    from ..solve.simulate import _design_dict, key_settings_dict, without_roundoff
 
     f = Path(out) / "summary.json"
     if not f.is_file():
@@ -53,19 +50,15 @@ def finished_run(design, settings, out) -> dict | None:
         s = json.loads(f.read_text())
     except (OSError, ValueError):
         return None
-    solver = {k: v for k, v in (s.get("solver") or {}).items() if k != "linear_solver_used"}
-    disc = dict(solver.get("discretization") or {})
-    for name in ROUNDOFF_ONLY:
-        disc.pop(name, None)
-    solver["discretization"] = disc
-    same = (s.get("status") == "ok" and s.get("version") == __version__
-            and s.get("design") == plain(_design_dict(design)) and solver == plain(key_settings_dict(settings)))
+    design_json = json.loads(json.dumps(_clean(_design_dict(design))))   # tuples -> lists, as stored
+    same = (s.get("status") == "ok" and s.get("version") == __version__ and s.get("design") == design_json
+            and without_roundoff(s.get("solver") or {}) == key_settings_dict(settings))
     return s if same else None
 
 
 def _simulate(design, settings, out):
     """Run ``design`` into ``out`` (or reuse a finished identical run there) and analyse it:
-    (summary, curvature history (t, kappa), analysis report, run info)."""
+    (summary, per-step curvature history [1/mm], analysis report, run info)."""
     from ..analysis.report import analyze_results
     from ..analysis.results import open_results
     from ..io.results import read_curvature
@@ -74,10 +67,10 @@ def _simulate(design, settings, out):
     s = finished_run(design, settings, out)
     reused = s is not None
     if reused:
-        t, k, _ = read_curvature(out)
+        k = read_curvature(out)[1]
     else:
         result = simulate(design, settings, out=out)
-        s, t, k = result.summary, result.times, result.curvature
+        s, k = result.summary, result.curvature
     run = {"results": str(out), "status": s["status"], "error": s["error"], "dim": s["dim"], "dofs": s["dofs"],
            "steps": s["steps"], "reached_time_s": s["reached_time_s"], "wall_time_s": s["wall_time_s"],
            "solver": s["solver"], "reused": reused}
@@ -85,7 +78,7 @@ def _simulate(design, settings, out):
         raise GroovemorphError(f"verification run failed ({out}): {s['error']}")
     rep = analyze_results(open_results(out), time=design.protocol.end_time)
     (Path(out) / "analysis.json").write_text(json.dumps(rep, indent=2))
-    return s, (np.atleast_1d(t), np.atleast_1d(k)), rep, run
+    return s, np.atleast_1d(k), rep, run
 
 
 def measure_curvature(design, settings, out, time=None, half=True):
@@ -95,7 +88,7 @@ def measure_curvature(design, settings, out, time=None, half=True):
     from ..design.model import Symmetry
 
     run_design = dataclasses.replace(design, symmetry=Symmetry(x=bool(half)))
-    summary, (_, history), rep, run = _simulate(run_design, dataclasses.replace(settings, dim=2), out)
+    summary, history, rep, run = _simulate(run_design, dataclasses.replace(settings, dim=2), out)
     sc = rep["measures"]["strip_curvature"]
     if time is None:
         kappa, t = sc["peak_curvature_per_mm"], sc["time_of_peak_s"]

@@ -87,11 +87,10 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     else:
         (u, mu, w), (v, q, r) = X.TnT()
     u_old, w_old = gf_old.components[0], gf_old.components[2]
-    F, _, _ = kinematics(u, dim)
+    F, _, J = kinematics(u, dim)
     js = swelling_ratio(material, w)
     weight = lumped_weight = 1.0
     if closed_form and not (axisymmetric or mixed):
-        J = ngs.Det(F)
         P = piola_from(material, F, ngs.Inv(F).trans, J, js, log=ngs.log)
         mu_mix = mixing_potential(material, js, log=ngs.log)            # Eq. 5, two parts
         mu_el = elastic_potential(material, J, js, log=ngs.log)

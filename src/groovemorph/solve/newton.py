@@ -50,7 +50,6 @@ class NewtonReport:
     iterations: int
     residuals: tuple[float, ...] = field(default=())
     reason: str = ""
-    increments: tuple[float, ...] = field(default=())   #: largest scaled increment per iteration
 
 
 class NewtonFailed(Exception):
@@ -100,7 +99,6 @@ def _newton(problem, x, scales, settings):
     if not np.isfinite(r0):
         return x, NewtonReport(False, 0, (r0,), "residual of the initial guess is not finite")
     history = [r0]
-    incs = []
     for it in range(1, settings.max_iterations + 1):
         gvec.FV().NumPy()[:] = x
         form.AssembleLinearization(gvec)
@@ -127,9 +125,8 @@ def _newton(problem, x, scales, settings):
             residual_norm(x)  # ``res`` must hold R(x), the right-hand side of the next iteration
         history.append(r_new)
         inc = alpha * np.max(np.abs(dx) / scales)
-        incs.append(float(inc))
         stagnated = r_new <= floor and r_new > 0.5 * history[-2]
         if alpha == 1.0 and (inc < settings.tol or r_new <= settings.rtol * r0 or stagnated):
-            return x, NewtonReport(True, it, tuple(history), increments=tuple(incs))
-    return x, NewtonReport(False, settings.max_iterations, tuple(history), increments=tuple(incs), reason=
+            return x, NewtonReport(True, it, tuple(history))
+    return x, NewtonReport(False, settings.max_iterations, tuple(history),
                            f"no convergence in {settings.max_iterations} iterations (residual {history[-1]:.3g}, started {r0:.3g})")

@@ -79,13 +79,18 @@ def settings_dict(settings: SolverSettings) -> dict:
 ROUNDOFF_ONLY = ("threads", "linear_solver")
 
 
+def without_roundoff(d: dict) -> dict:
+    """A copy of a settings dict (``settings_dict``, or the ``solver`` block of summary.json)
+    without the round-off-only Discretization fields and the solver-used record."""
+    d = {k: v for k, v in d.items() if k != "linear_solver_used"}
+    d["discretization"] = {k: v for k, v in (d.get("discretization") or {}).items() if k not in ROUNDOFF_ONLY}
+    return d
+
+
 def key_settings_dict(settings: SolverSettings) -> dict:
     """``settings_dict`` without the round-off-only fields: what cache keys of runs hash, so a
     run made on two threads or with Pardiso is reused by one on one thread with UMFPACK."""
-    d = settings_dict(settings)
-    for name in ROUNDOFF_ONLY:
-        d["discretization"].pop(name, None)
-    return d
+    return without_roundoff(settings_dict(settings))
 
 
 def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=None, resume: bool = False,
