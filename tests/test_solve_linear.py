@@ -83,3 +83,29 @@ def test_linear_solver_names():
     if not pardiso_available():
         with pytest.raises(GroovemorphError, match=r"pip install 'groovemorph\[pardiso\]'"):
             resolve_linear_solver("pardiso")
+
+
+def test_reused_factorizations_reproduce_fresh_ones(design):
+    """Reference: the run with a fresh factorization per Newton iteration. With reuse (GMRES on
+    the exact Jacobian, preconditioned by an earlier factorization) Newton takes the same steps
+    and at most 5 % more iterations (an inexact increment: GMRES stops at 1e-6 of its
+    preconditioned residual; measured 125 vs 123), the curvature history agrees to 1e-7
+    relative, and it factorizes less often than it iterates."""
+    fresh = simulate(design, dataclasses.replace(SETTINGS, discretization=Discretization(reuse_factorization=False)))
+    reused = simulate(design, dataclasses.replace(SETTINGS, discretization=Discretization(reuse_factorization=True)))
+    assert fresh.ok and reused.ok
+    s, r = fresh.summary, reused.summary
+    assert s["steps"] == r["steps"] and abs(r["newton_iterations"] - s["newton_iterations"]) <= 0.05 * s["newton_iterations"]
+    assert s["factorizations"] == s["newton_iterations"] and s["krylov_iterations"] == 0
+    assert r["factorizations"] < r["newton_iterations"] and r["krylov_iterations"] > 0
+    np.testing.assert_allclose(reused.curvature, fresh.curvature, rtol=1e-7, atol=1e-7 * np.abs(fresh.curvature).max())
+
+
+def test_reuse_setting():
+    """'auto' switches reuse on from REUSE_AUTO_DOFS dofs; anything but a bool or 'auto' is refused."""
+    from groovemorph.solve.problem import REUSE_AUTO_DOFS, resolve_reuse
+
+    assert not resolve_reuse("auto", REUSE_AUTO_DOFS - 1) and resolve_reuse("auto", REUSE_AUTO_DOFS)
+    assert resolve_reuse(True, 10) and not resolve_reuse(False, 10 ** 7)
+    with pytest.raises(GroovemorphError, match="reuse_factorization"):
+        resolve_reuse("yes", 10)

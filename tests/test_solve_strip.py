@@ -126,15 +126,19 @@ def test_resume_after_kill_matches_uninterrupted_run(tmp_path, monkeypatch):
 
 
 def test_cli_simulate_writes_results_folder(tmp_path, capsys):
-    """simulate writes summary.json with the documented keys, curvature.csv, frames and plot."""
+    """simulate writes summary.json with the documented keys, curvature.csv, frames and plot;
+    --reuse-factorization on is stored and factorizes less often than Newton iterates."""
     out = tmp_path / "run"
     rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
-               "--end", "30s", "--quiet", "--json"])
+               "--end", "30s", "--quiet", "--json", "--reuse-factorization", "on"])
     assert rc == 0
     s = json.loads((out / "summary.json").read_text())
     for key in ("peak_curvature_per_mm", "time_of_peak_s", "final_curvature_per_mm", "peak_curvature_fit_per_mm",
-                "dofs", "steps", "newton_iterations", "wall_time_s", "design", "material", "solver", "version"):
+                "dofs", "steps", "newton_iterations", "factorizations", "krylov_iterations", "wall_time_s", "design",
+                "material", "solver", "version"):
         assert key in s
+    assert s["solver"]["discretization"]["reuse_factorization"] is True
+    assert 0 < s["factorizations"] < s["newton_iterations"]
     assert s["reached_time_s"] == pytest.approx(30.0)
     header = (out / "curvature.csv").read_text().splitlines()[0]
     assert header.startswith("time_s,curvature_per_mm,curvature_fit_per_mm")

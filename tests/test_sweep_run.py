@@ -27,8 +27,9 @@ min_size = "0.5 mm"
 end = "20 s"
 frames = 5
 """
-# measures compared between runs: the solver is deterministic, so equal to round-off
-NUMERIC = [c for c in MEASURES]
+# measures compared between runs: the solver is deterministic, so equal to round-off (not the
+# effort counters: a resumed run counts only the factorizations and GMRES iterations it did)
+NUMERIC = [c for c in MEASURES if c not in ("factorizations", "krylov_iterations")]
 
 
 def spec(vary=VARY):

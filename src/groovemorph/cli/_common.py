@@ -55,6 +55,14 @@ def add_run_options(p, default_threads: int = 1) -> None:
     add_threads_option(p, default_threads)
     p.add_argument("--linear-solver", choices=("auto", "umfpack", "pardiso"), default="auto",
                    help="sparse direct solver (default auto: MKL Pardiso when installed, else UMFPACK)")
+    p.add_argument("--reuse-factorization", choices=("auto", "on", "off"), default="auto",
+                   help="keep factorized Jacobians as GMRES preconditioners across iterations and steps "
+                        "(default auto: on from 150,000 dofs, where it pays: large 3D runs)")
+
+
+def reuse_arg(text: str):
+    """--reuse-factorization on/off/auto -> Discretization.reuse_factorization."""
+    return {"on": True, "off": False}.get(text, text)
 
 
 def add_kinds(parser, dest: str, kinds: dict, extra=None) -> None:

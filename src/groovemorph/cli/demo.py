@@ -56,6 +56,7 @@ def demo_stepping():
 
 
 def run(args) -> int:
+    from ._common import reuse_arg
     from .run_design import report, run_design
 
     design = demo_design()
@@ -65,5 +66,5 @@ def run(args) -> int:
               f"(2D half model, coarse mesh, {args.threads} thread(s): about a minute)")
     result = run_design(design, args.out, dim=2, size=DEMO_SIZE, min_size=DEMO_MIN_SIZE, quiet=args.quiet,
                         stepping=demo_stepping(), threads=args.threads,
-                        linear_solver=args.linear_solver)
+                        linear_solver=args.linear_solver, reuse_factorization=reuse_arg(args.reuse_factorization))
     return report(result, as_json=args.json)

@@ -8,9 +8,9 @@ from ._common import print_json
 
 
 def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=False, quiet=False, stepping=None,
-               threads=1, linear_solver="auto"):
-    """``stepping``: StepSettings (None = the defaults); ``threads``, ``linear_solver``: see
-    :class:`~groovemorph.solve.problem.Discretization`."""
+               threads=1, linear_solver="auto", reuse_factorization="auto"):
+    """``stepping``: StepSettings (None = the defaults); ``threads``, ``linear_solver``,
+    ``reuse_factorization``: see :class:`~groovemorph.solve.problem.Discretization`."""
     from ..physics.protocol import boundary_potential
     from ..solve.problem import Discretization
     from ..solve.simulate import SolverSettings, simulate
@@ -20,7 +20,8 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
     if end is not None:
         design = shorten(design, end)
     settings = SolverSettings(dim=dim, size=size, min_size=min_size, stepping=stepping or StepSettings(),
-                              discretization=Discretization(threads=threads, linear_solver=linear_solver))
+                              discretization=Discretization(threads=threads, linear_solver=linear_solver,
+                                                            reuse_factorization=reuse_factorization))
     result = simulate(design, settings, out=out, resume=resume, quiet=quiet)
     starts = boundary_potential(design.material, design.protocol).stage_starts()[1:]
     plot_curvature(result.times, result.curvature, result.curvature_fit, path=f"{out}/curvature.png",
@@ -48,7 +49,8 @@ def report(result, as_json=False) -> int:
             f"status            {s['status']}" + (f": {s['error']}" if s["error"] else ""),
             f"mesh              {s['dim']}D, {s['elements']} elements, {s['dofs']} dofs",
             f"time              {s['reached_time_s']:.1f} of {s['end_time_s']:.1f} s in {s['steps']} steps, "
-            f"{s['newton_iterations']} Newton iterations ({s['rejected_steps']} rejected), wall {s['wall_time_s']:.1f} s "
+            f"{s['newton_iterations']} Newton iterations ({s['rejected_steps']} rejected, {s['factorizations']} "
+            f"factorizations), wall {s['wall_time_s']:.1f} s "
             f"({s['solver']['linear_solver_used']}, {s['solver']['discretization']['threads']} thread(s))",
             f"peak curvature    {s['peak_curvature_per_mm']:.5f} /mm at t = {s['time_of_peak_s']:.1f} s "
             f"(circle fit {s['peak_curvature_fit_per_mm']:.5f} /mm)",

@@ -8,9 +8,14 @@ backtracking whenever the residual is not finite or grows by more than ``growth_
 The residual the line search computed at the accepted iterate is the right-hand side of the
 next iteration (one residual evaluation per iteration instead of two).
 
+The increment comes from ``problem.solve_jacobian``: a fresh factorization, or on large problems
+GMRES on the exact Jacobian preconditioned with a kept (lagged) factorization
+(Discretization.reuse_factorization), which leaves Newton's convergence as it is.
+
 Measured and not adopted (docs/convergence.md, "The demo"): reusing factorized Jacobians
-across iterations and steps (modified Newton): 590 instead of 835 factorizations but 1827
-instead of 835 iterations on the demo, 238 s instead of 221 s. Also stopping on the
+in place of the Jacobian (modified Newton): 590 instead of 835 factorizations but 1827
+instead of 835 iterations on the demo, 238 s instead of 221 s (3D, 73k dofs: 52 instead of 29
+iterations, 167 instead of 152 s). Also stopping on the
 contraction estimate theta/(1 - theta)|dx_k| < tol (Deuflhard; Hairer & Wanner II, IV.8),
 theta = |dx_k|/|dx_k-1|: on the demo mesh, default stepping, 0-300 s swell, 278 -> 277
 iterations at tol 1e-7 (the second increment is rarely 1e-2 of the first: the start is
@@ -103,10 +108,9 @@ def _newton(problem, x, scales, settings):
         gvec.FV().NumPy()[:] = x
         form.AssembleLinearization(gvec)
         try:
-            inv = problem.factorize()
+            dx = problem.solve_jacobian(res)
         except Exception as exc:  # factorization breakdown
             return x, NewtonReport(False, it, tuple(history), f"linear solver failed: {exc}")
-        dx = (inv * res).Evaluate().FV().NumPy().copy()
         if not np.all(np.isfinite(dx)):
             return x, NewtonReport(False, it, tuple(history), "Newton increment is not finite (singular Jacobian)")
         alpha, r_new, exhausted = 1.0, np.inf, False

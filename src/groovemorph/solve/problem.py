@@ -45,12 +45,42 @@ class Discretization:
     #: Not the default: with rounded corners the three-field form converges too, and the mixed
     #: one stalled on the demo mesh at 62 s (docs/convergence.md)
     mixed: bool = False
+    #: keep a factorized Jacobian as the preconditioner of GMRES on later (exact) Jacobians,
+    #: across iterations and steps, and refactorize only when GMRES needs more than
+    #: REUSE_REFRESH iterations (Newton-Krylov with a lagged factorization: the increment is
+    #: exact up to the GMRES tolerance REUSE_RTOL, so Newton's iterations barely change: 19 = 19
+    #: at 252k dofs, 125 vs 123 on the demo's first 60 s). "auto" = on from REUSE_AUTO_DOFS dofs.
+    #: Measured on the 3D quarter strip, one thread, first 6 steps (benchmarks/README.md,
+    #: "Session 6"): 252k dofs 900 -> 606 s (19 factorizations -> 6); 73k dofs 152 -> 167 s
+    #: (a triangular solve costs 1/7 of a factorization there, 1/18 at 252k)
+    reuse_factorization: bool | str = "auto"
     #: viscous stabilization of the mechanics for the retries of a step whose Newton failed, as a
     #: fraction: damping = stabilization * G t_d / l^2 (l = smallest extent of the mesh), so a
     #: step of t_d feels 'stabilization' times the elastic stiffness of the sheet. Used only
     #: where Newton fails (near-singular Jacobians: the demo stalled at 575 s without it), so
     #: ordinary steps are untouched; 0 = never.
     stabilization: float = 1e-4
+
+
+#: GMRES stops at this residual reduction (preconditioned); 1e-6 changed the 252k-dof state by
+#: 6e-9 relative and kept Newton's iteration count
+REUSE_RTOL = 1e-6
+#: more GMRES iterations than this: the next Newton iteration refactorizes. At 252k dofs 6 beat
+#: 12 (606 vs 647 s: 6 vs 3 factorizations but 86 vs 137 GMRES iterations; a factorization
+#: costs ~18 triangular solves there): in effect one factorization per time step
+REUSE_REFRESH = 6
+#: ``reuse_factorization="auto"`` turns reuse on from this many dofs (between the measured 73k,
+#: where it loses 10 %, and 252k, where it gains 1.5x)
+REUSE_AUTO_DOFS = 150_000
+
+
+def resolve_reuse(value, ndof: int) -> bool:
+    """Whether a problem of ``ndof`` dofs reuses factorizations (Discretization.reuse_factorization)."""
+    if value == "auto":
+        return ndof >= REUSE_AUTO_DOFS
+    if isinstance(value, bool):
+        return value
+    raise GroovemorphError(f"reuse_factorization = {value!r}: use true, false or 'auto'")
 
 
 @functools.cache
@@ -118,12 +148,40 @@ class GelProblem:
         self.range_p = self.X.Range(3) if disc.mixed else None
         self.exposed_vertices = self._boundary_vertices("exposed")
         self._inverse = None
+        self.reuse = resolve_reuse(disc.reuse_factorization, self.X.ndof)  #: lagged factorizations on?
+        self._stale = True  # the kept factorization must be refreshed before it is reused
+        self.factorizations = 0     #: numeric factorizations so far
+        self.krylov_iterations = 0  #: GMRES iterations so far (with reuse)
+
+    def solve_jacobian(self, rhs):
+        """J^-1 rhs (a numpy array) for the Jacobian ``form.mat`` as assembled last. Without
+        reuse by a fresh factorization; with reuse (Discretization.reuse_factorization) by
+        GMRES preconditioned with the kept factorization of an earlier Jacobian, which is
+        refreshed when GMRES needs more than REUSE_REFRESH iterations (on the next call) or
+        does not converge (at once). Raises what the linear solver raises."""
+        if self.reuse and self._inverse is not None and not self._stale:
+            from ngsolve.krylovspace import GMResSolver
+
+            gmres = GMResSolver(mat=self.form.mat, pre=self._inverse, tol=REUSE_RTOL, maxiter=3 * REUSE_REFRESH,
+                                printrates=False)
+            sol = rhs.CreateVector()
+            sol[:] = 0.0
+            gmres.Solve(rhs=rhs, sol=sol)
+            self.krylov_iterations += gmres.iterations
+            dx = sol.FV().NumPy().copy()
+            if gmres.iterations < 3 * REUSE_REFRESH and np.all(np.isfinite(dx)):
+                self._stale = gmres.iterations > REUSE_REFRESH
+                return dx
+        inv = self.factorize()
+        self._stale = False
+        return (inv * rhs).Evaluate().FV().NumPy().copy()
 
     def factorize(self):
         """The factorized Jacobian ``form.mat`` as assembled last. The sparsity pattern never
         changes, so the first call analyses it and later calls only refactorize numerically
         (NGSolve ``Update``: UMFPACK 0.082 instead of 0.104 s on the demo's 13.9k dofs, MKL
         Pardiso 0.031 instead of 0.125 s). Raises what the linear solver raises."""
+        self.factorizations += 1
         if self._inverse is None:
             self._inverse = self.form.mat.Inverse(self.freedofs, inverse=self.linear_solver)
             return self._inverse

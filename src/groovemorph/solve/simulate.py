@@ -75,8 +75,10 @@ def settings_dict(settings: SolverSettings) -> dict:
     return json.loads(json.dumps(dataclasses.asdict(settings), default=str))
 
 
-#: Discretization fields that change results by round-off only (tests/test_solve_linear.py)
-ROUNDOFF_ONLY = ("threads", "linear_solver")
+#: Discretization fields that change results by round-off or linear-solver tolerance only
+#: (tests/test_solve_linear.py: 1e-8 for threads and the direct solver, 1e-7 for reusing
+#: factorizations as GMRES preconditioners)
+ROUNDOFF_ONLY = ("threads", "linear_solver", "reuse_factorization")
 
 
 def without_roundoff(d: dict) -> dict:
@@ -167,6 +169,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "steps": state.step if state else 0,
         "newton_iterations": state.total_newton_iterations if state else 0,
         "rejected_steps": state.rejected if state else 0,
+        "factorizations": problem.factorizations, "krylov_iterations": problem.krylov_iterations,
         "end_time_s": end, "reached_time_s": state.t if state else 0.0,
         "wall_time_s": time.perf_counter() - wall0,
         "design": _design_dict(design),
