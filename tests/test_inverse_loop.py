@@ -1,6 +1,6 @@
 """The design loops' correction step on a stand-in for the simulation with a known bias:
 the "achieved" shape is the model's with a fixed factor on the bending (and, for the helix,
-a fixed helix-angle offset, Fig. 3C). One correction step must then hit the target exactly
+a fixed helix-angle factor and a swelling stretch, Fig. 3C). One correction step must then hit the target exactly
 (reference: the secant through the origin is exact for a proportional bias; 1e-8)."""
 import math
 
@@ -32,25 +32,49 @@ def test_curvature_correction_step(monkeypatch, tmp_path):
 
 
 def test_helix_correction_step(monkeypatch, tmp_path):
+    """Stand-in: the strip swells by lambda = 1.3 along its length, delivers 0.9 x the law's
+    curvature and a helix angle 1.6 x the ideal one. One correction step (proportional
+    secants in the swollen frame) must hit loops and pitch exactly."""
     law = fake_law()
     target = helix_target(0.5, 15.0, 80.0)
-    offset = math.radians(5.0)
+    stretch, c_gamma = 1.3, 1.6
 
     def fake(design, settings, out):
         g = design.grooves[0]
         k = 0.9 * law.kappa(g.width, g.gap, g.depth, design.protocol.end_time)
-        gamma = math.pi / 2 - g.angle + offset
+        gamma = c_gamma * (math.pi / 2 - g.angle)
         return {"kappa_b_per_mm": k, "helix_angle_deg": math.degrees(gamma),
-                "pitch_mm": 2 * math.pi / k * math.sin(gamma), "loops": 80.0 * k / (2 * math.pi)}, RUN
+                "pitch_mm": 2 * math.pi / k * math.sin(gamma), "loops": stretch * 80.0 * k / (2 * math.pi)}, RUN
 
     monkeypatch.setattr(loop, "measure_helix", fake)
     design, rep = loop.helix_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
                                   results_dir=tmp_path, correct=True)
     final = rep["final"]
     assert abs(rep["iterations"][0]["comparison"]["pitch"]["rel_error"]) > 0.1
+    assert rep["iterations"][0]["developed_length_mm"] == pytest.approx(stretch * 80.0, rel=1e-12)
     assert final["pitch"]["rel_error"] == pytest.approx(0.0, abs=1e-8)
     assert final["loops"]["rel_error"] == pytest.approx(0.0, abs=1e-8)
-    assert math.degrees(design.grooves[0].angle) == pytest.approx(math.degrees(target.groove_angle) + 5.0, rel=1e-9)
+    # gamma_t from n p = lambda L sin(gamma_t); the grooves' ideal angle is gamma_t / 1.6
+    gamma_t = math.asin(0.5 * 15.0 / (stretch * 80.0))
+    assert math.degrees(design.grooves[0].angle) == pytest.approx(90.0 - math.degrees(gamma_t / c_gamma), rel=1e-9)
+
+
+def test_helix_pitch_out_of_reach(monkeypatch, tmp_path):
+    """A run whose swollen strip is shorter than the target's axial length n p stops the
+    loop with a note (no correction can reach it), keeping the verified first design."""
+    law = fake_law()
+    target = helix_target(0.5, 150.0, 80.0)   # n p = 75 mm of an 80 mm strip
+
+    def fake(design, settings, out):
+        k = 0.05
+        return {"kappa_b_per_mm": k, "helix_angle_deg": 10.0, "pitch_mm": 2 * math.pi / k * math.sin(0.17),
+                "loops": 0.6 * 80.0 * k / (2 * math.pi)}, RUN          # developed length 48 mm < 75 mm
+
+    monkeypatch.setattr(loop, "measure_helix", fake)
+    design, rep = loop.helix_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+                                  results_dir=tmp_path, correct=2)
+    assert len(rep["iterations"]) == 1 and "pitch out of reach" in rep["note"]
+    assert rep["within_tolerance"] is False
 
 
 def test_cone_correction_step(monkeypatch, tmp_path):

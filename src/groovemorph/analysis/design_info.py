@@ -15,6 +15,14 @@ class GrooveInfo:
     depth: float            #: [mm]
     width: float            #: [mm]
     angle: float            #: beta [rad], parallel grooves
+    gap: float | None = None  #: [mm], parallel grooves
+
+    @property
+    def period_along_x(self) -> float | None:
+        """(g + w) / sin(beta) [mm]: the parallel pattern's period along the strip (x)."""
+        if self.pattern != "parallel" or not self.gap or not math.sin(self.angle):
+            return None
+        return (self.gap + self.width) / abs(math.sin(self.angle))
 
 
 @dataclass(frozen=True)
@@ -101,7 +109,8 @@ def _from_dict(d: dict) -> DesignInfo:
         grooves.append(GrooveInfo(str(g.get("pattern", "parallel")), str(g.get("side", "top")),
                                   _num(g.get("depth", 0.0), "length", f"{where}.depth") or 0.0,
                                   _num(g.get("width", 0.0), "length", f"{where}.width") or 0.0,
-                                  _num(g.get("angle", math.pi / 2), "angle", f"{where}.angle")))
+                                  _num(g.get("angle", math.pi / 2), "angle", f"{where}.angle"),
+                                  _num(g.get("gap"), "length", f"{where}.gap")))
     mat = d.get("material", {}) or {}
     diff = _num(mat.get("diffusivity"), "diffusivity", "material.diffusivity")
     name = mat.get("name")
@@ -128,7 +137,8 @@ def _from_dict(d: dict) -> DesignInfo:
 def _from_design(ds) -> DesignInfo:
     o = ds.sheet.outline
     kind = getattr(o, "kind", type(o).__name__.lower())
-    grooves = tuple(GrooveInfo(g.pattern, g.side, g.depth, g.width, g.angle) for g in ds.grooves)
+    grooves = tuple(GrooveInfo(g.pattern, g.side, g.depth, g.width, g.angle, getattr(g, "gap", None))
+                    for g in ds.grooves)
     return DesignInfo(outline=kind, thickness=ds.sheet.thickness,
                       length=getattr(o, "length", None), width=getattr(o, "width", None),
                       inner_radius=getattr(o, "inner_radius", None), outer_radius=getattr(o, "outer_radius", None),

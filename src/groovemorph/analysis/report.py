@@ -11,6 +11,7 @@ from .cone import frustum_measures, sector_polar
 from .curvature import bottom_outline_indices, circle_fit_curvature, end_tangent_measure
 from .design_info import describe
 from .helix import fit_helix, strip_centreline
+from .screw import screw_helix
 from .regions import region_averages, strip_regions
 from .results import Results, ResultsError, read_curvature_csv
 from .surface import curvature_stats, mid_surface, surface_curvatures, vertex_areas
@@ -137,6 +138,13 @@ def _helix_series(frames, sel):
 def _helix_block(frames, sel, info):
     series, h = _helix_series(frames, sel)
     block = {"time_s": sel.time, "fit": h.to_dict(), "series": series}
+    periods = [g.period_along_x for g in info.grooves if g.period_along_x]
+    try:   # sections whole groove periods apart (analysis.screw): well posed below a full turn
+        block["screw"] = screw_helix(sel.points, sel.displacement, tets=sel.cells.get("tetra"),
+                                     period=periods[0] if periods else None).to_dict()
+    except ValueError as exc:
+        block["screw"] = None
+        block.setdefault("notes", []).append(f"no screw measure: {exc}")
     betas = [g.angle for g in info.grooves if g.pattern == "parallel"]
     if betas and math.isfinite(h.radius):
         beta = betas[0]

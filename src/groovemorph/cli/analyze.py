@@ -56,7 +56,12 @@ def _print_text(rep):
         f = hx["fit"]
         print(f"  helix at t = {_fmt(hx['time_s'], 's')}: radius {_fmt(f['radius'], 'mm')}, pitch {_fmt(f['pitch'], 'mm')}, "
               f"gamma {_fmt(None if f['gamma'] is None else math.degrees(f['gamma']), 'deg')}, loops {_fmt(f['loops'])}, "
-              f"kappa_b {_fmt(f['kappa_b'], '1/mm')}, rms {_fmt(f['rms'], 'mm')}")
+              f"kappa_b {_fmt(f['kappa_b'], '1/mm')}, rms {_fmt(f['rms'], 'mm')} (centre-line fit)")
+        sw = hx.get("screw")
+        if sw:
+            print(f"  helix from the screw motion of its cross-sections: radius {_fmt(sw['radius'], 'mm')}, pitch "
+                  f"{_fmt(sw['pitch'], 'mm')}, gamma {_fmt(math.degrees(sw['gamma']), 'deg')}, loops {_fmt(sw['loops'])}, "
+                  f"kappa_b {_fmt(sw['kappa_b'], '1/mm')}, section misfit {_fmt(sw['misfit'], 'mm')}")
         if "eq1" in hx:
             e = hx["eq1"]
             print(f"  Eq. 1: gamma_bar {_fmt(math.degrees(e['gamma_bar_rad']), 'deg')}, pitch with gamma_bar "

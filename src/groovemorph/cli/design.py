@@ -155,8 +155,12 @@ def _verify_settings(args, law_settings, dim):
             raise GroovemorphError("--correct needs --verify")
         return None
     from ..solve.problem import Discretization
+    from ._common import reuse_arg
 
-    disc = Discretization(threads=args.threads, linear_solver=args.linear_solver)  # round-off only
+    # threads, linear solver and factorization reuse change results by round-off or the GMRES
+    # tolerance only (solve.simulate.ROUNDOFF_ONLY): runs that differ in them are reused
+    disc = Discretization(threads=args.threads, linear_solver=args.linear_solver,
+                          reuse_factorization=reuse_arg(args.reuse_factorization))
     if dim == 2:
         size = _length(args.verify_size, "--verify-size") or law_settings.size
         return dataclasses.replace(law_settings, size=size, frames=60, discretization=disc)
@@ -193,7 +197,8 @@ def _write(args, out, design, report) -> int:
     if "final" in report:
         summary = {k: report[k] for k in ("kind", "target", "final", "within_tolerance", "tolerance", "chosen_iteration",
                                           "note") if k in report}
-        summary["iterations"] = [{k: it.get(k) for k in ("design", "achieved", "comparison", "run")}
+        summary["iterations"] = [{**{k: it.get(k) for k in ("design", "achieved", "comparison", "run")},
+                                  **({"developed_length_mm": it["developed_length_mm"]} if "developed_length_mm" in it else {})}
                                  for it in report["iterations"]]
         write_report(out.with_suffix(".verify.json"), summary)
         files.append(str(out.with_suffix(".verify.json")))

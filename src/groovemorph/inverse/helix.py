@@ -90,7 +90,7 @@ def design_helix(target: HelixTarget, law: StripLaw, limits: FabricationLimits =
                  kappa_scale: float = 1.0, gamma_offset: float = 0.0, **fixed) -> tuple[Design, CurvatureSolution, dict]:
     """Design for ``target``: groove (w, g, d) from the strip law at ``time`` [s] (None: at
     the peak), beta from Eq. 1. ``kappa_scale`` (achieved / law curvature) and
-    ``gamma_offset`` (simulated - ideal helix angle [rad]) come from a verification run and
+    ``gamma_offset`` (the shift of beta [rad], :func:`.loop.helix_correction`) come from a verification run and
     correct the next design; ``fixed``: width/gap/depth [mm] to hold. Returns the design,
     the curvature solution and the Eq. 1 prediction of the design (with the ideal gamma)."""
     if not (math.isfinite(kappa_scale) and kappa_scale > 0):

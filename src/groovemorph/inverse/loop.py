@@ -109,10 +109,12 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
                correct: int = 0, tolerance: float = TOLERANCE, cache=None, mesh=None):
     """A strip of ``target.length`` that coils into ``target.loops`` turns of ``target.pitch``
     at ``time`` [s] (None: the predicted peak of its bending). Verification: 3D, with the
-    design's mesh settings replaced by ``mesh`` (a MeshSettings) if given."""
+    design's mesh settings replaced by ``mesh`` (a MeshSettings) if given. Corrections:
+    :func:`helix_correction`."""
     report = {"kind": "helix", "target": target.to_dict(), "limits": limits.to_dict(),
               "law": _law_info(law, cache), "iterations": []}
-    scale, offset, designs, points, runs = 1.0, 0.0, [], [], _steps(correct)
+    scale, offset, designs, runs = 1.0, 0.0, [], _steps(correct)
+    kappa_points, gamma_points = [], []
     pairs = [("pitch", "pitch_mm", "pitch_mm"), ("loops", "loops", "loops")]
     for it in range(runs):
         made = _corrected(it, report, lambda: design_helix(target, law, limits, time, strip_width, name, scale,
@@ -130,16 +132,54 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
             break
         achieved, run = measure_helix(design, verify_settings, Path(results_dir) / f"iter_{it}")
         entry.update(achieved=achieved, run=run, comparison=compare(target.to_dict(), achieved, pairs))
+        n_a, k_a = achieved.get("loops"), achieved.get("kappa_b_per_mm")
+        if n_a and k_a:
+            entry["developed_length_mm"] = 2.0 * math.pi * n_a / k_a    # lambda L: the swollen strip
         if within(entry["comparison"], ["pitch", "loops"], tolerance) or it == runs - 1:
             break
-        k_ach, g_ach = achieved["kappa_b_per_mm"], achieved["helix_angle_deg"]
-        if not (k_ach and k_ach > 0 and g_ach is not None):
-            report["note"] = "no correction: the verification gave no usable helix fit"
+        try:
+            scale, offset = helix_correction(target, achieved, sol.kappa, beta, kappa_points, gamma_points)
+        except GroovemorphError as exc:
+            report["note"] = f"no correction: {exc}"
             break
-        points.append((sol.kappa, k_ach))               # (law, achieved) kappa_b
-        scale = correction_scale(points, target.kappa_b)
-        offset += math.radians(g_ach) - target.helix_angle
     return _finish(report, designs, ["pitch", "loops"], tolerance)
+
+
+def helix_correction(target: HelixTarget, achieved: dict, kappa_law: float, beta: float, kappa_points: list,
+                     gamma_points: list) -> tuple[float, float]:
+    """(kappa_scale, gamma_offset [rad]) for the next helix design from a verification run
+    (``achieved``: loops n_a, pitch, helix angle gamma_a [deg], fitted kappa_b) of a design
+    with law curvature ``kappa_law`` and grooves at ``beta``; appends this run to the
+    (model, achieved) point lists. In the swollen frame: the helix's developed length is
+    lambda L = 2 pi n_a / kappa_b (the sheet swells: lambda ~ 1.45 for PDMS at its peak), so
+
+    * loops: n = L kappa_eff / 2 pi with kappa_eff = 2 pi n_a / L, the as-made-length
+      curvature the run delivered; the law curvature is corrected by :func:`correction_scale`
+      on (kappa_law, kappa_eff) towards Eq. 1's kappa_b = 2 pi n / L;
+    * pitch: the axial length n p = lambda L sin(gamma) asks for sin(gamma_t) = n p / (lambda L);
+      the helix angle the grooves give is corrected on (ideal gamma_bar = pi/2 - beta, gamma_a)
+      towards gamma_t, again by :func:`correction_scale`: through the origin after one run
+      (gamma = 0 at beta = 90 deg by symmetry), then a power law through the last two.
+    Raises GroovemorphError when the run gives no usable fit or the pitch is out of reach."""
+    n_a, k_a, g_a = achieved.get("loops"), achieved.get("kappa_b_per_mm"), achieved.get("helix_angle_deg")
+    if not (n_a and n_a > 0 and k_a and k_a > 0 and g_a is not None and g_a > 0):
+        raise GroovemorphError("the verification gave no usable helix fit")
+    kappa_points.append((kappa_law, 2.0 * math.pi * n_a / target.length))
+    scale = correction_scale(kappa_points, target.kappa_b)
+    developed = 2.0 * math.pi * n_a / k_a                      # lambda L [mm]
+    sin_t = target.loops * target.pitch / developed
+    if sin_t >= 1.0:
+        raise GroovemorphError(f"pitch out of reach: {target.loops:g} loops of {target.pitch:g} mm need an axial "
+                               f"length of {target.loops * target.pitch:.4g} mm, the swollen strip is {developed:.4g} mm")
+    gamma_bar = 0.5 * math.pi - beta
+    if target.pitch == 0.0 or gamma_bar <= 0.0:
+        return scale, beta - target.groove_angle   # a ring (or beta = 90 deg): keep beta
+    gamma_points.append((gamma_bar, math.radians(g_a)))
+    gamma_bar_next = math.asin(sin_t) / correction_scale(gamma_points, math.asin(sin_t))
+    if not 0.0 < gamma_bar_next < 0.5 * math.pi:
+        raise GroovemorphError(f"pitch out of reach: the grooves would need an ideal helix angle of "
+                               f"{math.degrees(gamma_bar_next):.3g} deg (beta outside (0, 90) deg)")
+    return scale, (0.5 * math.pi - gamma_bar_next) - target.groove_angle
 
 
 #: a cone fit this close to 90 deg is a cylinder (apex at infinity): nothing to scale A(t) by

@@ -9,8 +9,8 @@ the achieved y. The next design is re-solved for the m at which y = target
 (:func:`correction_scale`): after one run by the secant through the origin (y = c m, exact
 for a proportional bias; for Eq. 2 and the gap, kappa ~ 1/(g + w)), after two or more by
 the secant in log-log through the last two runs (y = a m^b, exact for a power law). For a
-helix the helix angle gets its own offset (Fig. 3C: the simulated gamma is not pi/2 - beta):
-beta_k+1 = beta_k + (gamma_k - gamma_target).
+helix, loops and pitch are corrected in the swollen frame, the helix angle by its own secant
+(Fig. 3C: the simulated gamma is not pi/2 - beta; :func:`.loop.helix_correction`).
 
 A finished run in the results folder whose stored design and solver settings equal the ones
 asked for is reused, not recomputed (an interrupted design loop resumes).
@@ -110,13 +110,17 @@ def _measure_3d(design, settings, out, kind):
 
 
 def measure_helix(design, settings, out):
-    """3D run of a helix strip; the analysis's helix fit at the protocol's end."""
+    """3D run of a helix strip; the analysis's screw measure at the protocol's end (sections
+    whole groove periods apart, analysis.screw; the centre-line fit's pitch jumps between ~50
+    and ~200 mm below half a turn, docs/inverse.md), with the fit's values next to it."""
     hx, run = _measure_3d(design, settings, out, "helix")
-    f = hx["fit"]
-    gamma = f["gamma"]
-    return {"time_s": hx["time_s"], "pitch_mm": f["pitch"], "loops": f["loops"], "radius_mm": f["radius"],
-            "helix_angle_deg": None if gamma is None else math.degrees(gamma), "kappa_b_per_mm": f["kappa_b"],
-            "fit_rms_mm": f["rms"], "handedness": f["handedness"]}, run
+    f, sc = hx["fit"], hx.get("screw") or hx["fit"]
+    deg = lambda a: None if a is None else math.degrees(a)  # noqa: E731
+    return {"time_s": hx["time_s"], "pitch_mm": sc["pitch"], "loops": sc["loops"], "radius_mm": sc["radius"],
+            "helix_angle_deg": deg(sc["gamma"]), "kappa_b_per_mm": sc["kappa_b"], "handedness": sc["handedness"],
+            "measure": "screw" if hx.get("screw") else "fit", "section_misfit_mm": sc.get("misfit"),
+            "fit_pitch_mm": f["pitch"], "fit_loops": f["loops"], "fit_helix_angle_deg": deg(f["gamma"]),
+            "fit_rms_mm": f["rms"]}, run
 
 
 def measure_cone(design, settings, out):
