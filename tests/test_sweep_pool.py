@@ -115,12 +115,14 @@ def test_3d_shape_measures_become_columns(tmp_path):
     f = FrustumMeasures(height_centre=3.0, height_edge=2.0, height_edge_0=2.1, height_edge_a=1.9, alpha_centre=0.2,
                         alpha_edge=0.1, s_inner=12, s_outer=36, direction=(0, 0, 1),
                         cone=ConeFit(apex=(0, 0, 5), axis=(0, 0, 1), alpha=0.15, rms=0.02))
-    cols = shape_measures({"measures": {"helix": {"time_s": 56.0, "fit": h.to_dict()},
+    screw = {"pitch": 11.0, "loops": 2.4, "radius": 4.1, "gamma": 0.5}
+    cols = shape_measures({"measures": {"helix": {"time_s": 56.0, "fit": h.to_dict(), "screw": screw},
                                         "cone": {"time_s": 60.0, "measures": f.to_dict()}}})
     assert cols["helix_radius_mm"] == 4.0 and cols["helix_pitch_mm"] == 10.0 and cols["helix_loops"] == 2.5
     assert cols["helix_kappa_b_per_mm"] == pytest.approx(math.cos(math.radians(30)) / 4.0, rel=1e-15)
     assert cols["cone_height_centre_mm"] == 3.0 and cols["cone_alpha_fit_rad"] == 0.15
     assert cols["helix_time_s"] == 56.0 and cols["cone_time_s"] == 60.0
+    assert (cols["helix_screw_pitch_mm"], cols["helix_screw_loops"]) == (11.0, 2.4)
     (tmp_path / MEASURES_FILE).write_text(json.dumps({"measures": cols}))
     row = outcome({"status": "ok", "dim": 3, "peak_curvature_per_mm": 0.1, "design": {}}, tmp_path)
     assert row["helix_pitch_mm"] == 10.0 and "design" not in row

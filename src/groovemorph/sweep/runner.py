@@ -124,7 +124,8 @@ def measures(case_dir) -> dict:
 
 def shape_measures(report: dict) -> dict:
     """Flat columns from an analysis report (groovemorph.analysis.analyze_results): helix fit
-    (lengths mm, angles rad) and cone/frustum heights, at the report's selected time."""
+    and screw measure (lengths mm, angles rad) and cone/frustum heights, at the report's
+    selected time."""
     m = report.get("measures", {})
     out = {}
     hx = m.get("helix")
@@ -134,6 +135,9 @@ def shape_measures(report: dict) -> dict:
                     "helix_pitch_mm": f.get("pitch"), "helix_gamma_rad": f.get("gamma"),
                     "helix_loops": f.get("loops"), "helix_kappa_b_per_mm": f.get("kappa_b"),
                     "helix_rms_mm": f.get("rms")})
+        sw = hx.get("screw") or {}
+        out.update({"helix_screw_pitch_mm": sw.get("pitch"), "helix_screw_loops": sw.get("loops"),
+                    "helix_screw_radius_mm": sw.get("radius"), "helix_screw_gamma_rad": sw.get("gamma")})
     cn = m.get("cone")
     if cn:
         c = cn.get("measures", {})
