@@ -31,7 +31,7 @@ __all__ = ["ScrewHelix", "screw_helix"]
 
 @dataclass(frozen=True)
 class ScrewHelix:
-    """Helix of a strip from the screw motion between two cross-sections; mm and rad."""
+    """Helix of a strip from the screw motions between its cross-sections; mm and rad."""
 
     loops: float
     pitch: float
@@ -40,7 +40,7 @@ class ScrewHelix:
     kappa_b: float
     axis: tuple[float, float, float]
     handedness: int
-    sections_mm: tuple[float, float]   #: reference x of the two sections
+    sections_mm: tuple[float, float]   #: reference x of the first and the last section
     misfit: float                      #: rms distance of the section nodes from their rigid fits [mm]
 
     def to_dict(self) -> dict:
@@ -107,8 +107,8 @@ def _screw(f1, f2, dx):
     c2 = c2 + r2 @ (np.array([dx, 0.0, 0.0]) - (c02 - c01))
     theta = math.acos(max(-1.0, min(1.0, 0.5 * (np.trace(q) - 1.0))))
     w = np.array([q[2, 1] - q[1, 2], q[0, 2] - q[2, 0], q[1, 0] - q[0, 1]])
-    if theta < 1e-12:
-        return 0.0, None, float(np.linalg.norm(c2 - c1)), math.inf, math.inf
+    if theta < 1e-12:   # a pure translation: no axis of its own (the caller projects it)
+        return 0.0, None, c2 - c1, math.inf, math.inf
     a = w / np.linalg.norm(w) if np.linalg.norm(w) > 1e-12 else np.linalg.eigh(0.5 * (q + q.T))[1][:, -1]
     d = float(a @ (c2 - c1))
     y0 = np.linalg.lstsq(np.eye(3) - q, c2 - q @ c1 - d * a, rcond=None)[0]   # a point of the axis
@@ -150,16 +150,16 @@ def screw_helix(points_ref, displacement, *, tets=None, trim: float = 0.1, width
     else:
         fits = [_section(p, u, x, xk, width, length) for xk in xs]
     misfit = math.sqrt(float(np.mean([f[3] ** 2 for f in fits])))
-    theta, adv, radii, ref_axis = 0.0, 0.0, [], None
+    theta, adv, radii, ref_axis, straight = 0.0, 0.0, [], None, []
     for k in range(len(xs) - 1):
         th, a, d, ra, rb = _screw(fits[k], fits[k + 1], xs[k + 1] - xs[k])
         if a is None:
-            adv += d
+            straight.append(d)
             continue
         if ref_axis is None:
             ref_axis = a
         elif a @ ref_axis < 0:          # the same rotation read about the opposite axis
-            th, a, d = -th, -a, -d
+            th, d = -th, -d
         theta += th
         adv += d
         radii += [ra, rb]
@@ -168,6 +168,7 @@ def screw_helix(points_ref, displacement, *, tets=None, trim: float = 0.1, width
         t = fits[-1][2] - fits[0][2]
         return ScrewHelix(0.0, math.nan, math.inf, 0.5 * math.pi, 0.0, tuple(float(v) for v in t / np.linalg.norm(t)),
                           0, (float(xs[0]), float(xs[-1])), misfit)
+    adv += sum(float(ref_axis @ t) for t in straight)   # straight pieces advance along the axis
     if theta < 0:
         theta, adv, ref_axis = -theta, -adv, -ref_axis
     radius = float(np.mean(radii))
