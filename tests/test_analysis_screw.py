@@ -75,9 +75,22 @@ def test_screw_and_centreline_fit_agree_on_a_full_turn():
 
 
 def test_straight_strip_is_no_helix():
-    ref, u = _coiled_strip((0.0, 0.0, 0.0), 1.2)
-    h = screw_helix(ref, u)
-    assert h.loops == 0.0 and math.isinf(h.radius) and h.kappa_b == 0.0
+    """A straight, stretched strip, also turned and moved rigidly: no helix (loops 0, radius
+    infinite), not a round-off axis with a 1e16 mm radius."""
+    rigid = (Rotation.from_rotvec([0.7, 0.2, -0.4]).as_matrix(), np.array([1.0, 2.0, 3.0]))
+    for r in (None, rigid):
+        ref, u = _coiled_strip((0.0, 0.0, 0.0), 1.2, rigid=r)
+        h = screw_helix(ref, u, width=0.1)
+        assert h.loops == 0.0 and math.isinf(h.radius) and h.kappa_b == 0.0
+
+
+def test_too_few_sections_for_the_turns_is_refused():
+    """0.5 rad/mm: 9 sections over 48 mm are 6 mm apart, 3.0 rad per piece, near the half turn
+    beyond which a piece's rotation would alias."""
+    ref, u = _coiled_strip((0.0, 0.5, 0.0), 1.0)
+    with pytest.raises(ValueError, match="0.9 pi"):
+        screw_helix(ref, u, width=0.1, sections=9)
+    assert screw_helix(ref, u, width=0.1, sections=33).loops == pytest.approx(0.5 * 60 / (2 * math.pi), rel=1e-9)
 
 
 def test_bad_input_is_refused():

@@ -97,22 +97,27 @@ def _sample_sections(p, u, tets, xs, n_y=9, n_z=5):
     return [_rigid_fit(q[keep], q[keep] + uq[keep]) for q, uq, _ in found]
 
 
-def _screw(f1, f2, dx):
-    """(theta in [0, pi], axis a, advance d along a, radius of c1, c2) of the relative motion of
-    two section fits whose reference points are dx apart along x."""
+#: a piece between neighbouring sections turning less than this [rad] is straight
+STRAIGHT = 1e-7
+
+
+def _screw(f1, f2, dx, mids):
+    """(theta in [0, pi], axis a, advance d along a, radii of the section mid-points ``mids``)
+    of the relative motion of two section fits whose reference points are dx apart along x;
+    for a straight piece (theta < STRAIGHT) a is None and d is the translation vector."""
     (r1, c01, c1, _), (r2, c02, c2, _) = f1, f2
     q = r2 @ r1.T
     # where section 2's rigid fit puts the reference point c01 + dx e_x (equal to c02 when the
     # sections have the same shape): then y -> q (y - c1) + c2 maps section 1 onto section 2
     c2 = c2 + r2 @ (np.array([dx, 0.0, 0.0]) - (c02 - c01))
-    theta = math.acos(max(-1.0, min(1.0, 0.5 * (np.trace(q) - 1.0))))
     w = np.array([q[2, 1] - q[1, 2], q[0, 2] - q[2, 0], q[1, 0] - q[0, 1]])
-    if theta < 1e-12:   # a pure translation: no axis of its own (the caller projects it)
-        return 0.0, None, c2 - c1, math.inf, math.inf
+    theta = math.atan2(0.5 * float(np.linalg.norm(w)), 0.5 * (float(np.trace(q)) - 1.0))  # no acos floor
+    if theta < STRAIGHT:
+        return 0.0, None, c2 - c1, (math.inf, math.inf)
     a = w / np.linalg.norm(w) if np.linalg.norm(w) > 1e-12 else np.linalg.eigh(0.5 * (q + q.T))[1][:, -1]
     d = float(a @ (c2 - c1))
     y0 = np.linalg.lstsq(np.eye(3) - q, c2 - q @ c1 - d * a, rcond=None)[0]   # a point of the axis
-    return theta, a, d, float(np.linalg.norm(np.cross(c1 - y0, a))), float(np.linalg.norm(np.cross(c2 - y0, a)))
+    return theta, a, d, tuple(float(np.linalg.norm(np.cross(m - y0, a))) for m in mids)
 
 
 def screw_helix(points_ref, displacement, *, tets=None, trim: float = 0.1, width: float | None = None,
@@ -150,28 +155,35 @@ def screw_helix(points_ref, displacement, *, tets=None, trim: float = 0.1, width
     else:
         fits = [_section(p, u, x, xk, width, length) for xk in xs]
     misfit = math.sqrt(float(np.mean([f[3] ** 2 for f in fits])))
-    theta, adv, radii, ref_axis, straight = 0.0, 0.0, [], None, []
-    for k in range(len(xs) - 1):
-        th, a, d, ra, rb = _screw(fits[k], fits[k + 1], xs[k + 1] - xs[k])
+    # the radius is that of the sections' mid-points (the middle of the strip's y-z extent),
+    # not of their centroids, which grooves pull off the mid-plane
+    mid_yz = 0.5 * (p[:, 1:].min(axis=0) + p[:, 1:].max(axis=0))
+    mids = [r @ (np.array([xk, *mid_yz]) - c0) + c for xk, (r, c0, c, _) in zip(xs, fits)]
+    pieces = [_screw(fits[k], fits[k + 1], xs[k + 1] - xs[k], (mids[k], mids[k + 1])) for k in range(len(xs) - 1)]
+    turning = [pc for pc in pieces if pc[1] is not None]
+    if any(pc[0] > 0.9 * math.pi for pc in turning):
+        raise ValueError("screw_helix: a piece between neighbouring sections turns by more than 0.9 pi "
+                         "(too many turns for the sections: raise 'sections' or shorten 'period')")
+    ref_axis = max(turning, key=lambda pc: pc[0])[1] if turning else None
+    theta, adv, radii, weights = 0.0, 0.0, [], []
+    for th, a, d, rr in pieces:
         if a is None:
-            straight.append(d)
+            adv += 0.0 if ref_axis is None else float(ref_axis @ d)   # straight: advances along the axis
             continue
-        if ref_axis is None:
-            ref_axis = a
-        elif a @ ref_axis < 0:          # the same rotation read about the opposite axis
+        if a @ ref_axis < 0:            # the same rotation read about the opposite axis
             th, d = -th, -d
         theta += th
         adv += d
-        radii += [ra, rb]
+        radii += list(rr)
+        weights += [abs(th)] * 2
     span = float(xs[-1] - xs[0])
-    if ref_axis is None or abs(theta) < 1e-9:
+    if ref_axis is None or abs(theta) < STRAIGHT * len(pieces):
         t = fits[-1][2] - fits[0][2]
         return ScrewHelix(0.0, math.nan, math.inf, 0.5 * math.pi, 0.0, tuple(float(v) for v in t / np.linalg.norm(t)),
                           0, (float(xs[0]), float(xs[-1])), misfit)
-    adv += sum(float(ref_axis @ t) for t in straight)   # straight pieces advance along the axis
     if theta < 0:
         theta, adv, ref_axis = -theta, -adv, -ref_axis
-    radius = float(np.mean(radii))
+    radius = float(np.average(radii, weights=weights))   # weighted by turning: straight-ish pieces say little
     pitch = 2.0 * math.pi * abs(adv) / theta
     gamma = math.atan2(pitch, 2.0 * math.pi * radius)
     return ScrewHelix(theta / (2.0 * math.pi) * length / span, pitch, radius, gamma, math.cos(gamma) / radius,

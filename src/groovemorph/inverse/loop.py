@@ -162,8 +162,8 @@ def helix_correction(target: HelixTarget, achieved: dict, kappa_law: float, beta
       (gamma = 0 at beta = 90 deg by symmetry), then a power law through the last two.
     Raises GroovemorphError when the run gives no usable fit or the pitch is out of reach."""
     n_a, k_a, g_a = achieved.get("loops"), achieved.get("kappa_b_per_mm"), achieved.get("helix_angle_deg")
-    if not (n_a and n_a > 0 and k_a and k_a > 0 and g_a is not None and g_a > 0):
-        raise GroovemorphError("the verification gave no usable helix fit")
+    if not (n_a and n_a > 0 and k_a and k_a > 0 and g_a is not None and g_a >= 0):
+        raise GroovemorphError("the verification gave no usable helix measure")
     kappa_points.append((kappa_law, 2.0 * math.pi * n_a / target.length))
     scale = correction_scale(kappa_points, target.kappa_b)
     developed = 2.0 * math.pi * n_a / k_a                      # lambda L [mm]
@@ -172,7 +172,7 @@ def helix_correction(target: HelixTarget, achieved: dict, kappa_law: float, beta
         raise GroovemorphError(f"pitch out of reach: {target.loops:g} loops of {target.pitch:g} mm need an axial "
                                f"length of {target.loops * target.pitch:.4g} mm, the swollen strip is {developed:.4g} mm")
     gamma_bar = 0.5 * math.pi - beta
-    if target.pitch == 0.0 or gamma_bar <= 0.0:
+    if target.pitch == 0.0 or gamma_bar <= 0.0 or g_a <= 0.0:
         return scale, beta - target.groove_angle   # a ring (or beta = 90 deg): keep beta
     gamma_points.append((gamma_bar, math.radians(g_a)))
     gamma_bar_next = math.asin(sin_t) / correction_scale(gamma_points, math.asin(sin_t))

@@ -162,16 +162,23 @@ class GelProblem:
         if self.reuse and self._inverse is not None and not self._stale:
             from ngsolve.krylovspace import GMResSolver
 
-            gmres = GMResSolver(mat=self.form.mat, pre=self._inverse, tol=REUSE_RTOL, maxiter=3 * REUSE_REFRESH,
-                                printrates=False)
             sol = rhs.CreateVector()
             sol[:] = 0.0
-            gmres.Solve(rhs=rhs, sol=sol)
-            self.krylov_iterations += gmres.iterations
-            dx = sol.FV().NumPy().copy()
-            if gmres.iterations < 3 * REUSE_REFRESH and np.all(np.isfinite(dx)):
-                self._stale = gmres.iterations > REUSE_REFRESH
-                return dx
+            try:
+                gmres = GMResSolver(mat=self.form.mat, pre=self._inverse, tol=REUSE_RTOL,
+                                    maxiter=3 * REUSE_REFRESH, printrates=False)
+                gmres.Solve(rhs=rhs, sol=sol)
+            except Exception:   # a GMRES breakdown: fall back to a fresh factorization below
+                gmres = None
+            if gmres is not None:
+                self.krylov_iterations += gmres.iterations
+                dx = sol.FV().NumPy().copy()
+                # accept on the (preconditioned) residual GMRES reports, not on its iteration count
+                r = gmres.residuals
+                ok = len(r) > 1 and r[-1] <= REUSE_RTOL * r[0] * (1 + 1e-9)
+                if ok and np.all(np.isfinite(dx)):
+                    self._stale = gmres.iterations > REUSE_REFRESH
+                    return dx
         inv = self.factorize()
         self._stale = False
         return (inv * rhs).Evaluate().FV().NumPy().copy()
