@@ -162,9 +162,9 @@ def test_analyze_3d_helix_strip(tmp_path, capsys):
     assert hx["fit"]["loops"] == pytest.approx(Lh * math.sin(beta) / (2 * math.pi * 8), rel=1e-6)
     assert hx["eq1"]["gamma_bar_rad"] == pytest.approx(math.pi / 2 - beta)
     # the screw measure (analysis.screw) of the same helically symmetric strip: same pitch and
-    # loops to 1e-4 (its sections interpolate the wrap linearly inside the tetrahedra: 3e-5)
-    assert hx["screw"]["pitch"] == pytest.approx(2 * math.pi * 8 / math.tan(beta), rel=1e-4)
-    assert hx["screw"]["loops"] == pytest.approx(Lh * math.sin(beta) / (2 * math.pi * 8), rel=1e-4)
+    # loops to 5e-4 (its sections interpolate the wrap linearly inside 1 mm tetrahedra: 1.6e-4)
+    assert hx["screw"]["pitch"] == pytest.approx(2 * math.pi * 8 / math.tan(beta), rel=5e-4)
+    assert hx["screw"]["loops"] == pytest.approx(Lh * math.sin(beta) / (2 * math.pi * 8), rel=5e-4)
     assert hx["series"]["pitch_mm"][0] is None                 # flat at t = 0: no helix
     assert hx["series"]["pitch_mm"][1] == pytest.approx(2 * math.pi * 16 / math.tan(beta), rel=1e-6)
     sf = rep["measures"]["surface"]

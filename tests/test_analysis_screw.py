@@ -59,7 +59,7 @@ def test_screw_helix_recovers_the_coil(omega, stretch):
     exp = _expected(omega, stretch)
     for key, val in exp.items():
         assert getattr(h, key) == pytest.approx(val, rel=1e-9), key
-    assert h.misfit < 1e-9
+    assert h.misfit < 1e-9 and h.coherence == pytest.approx(1.0, abs=1e-12)
     axis = rigid[0] @ (np.asarray(omega) / np.linalg.norm(omega))
     assert abs(abs(np.dot(h.axis, axis)) - 1.0) < 1e-9
 

@@ -42,6 +42,9 @@ class ScrewHelix:
     handedness: int
     sections_mm: tuple[float, float]   #: reference x of the first and the last section
     misfit: float                      #: rms distance of the section nodes from their rigid fits [mm]
+    #: |sum theta_k a_k| / sum theta_k over the pieces between sections: 1 for a uniform coil
+    #: (one screw axis); lower where the pieces turn about different axes (not one helix)
+    coherence: float = 1.0
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -102,9 +105,9 @@ STRAIGHT = 1e-7
 
 
 def _screw(f1, f2, dx, mids):
-    """(theta in [0, pi], axis a, advance d along a, radii of the section mid-points ``mids``)
-    of the relative motion of two section fits whose reference points are dx apart along x;
-    for a straight piece (theta < STRAIGHT) a is None and d is the translation vector."""
+    """(rotation vector theta a, theta in [0, pi]; translation t of the section's reference
+    point; radii of the section mid-points ``mids`` about the screw axis) of the relative motion
+    of two section fits whose reference points are dx apart along x."""
     (r1, c01, c1, _), (r2, c02, c2, _) = f1, f2
     q = r2 @ r1.T
     # where section 2's rigid fit puts the reference point c01 + dx e_x (equal to c02 when the
@@ -113,11 +116,11 @@ def _screw(f1, f2, dx, mids):
     w = np.array([q[2, 1] - q[1, 2], q[0, 2] - q[2, 0], q[1, 0] - q[0, 1]])
     theta = math.atan2(0.5 * float(np.linalg.norm(w)), 0.5 * (float(np.trace(q)) - 1.0))  # no acos floor
     if theta < STRAIGHT:
-        return 0.0, None, c2 - c1, (math.inf, math.inf)
+        return np.zeros(3), c2 - c1, (math.inf, math.inf)
     a = w / np.linalg.norm(w) if np.linalg.norm(w) > 1e-12 else np.linalg.eigh(0.5 * (q + q.T))[1][:, -1]
     d = float(a @ (c2 - c1))
     y0 = np.linalg.lstsq(np.eye(3) - q, c2 - q @ c1 - d * a, rcond=None)[0]   # a point of the axis
-    return theta, a, d, tuple(float(np.linalg.norm(np.cross(m - y0, a))) for m in mids)
+    return theta * a, c2 - c1, tuple(float(np.linalg.norm(np.cross(m - y0, a))) for m in mids)
 
 
 def screw_helix(points_ref, displacement, *, tets=None, trim: float = 0.1, width: float | None = None,
@@ -160,31 +163,27 @@ def screw_helix(points_ref, displacement, *, tets=None, trim: float = 0.1, width
     mid_yz = 0.5 * (p[:, 1:].min(axis=0) + p[:, 1:].max(axis=0))
     mids = [r @ (np.array([xk, *mid_yz]) - c0) + c for xk, (r, c0, c, _) in zip(xs, fits)]
     pieces = [_screw(fits[k], fits[k + 1], xs[k + 1] - xs[k], (mids[k], mids[k + 1])) for k in range(len(xs) - 1)]
-    turning = [pc for pc in pieces if pc[1] is not None]
-    if any(pc[0] > 0.9 * math.pi for pc in turning):
+    turns = [float(np.linalg.norm(rv)) for rv, _, _ in pieces]
+    if max(turns) > 0.9 * math.pi:
         raise ValueError("screw_helix: a piece between neighbouring sections turns by more than 0.9 pi "
                          "(too many turns for the sections: raise 'sections' or shorten 'period')")
-    ref_axis = max(turning, key=lambda pc: pc[0])[1] if turning else None
-    theta, adv, radii, weights = 0.0, 0.0, [], []
-    for th, a, d, rr in pieces:
-        if a is None:
-            adv += 0.0 if ref_axis is None else float(ref_axis @ d)   # straight: advances along the axis
-            continue
-        if a @ ref_axis < 0:            # the same rotation read about the opposite axis
-            th, d = -th, -d
-        theta += th
-        adv += d
-        radii += list(rr)
-        weights += [abs(th)] * 2
+    # the pieces' rotation vectors add up to the strip's (exactly so for a uniform coil, and
+    # without a reference axis to sign them against otherwise); its axis carries the advance
+    rotvec = np.sum([rv for rv, _, _ in pieces], axis=0)
+    theta = float(np.linalg.norm(rotvec))
     span = float(xs[-1] - xs[0])
-    if ref_axis is None or abs(theta) < STRAIGHT * len(pieces):
+    if theta < STRAIGHT * len(pieces):
         t = fits[-1][2] - fits[0][2]
         return ScrewHelix(0.0, math.nan, math.inf, 0.5 * math.pi, 0.0, tuple(float(v) for v in t / np.linalg.norm(t)),
                           0, (float(xs[0]), float(xs[-1])), misfit)
-    if theta < 0:
-        theta, adv, ref_axis = -theta, -adv, -ref_axis
+    ref_axis = rotvec / theta
+    coherence = theta / float(sum(turns))
+    adv = float(ref_axis @ np.sum([t for _, t, _ in pieces], axis=0))
+    radii = [r for (_, _, rr), th in zip(pieces, turns) if th > 0 for r in rr]
+    weights = [th for th in turns if th > 0 for _ in range(2)]
     radius = float(np.average(radii, weights=weights))   # weighted by turning: straight-ish pieces say little
     pitch = 2.0 * math.pi * abs(adv) / theta
     gamma = math.atan2(pitch, 2.0 * math.pi * radius)
     return ScrewHelix(theta / (2.0 * math.pi) * length / span, pitch, radius, gamma, math.cos(gamma) / radius,
-                      tuple(float(v) for v in ref_axis), int(np.sign(adv)) or 1, (float(xs[0]), float(xs[-1])), misfit)
+                      tuple(float(v) for v in ref_axis), int(np.sign(adv)) or 1, (float(xs[0]), float(xs[-1])), misfit,
+                      coherence)
