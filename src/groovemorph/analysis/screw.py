@@ -2,20 +2,24 @@
 
 A strip that coils uniformly maps each cross-section onto the next by one rigid screw motion
 (Chasles): rotation by theta about an axis a, advance d along it. Fit the rigid motion of
-cross-sections of the as-made strip at reference x1 < ... < xm to their deformed nodes
-(Kabsch); the relative motion of neighbours, Q = R2 R1^T, y -> Q (y - c1) + c2, is that
-screw; summed over the sections (theta, d) and taken over x2 - x1 = xm - x1,
+cross-sections of the as-made strip at reference x_1 < ... < x_m to their deformed positions
+(Kabsch); the relative motion of neighbours k, k+1, Q = R_k+1 R_k^T, y -> Q (y - c_k) + c_k+1,
+is one piece of that screw, with rotation vector theta_k a_k. Summed over the pieces
+(omega = sum theta_k a_k, theta = |omega|, axis a = omega / theta) and taken over x_m - x_1:
 
-    loops  n = theta / (2 pi) * L / (x2 - x1)       (the whole strip, uniform coiling)
-    pitch  p = 2 pi |d| / theta,   d = a . (c2 - c1)
-    radius r = distance of the section centroids from the screw axis
-    gamma  = atan(p / (2 pi r)),   kappa_b = cos(gamma) / r   (as analysis.helix, Eq. 1)
+    loops      n = theta / (2 pi) * L / (x_m - x_1)     (the whole strip, uniform coiling)
+    pitch      p = 2 pi |d| / theta,   d = a . (c_m - c_1)
+    radius     r = distance of the sections' mid-points from the pieces' axes (weighted by theta_k)
+    gamma      = atan(p / (2 pi r)),   kappa_b = cos(gamma) / r   (as analysis.helix, Eq. 1)
+    coherence  = theta / sum theta_k   (1: one screw axis; lower: not one helix)
 
 Unlike the least-squares helix fit of the centre line (:mod:`.helix`), nothing here needs the
-axis to be seen: it is local (two sections) and stays well conditioned below a full turn,
+axis to be seen: each piece is local, so the measure stays well conditioned below a full turn,
 where the fit trades radius, pitch and axis against each other within its rms (docs/inverse.md,
 session 6). The sections are taken ``trim`` of the length in from the ends (the ends curl
-differently) and ``width`` thick, so a section spans several nodes across grooves.
+differently); with the mesh's tetrahedra they are the same grid of points at every x
+(displacements interpolated), whole groove periods apart when the period is given, so they are
+congruent; without, the nodes within ``width`` of each x.
 """
 from __future__ import annotations
 

@@ -132,9 +132,9 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
             break
         achieved, run = measure_helix(design, verify_settings, Path(results_dir) / f"iter_{it}")
         entry.update(achieved=achieved, run=run, comparison=compare(target.to_dict(), achieved, pairs))
-        n_a, k_a = achieved.get("loops"), achieved.get("kappa_b_per_mm")
-        if n_a and k_a:
-            entry["developed_length_mm"] = 2.0 * math.pi * n_a / k_a    # lambda L: the swollen strip
+        developed = developed_length(achieved)
+        if developed is not None:
+            entry["developed_length_mm"] = developed
         if within(entry["comparison"], ["pitch", "loops"], tolerance) or it == runs - 1:
             break
         try:
@@ -143,6 +143,13 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
             report["note"] = f"no correction: {exc}"
             break
     return _finish(report, designs, ["pitch", "loops"], tolerance)
+
+
+def developed_length(achieved: dict) -> float | None:
+    """lambda L = 2 pi n / kappa_b [mm]: the developed length of a measured helix (the swollen
+    strip), None without positive loops and kappa_b."""
+    n_a, k_a = achieved.get("loops"), achieved.get("kappa_b_per_mm")
+    return 2.0 * math.pi * n_a / k_a if (n_a and n_a > 0 and k_a and k_a > 0) else None
 
 
 def helix_correction(target: HelixTarget, achieved: dict, kappa_law: float, beta: float, kappa_points: list,
@@ -161,12 +168,12 @@ def helix_correction(target: HelixTarget, achieved: dict, kappa_law: float, beta
       towards gamma_t, again by :func:`correction_scale`: through the origin after one run
       (gamma = 0 at beta = 90 deg by symmetry), then a power law through the last two.
     Raises GroovemorphError when the run gives no usable fit or the pitch is out of reach."""
-    n_a, k_a, g_a = achieved.get("loops"), achieved.get("kappa_b_per_mm"), achieved.get("helix_angle_deg")
-    if not (n_a and n_a > 0 and k_a and k_a > 0 and g_a is not None and g_a >= 0):
+    n_a, g_a = achieved.get("loops"), achieved.get("helix_angle_deg")
+    developed = developed_length(achieved)                       # lambda L [mm]
+    if developed is None or g_a is None or g_a < 0:
         raise GroovemorphError("the verification gave no usable helix measure")
     kappa_points.append((kappa_law, 2.0 * math.pi * n_a / target.length))
     scale = correction_scale(kappa_points, target.kappa_b)
-    developed = 2.0 * math.pi * n_a / k_a                      # lambda L [mm]
     sin_t = target.loops * target.pitch / developed
     if sin_t >= 1.0:
         raise GroovemorphError(f"pitch out of reach: {target.loops:g} loops of {target.pitch:g} mm need an axial "

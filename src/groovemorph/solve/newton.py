@@ -10,7 +10,8 @@ next iteration (one residual evaluation per iteration instead of two).
 
 The increment comes from ``problem.solve_jacobian``: a fresh factorization, or on large problems
 GMRES on the exact Jacobian preconditioned with a kept (lagged) factorization
-(Discretization.reuse_factorization), which leaves Newton's convergence as it is.
+(Discretization.reuse_factorization): exact up to the GMRES tolerance, so Newton's iterations
+barely change (19 = 19 at 252k dofs; 125 vs 123 on the demo's first 60 s).
 
 Measured and not adopted (docs/convergence.md, "The demo"): reusing factorized Jacobians
 in place of the Jacobian (modified Newton): 590 instead of 835 factorizations but 1827

@@ -160,28 +160,35 @@ class GelProblem:
         refreshed when GMRES needs more than REUSE_REFRESH iterations (on the next call) or
         does not converge (at once). Raises what the linear solver raises."""
         if self.reuse and self._inverse is not None and not self._stale:
-            from ngsolve.krylovspace import GMResSolver
-
-            sol = rhs.CreateVector()
-            sol[:] = 0.0
-            try:
-                gmres = GMResSolver(mat=self.form.mat, pre=self._inverse, tol=REUSE_RTOL,
-                                    maxiter=3 * REUSE_REFRESH, printrates=False)
-                gmres.Solve(rhs=rhs, sol=sol)
-            except Exception:   # a GMRES breakdown: fall back to a fresh factorization below
-                gmres = None
-            if gmres is not None:
-                self.krylov_iterations += gmres.iterations
-                dx = sol.FV().NumPy().copy()
-                # accept on the (preconditioned) residual GMRES reports, not on its iteration count
-                r = gmres.residuals
-                ok = len(r) > 1 and r[-1] <= REUSE_RTOL * r[0] * (1 + 1e-9)
-                if ok and np.all(np.isfinite(dx)):
-                    self._stale = gmres.iterations > REUSE_REFRESH
-                    return dx
+            dx = self._lagged_gmres(rhs)
+            if dx is not None:
+                return dx
         inv = self.factorize()
         self._stale = False
         return (inv * rhs).Evaluate().FV().NumPy().copy()
+
+    def _lagged_gmres(self, rhs):
+        """GMRES on ``form.mat`` preconditioned with the kept factorization: the increment, or
+        None when GMRES breaks down or does not reach REUSE_RTOL (judged on the preconditioned
+        residual it reports, not on its iteration count). Marks the factorization stale when
+        GMRES needed more than REUSE_REFRESH iterations."""
+        from ngsolve.krylovspace import GMResSolver
+
+        sol = rhs.CreateVector()
+        sol[:] = 0.0
+        try:
+            gmres = GMResSolver(mat=self.form.mat, pre=self._inverse, tol=REUSE_RTOL, maxiter=3 * REUSE_REFRESH,
+                                printrates=False)
+            gmres.Solve(rhs=rhs, sol=sol)
+        except Exception:   # a breakdown: the caller factorizes afresh
+            return None
+        self.krylov_iterations += gmres.iterations
+        r = gmres.residuals
+        dx = sol.FV().NumPy().copy()
+        if not (len(r) > 1 and r[-1] <= REUSE_RTOL * r[0] * (1 + 1e-9) and np.all(np.isfinite(dx))):
+            return None
+        self._stale = gmres.iterations > REUSE_REFRESH
+        return dx
 
     def factorize(self):
         """The factorized Jacobian ``form.mat`` as assembled last. The sparsity pattern never
