@@ -59,6 +59,32 @@ def test_helix_correction_step(monkeypatch, tmp_path):
     assert math.degrees(design.grooves[0].angle) == pytest.approx(90.0 - math.degrees(gamma_t / c_gamma), rel=1e-9)
 
 
+def test_helix_loop_with_coupled_knobs_converges(monkeypatch, tmp_path):
+    """Stand-in where the loops depend on beta as well as on the gap (curvature x sin(beta)^8)
+    and the helix angle on the gap as well as on beta (x kappa / 0.03). Reference: the target
+    itself; the loop must land within 0.5 % on both in four corrections. A curvature secant
+    through runs of different beta reads the beta effect as the gap's: with it (session 6's
+    step) the same loop was still 1.3 % off after four corrections and 1.8 % after five, and
+    the 3D loop of docs/inverse.md sent the gap from 4.6 to 1.6 mm."""
+    law = fake_law()
+    target = helix_target(0.3, 30.0, 80.0)
+
+    def fake(design, settings, out):
+        g = design.grooves[0]
+        k0 = law.kappa(g.width, g.gap, g.depth, design.protocol.end_time)
+        k = 0.9 * k0 * math.sin(g.angle) ** 8
+        gamma = 1.6 * (math.pi / 2 - g.angle) * (k0 / 0.03)
+        return {"kappa_b_per_mm": k, "helix_angle_deg": math.degrees(gamma),
+                "pitch_mm": 2 * math.pi / k * math.sin(gamma), "loops": 1.3 * 80.0 * k / (2 * math.pi)}, RUN
+
+    monkeypatch.setattr(loop, "measure_helix", fake)
+    design, rep = loop.helix_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+                                  results_dir=tmp_path, correct=4, tolerance=0.005)
+    errors = [max(abs(i["comparison"][n]["rel_error"]) for n in ("pitch", "loops")) for i in rep["iterations"]]
+    assert errors[0] > 0.1 and errors[-1] < 0.005, errors
+    assert rep["within_tolerance"]
+
+
 def test_helix_pitch_out_of_reach(monkeypatch, tmp_path):
     """A run whose swollen strip is shorter than the target's axial length n p stops the
     loop with a note (no correction can reach it), keeping the verified first design."""

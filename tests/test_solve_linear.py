@@ -75,6 +75,29 @@ def test_pardiso_reproduces_umfpack(design):
     np.testing.assert_allclose(pa.curvature, um.curvature, rtol=1e-8, atol=1e-8 * np.abs(um.curvature).max())
 
 
+@pytest.mark.skipif(not pardiso_available(), reason="MKL Pardiso not installed (pip install 'groovemorph[pardiso]')")
+def test_pardiso_without_refinement_solves_as_umfpack(design):
+    """Reference: UMFPACK's solve of the same Jacobian. Pardiso as we configure it (no iterative
+    refinement, PARDISO_FLAGS) agrees to 1e-8 relative and leaves a residual below 1e-8 of the
+    right-hand side."""
+    sols = {}
+    for name in ("umfpack", "pardiso"):
+        problem = GelProblem(build_mesh(design, SETTINGS), design.material, Discretization(linear_solver=name))
+        problem.dt.Set(1.0)
+        x = _state(problem, 2.0)
+        sols[name] = _jacobian_solve(problem, x, fresh=False)
+    problem.gf.vec.FV().NumPy()[:] = sols["pardiso"]
+    rhs, out = problem.gf.vec.CreateVector(), problem.gf.vec.CreateVector()
+    problem.gf.vec.FV().NumPy()[:] = x
+    problem.form.Apply(problem.gf.vec, rhs)
+    dx = problem.gf.vec.CreateVector()
+    dx.FV().NumPy()[:] = sols["pardiso"]
+    out.data = rhs - problem.form.mat * dx
+    free = problem.free_mask
+    assert np.linalg.norm(out.FV().NumPy()[free]) < 1e-8 * np.linalg.norm(rhs.FV().NumPy()[free])
+    assert np.linalg.norm(sols["pardiso"] - sols["umfpack"]) < 1e-8 * np.linalg.norm(sols["umfpack"])
+
+
 def test_linear_solver_names():
     assert resolve_linear_solver("auto") == ("pardiso" if pardiso_available() else "umfpack")
     assert resolve_linear_solver("umfpack") == "umfpack"
@@ -102,10 +125,12 @@ def test_reused_factorizations_reproduce_fresh_ones(design):
 
 
 def test_reuse_setting():
-    """'auto' switches reuse on from REUSE_AUTO_DOFS dofs; anything but a bool or 'auto' is refused."""
+    """'auto' switches reuse on from REUSE_AUTO_DOFS[dim] dofs (2D: 150k; 3D: always, where it
+    paid at every measured size); anything but a bool or 'auto' is refused."""
     from groovemorph.solve.problem import REUSE_AUTO_DOFS, resolve_reuse
 
-    assert not resolve_reuse("auto", REUSE_AUTO_DOFS - 1) and resolve_reuse("auto", REUSE_AUTO_DOFS)
-    assert resolve_reuse(True, 10) and not resolve_reuse(False, 10 ** 7)
+    assert not resolve_reuse("auto", REUSE_AUTO_DOFS[2] - 1, 2) and resolve_reuse("auto", REUSE_AUTO_DOFS[2], 2)
+    assert resolve_reuse("auto", max(REUSE_AUTO_DOFS[3], 1000), 3)
+    assert resolve_reuse(True, 10, 2) and not resolve_reuse(False, 10 ** 7, 3)
     with pytest.raises(GroovemorphError, match="reuse_factorization"):
-        resolve_reuse("yes", 10)
+        resolve_reuse("yes", 10, 2)

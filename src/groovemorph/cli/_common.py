@@ -57,7 +57,7 @@ def add_run_options(p, default_threads: int = 1) -> None:
                    help="sparse direct solver (default auto: MKL Pardiso when installed, else UMFPACK)")
     p.add_argument("--reuse-factorization", choices=("auto", "on", "off"), default="auto",
                    help="keep factorized Jacobians as GMRES preconditioners across iterations and steps "
-                        "(default auto: on from 150,000 dofs, where it pays: large 3D runs)")
+                        "(default auto: on for 3D meshes, where it pays; 2D from 150,000 dofs)")
 
 
 def reuse_arg(text: str):

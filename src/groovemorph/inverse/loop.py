@@ -145,6 +145,19 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
     return _finish(report, designs, ["pitch", "loops"], tolerance)
 
 
+#: two helix runs count as "the same beta" / "the same gap" for a secant between them (helix_correction)
+SAME_BETA_DEG = 1.0
+SAME_KAPPA = 0.1
+
+
+def _comparable(points, same) -> list:
+    """(model, achieved) pairs for correction_scale from (model, achieved, other knob) triples:
+    the last two when ``same(other_last, other_before)``, else the last one alone."""
+    if len(points) >= 2 and same(points[-1][2], points[-2][2]):
+        return [p[:2] for p in points[-2:]]
+    return [points[-1][:2]]
+
+
 def developed_length(achieved: dict) -> float | None:
     """lambda L = 2 pi n / kappa_b [mm]: the developed length of a measured helix (the swollen
     strip), None without positive loops and kappa_b."""
@@ -167,13 +180,21 @@ def helix_correction(target: HelixTarget, achieved: dict, kappa_law: float, beta
       the helix angle the grooves give is corrected on (ideal gamma_bar = pi/2 - beta, gamma_a)
       towards gamma_t, again by :func:`correction_scale`: through the origin after one run
       (gamma = 0 at beta = 90 deg by symmetry), then a power law through the last two.
+
+    A power law through two runs is used only when they differ mainly in the knob being
+    corrected (the curvature's: beta within SAME_BETA_DEG; the helix angle's: the law
+    curvature, i.e. the gap, within SAME_KAPPA): the loops depend on beta as well as on the
+    gap, so a secant between runs that moved both reads the beta effect as the gap's (the
+    session-7 loop: 0.21 -> 0.22 loops while g and beta both moved sent the gap from 4.6 to
+    1.6 mm). Otherwise the last run's ratio (through the origin) is used.
     Raises GroovemorphError when the run gives no usable fit or the pitch is out of reach."""
     n_a, g_a = achieved.get("loops"), achieved.get("helix_angle_deg")
     developed = developed_length(achieved)                       # lambda L [mm]
     if developed is None or g_a is None or g_a < 0:
         raise GroovemorphError("the verification gave no usable helix measure")
-    kappa_points.append((kappa_law, 2.0 * math.pi * n_a / target.length))
-    scale = correction_scale(kappa_points, target.kappa_b)
+    kappa_points.append((kappa_law, 2.0 * math.pi * n_a / target.length, beta))
+    scale = correction_scale(_comparable(kappa_points, lambda a, b: abs(a - b) <= math.radians(SAME_BETA_DEG)),
+                             target.kappa_b)
     sin_t = target.loops * target.pitch / developed
     if sin_t >= 1.0:
         raise GroovemorphError(f"pitch out of reach: {target.loops:g} loops of {target.pitch:g} mm need an axial "
@@ -181,8 +202,9 @@ def helix_correction(target: HelixTarget, achieved: dict, kappa_law: float, beta
     gamma_bar = 0.5 * math.pi - beta
     if target.pitch == 0.0 or gamma_bar <= 0.0 or g_a <= 0.0:
         return scale, beta - target.groove_angle   # a ring (or beta = 90 deg): keep beta
-    gamma_points.append((gamma_bar, math.radians(g_a)))
-    gamma_bar_next = math.asin(sin_t) / correction_scale(gamma_points, math.asin(sin_t))
+    gamma_points.append((gamma_bar, math.radians(g_a), kappa_law))
+    same_gap = _comparable(gamma_points, lambda a, b: abs(a / b - 1.0) <= SAME_KAPPA)
+    gamma_bar_next = math.asin(sin_t) / correction_scale(same_gap, math.asin(sin_t))
     if not 0.0 < gamma_bar_next < 0.5 * math.pi:
         raise GroovemorphError(f"pitch out of reach: the grooves would need an ideal helix angle of "
                                f"{math.degrees(gamma_bar_next):.3g} deg (beta outside (0, 90) deg)")

@@ -12,6 +12,7 @@ import functools
 from dataclasses import dataclass
 
 import ngsolve as ngs
+from pyngcore import Flags
 import numpy as np
 
 from ..errors import GroovemorphError
@@ -49,10 +50,11 @@ class Discretization:
     #: across iterations and steps, and refactorize only when GMRES needs more than
     #: REUSE_REFRESH iterations (Newton-Krylov with a lagged factorization: the increment is
     #: exact up to the GMRES tolerance REUSE_RTOL, so Newton's iterations barely change: 19 = 19
-    #: at 252k dofs, 125 vs 123 on the demo's first 60 s). "auto" = on from REUSE_AUTO_DOFS dofs.
-    #: Measured on the 3D quarter strip, one thread, first 6 steps (benchmarks/README.md,
-    #: "Session 6"): 252k dofs 900 -> 606 s (19 factorizations -> 6); 73k dofs 152 -> 167 s
-    #: (a triangular solve costs 1/7 of a factorization there, 1/18 at 252k)
+    #: at 252k dofs, 125 vs 123 on the demo's first 60 s). "auto" = on from REUSE_AUTO_DOFS[dim]
+    #: dofs. Measured with Pardiso, one thread, first steps of the Movie S2 strip
+    #: (benchmarks/README.md, "Session 7"): 3D quarter strip 6k dofs 8.5 -> 8.1 s, 24k 33.4 ->
+    #: 28.9 s, 73k 131.6 -> 108.7 s, 252k 637.5 -> 380.6 s; 2D half strip 16k dofs 33.5 -> 34.6
+    #: s (there the assembly, not the factorization, dominates an iteration)
     reuse_factorization: bool | str = "auto"
     #: viscous stabilization of the mechanics for the retries of a step whose Newton failed, as a
     #: fraction: damping = stabilization * G t_d / l^2 (l = smallest extent of the mesh), so a
@@ -69,15 +71,28 @@ REUSE_RTOL = 1e-6
 #: 12 (606 vs 647 s: 6 vs 3 factorizations but 86 vs 137 GMRES iterations; a factorization
 #: costs ~18 triangular solves there): in effect one factorization per time step
 REUSE_REFRESH = 6
-#: ``reuse_factorization="auto"`` turns reuse on from this many dofs (between the measured 73k,
-#: where it loses 10 %, and 252k, where it gains 1.5x)
-REUSE_AUTO_DOFS = 150_000
+#: ``reuse_factorization="auto"`` turns reuse on from this many dofs, by mesh dimension: in 3D
+#: wherever measured (6k: 1.05x, 24k: 1.16x, 73k: 1.21x, 252k: 1.67x); in 2D it lost 3 % at 16k
+#: dofs, and 2D meshes of the 150k dofs from which session 6 turned it on were not measured
+REUSE_AUTO_DOFS = {2: 150_000, 3: 0}
+#: MKL Pardiso options (NGSolve's ``Inverse(flags=...)``), measured on Jacobians of the Movie
+#: S2 strip, one thread (benchmarks/README.md, "Session 7"). NGSolve asks for up to 16 steps of
+#: iterative refinement per solve; on our Jacobians they do not lower the residual (relative
+#: 4e-10 / 1e-10 / 1e-10 with and without: 2D 16k, 3D 45k and 252k dofs) but Pardiso took 3-7
+#: of them, so a triangular solve cost 9.4 instead of 2.7 ms, 284 instead of 31 ms and 1.45
+#: instead of 0.34 s.
+PARDISO_FLAGS = {"refinement": 0}
+#: fill-reducing ordering by dimension: METIS in 3D (252k dofs: refactorization 32.5 -> 26.0 s,
+#: factors 506M -> 410M nonzeros; 45k: 0.87 -> 0.77 s), NGSolve's minimum degree in 2D
+#: (METIS no better there: 34 vs 38 ms on 16k dofs)
+PARDISO_ORDERING = {2: "minimum_degree", 3: "metis"}
 
 
-def resolve_reuse(value, ndof: int) -> bool:
-    """Whether a problem of ``ndof`` dofs reuses factorizations (Discretization.reuse_factorization)."""
+def resolve_reuse(value, ndof: int, dim: int) -> bool:
+    """Whether a ``dim``-dimensional problem of ``ndof`` dofs reuses factorizations
+    (Discretization.reuse_factorization)."""
     if value == "auto":
-        return ndof >= REUSE_AUTO_DOFS
+        return ndof >= REUSE_AUTO_DOFS[dim]
     if isinstance(value, bool):
         return value
     raise GroovemorphError(f"reuse_factorization = {value!r}: use true, false or 'auto'")
@@ -148,7 +163,7 @@ class GelProblem:
         self.range_p = self.X.Range(3) if disc.mixed else None
         self.exposed_vertices = self._boundary_vertices("exposed")
         self._inverse = None
-        self.reuse = resolve_reuse(disc.reuse_factorization, self.X.ndof)  #: lagged factorizations on?
+        self.reuse = resolve_reuse(disc.reuse_factorization, self.X.ndof, self.dim)  #: lagged factorizations on?
         self._stale = True  # the kept factorization must be refreshed before it is reused
         self.factorizations = 0     #: numeric factorizations so far
         self.krylov_iterations = 0  #: GMRES iterations so far (with reuse)
@@ -197,7 +212,10 @@ class GelProblem:
         Pardiso 0.031 instead of 0.125 s). Raises what the linear solver raises."""
         self.factorizations += 1
         if self._inverse is None:
-            self._inverse = self.form.mat.Inverse(self.freedofs, inverse=self.linear_solver)
+            flags = None
+            if self.linear_solver == "pardiso":
+                flags = Flags({**PARDISO_FLAGS, "ordering": PARDISO_ORDERING.get(self.dim, "minimum_degree")})
+            self._inverse = self.form.mat.Inverse(self.freedofs, inverse=self.linear_solver, flags=flags)
             return self._inverse
         try:
             self._inverse.Update()
