@@ -54,3 +54,28 @@ def test_closed_form_equals_symbolic_derivative(dim, lumped):
     assert np.all(np.isfinite(res[0])) and np.linalg.norm(res[0]) > 0
     assert np.linalg.norm(res[0] - res[1]) <= 1e-12 * np.linalg.norm(res[1])
     assert sp.linalg.norm(mats[0] - mats[1]) <= 1e-12 * sp.linalg.norm(mats[1])
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_quadrature_degree_option(dim):
+    """Reference: NGSolve's default rule for these P2 integrands is degree 4, so
+    ``quadrature_degree=4`` must give the default residual to 1e-13; degree 2 (3 points per
+    triangle, 4 per tetrahedron: the option's use) must give a different one."""
+    mat = preset("pdms")
+    mesh = _mesh(dim)
+    res = {}
+    for q in (None, 4, 2):
+        pb = GelProblem(mesh, mat, Discretization(quadrature_degree=q))
+        rng = np.random.default_rng(3)
+        x = pb.initial_vector()
+        for rg, amp in ((pb.range_u, 1e-2), (pb.range_mu, 0.1), (pb.range_w, 0.3)):
+            x[rg.start:rg.stop] += amp * rng.random(rg.stop - rg.start)
+        pb.gf_old.vec.FV().NumPy()[:] = pb.initial_vector()
+        pb.dt.Set(3.0)
+        g = pb.gf.vec
+        g.FV().NumPy()[:] = x
+        r = g.CreateVector()
+        pb.form.Apply(g, r)
+        res[q] = r.FV().NumPy().copy()
+    assert np.linalg.norm(res[4] - res[None]) <= 1e-13 * np.linalg.norm(res[None])
+    assert np.linalg.norm(res[2] - res[None]) > 1e-6 * np.linalg.norm(res[None])

@@ -47,6 +47,15 @@ def lumped(mesh) -> ngs.comp.DifferentialSymbol:
     return ngs.dx(intrules=rules)
 
 
+def gauss(mesh, degree: int | None) -> ngs.comp.DifferentialSymbol:
+    """dx with Gauss rules of ``degree`` on every element type (None: NGSolve's default, which
+    is degree 4 for these P2 integrands)."""
+    if degree is None:
+        return ngs.dx
+    return ngs.dx(intrules={et: ngs.IntegrationRule(et, degree)
+                            for et in (ngs.TRIG, ngs.QUAD, ngs.TET, ngs.PRISM, ngs.HEX)})
+
+
 def kinematics(u, dim: int):
     """F, I1 (3D invariant; plane strain adds F33 = 1) and J for a displacement (trial or CF)."""
     F = ngs.Id(dim) + ngs.Grad(u)
@@ -61,7 +70,7 @@ def swelling_ratio(material: Material, w):
 
 def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compile_cf: bool = False,
               axisymmetric: bool = False, lumped_coupling: bool = True, mixed: bool = False,
-              damping=None, closed_form: bool = True):
+              damping=None, closed_form: bool = True, quadrature_degree: int | None = None):
     """The nonlinear BilinearForm of one backward-Euler step (residual + exact linearization).
 
     ``closed_form``: P and mu~ from their closed forms (module docstring; plane strain and 3D
@@ -108,23 +117,24 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
 
     a = ngs.BilinearForm(X)
     dxl = lumped(mesh)
+    dxg = gauss(mesh, quadrature_degree)
     mech = ngs.InnerProduct(P, ngs.Grad(v))
     if axisymmetric:
         mech = mech + extra["hoop_stress"] * v[0] / extra["safe_r"]
-    a += c(mech * weight) * ngs.dx
+    a += c(mech * weight) * dxg
     a += c((js - swelling_ratio(material, w_old)) / dt * q * lumped_weight) * dxl
-    a += c(flux_term * weight) * ngs.dx
+    a += c(flux_term * weight) * dxg
     if lumped_coupling or axisymmetric:
         # (axisymmetric: the lumped and Gauss weights of a vertex differ when r varies, so the
         # split would not reproduce the homogeneous equilibrium exactly)
         a += c((mu - mu_mix - mu_el) * r * lumped_weight) * dxl
     else:  # mass-type part at vertices, the elastic coupling -K ln(J^e)/J^s at Gauss points
         a += c((mu - mu_mix) * r * lumped_weight) * dxl
-        a += c(-mu_el * r * weight) * ngs.dx
+        a += c(-mu_el * r * weight) * dxg
     if damping is not None:
-        a += c(damping / dt * ngs.InnerProduct(u - u_old, v) * weight) * ngs.dx
+        a += c(damping / dt * ngs.InnerProduct(u - u_old, v) * weight) * dxg
     if mixed:  # p = K ln J^e, weakly (Gauss points)
-        a += c(extra["pressure_equation"] * s * weight) * ngs.dx
+        a += c(extra["pressure_equation"] * s * weight) * dxg
     return a
 
 

@@ -48,7 +48,7 @@ class Discretization:
     mixed: bool = False
     #: keep a factorized Jacobian as the preconditioner of GMRES on later (exact) Jacobians,
     #: across iterations and steps, and refactorize only when GMRES needs more than
-    #: REUSE_REFRESH iterations (Newton-Krylov with a lagged factorization: the increment is
+    #: REUSE_REFRESH(_LARGE) iterations (Newton-Krylov with a lagged factorization: the increment is
     #: exact up to the GMRES tolerance REUSE_RTOL, so Newton's iterations barely change: 19 = 19
     #: at 252k dofs, 125 vs 123 on the demo's first 60 s). "auto" = on from REUSE_AUTO_DOFS[dim]
     #: dofs. Measured with Pardiso, one thread, first steps of the Movie S2 strip
@@ -62,15 +62,21 @@ class Discretization:
     #: where Newton fails (near-singular Jacobians: the demo stalled at 575 s without it), so
     #: ordinary steps are untouched; 0 = never.
     stabilization: float = 1e-4
+    #: degree of the Gauss rules of the mechanics and flux terms; None = NGSolve's default for
+    #: these P2 integrands (4: 6 points per triangle, 14 per tetrahedron)
+    quadrature_degree: int | None = None
 
 
 #: GMRES stops at this residual reduction (preconditioned); 1e-6 changed the 252k-dof state by
 #: 6e-9 relative and kept Newton's iteration count
 REUSE_RTOL = 1e-6
-#: more GMRES iterations than this: the next Newton iteration refactorizes. At 252k dofs 6 beat
-#: 12 (606 vs 647 s: 6 vs 3 factorizations but 86 vs 137 GMRES iterations; a factorization
-#: costs ~18 triangular solves there): in effect one factorization per time step
+#: more GMRES iterations than this: the next Newton iteration refactorizes; by size, since
+#: the factorization's cost grows faster than a solve's. Measured on the 3D quarter strip's
+#: first steps (benchmarks/README.md, "Session 7"): 6k dofs 6 / 12: 8.1 / 8.5 s, 24k 28.9 /
+#: 31.8 s; 73k 108.7 / 104.7 s, 252k 380.6 / 339.9 s (24: 346.5 s, a single factorization)
 REUSE_REFRESH = 6
+REUSE_REFRESH_LARGE = 12
+REUSE_LARGE_DOFS = 50_000
 #: ``reuse_factorization="auto"`` turns reuse on from this many dofs, by mesh dimension: in 3D
 #: wherever measured (6k: 1.05x, 24k: 1.16x, 73k: 1.21x, 252k: 1.67x); in 2D it lost 3 % at 16k
 #: dofs, and 2D meshes of the 150k dofs from which session 6 turned it on were not measured
@@ -154,7 +160,8 @@ class GelProblem:
         self.damping_value = self._damping(disc.stabilization)
         self.form = gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=disc.compile,
                               axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling,
-                              mixed=disc.mixed, damping=self.damping)
+                              mixed=disc.mixed, damping=self.damping,
+                              quadrature_degree=disc.quadrature_degree)
         self.freedofs = self._freedofs(sym)
         self.free_mask = np.array(self.freedofs, dtype=bool)  #: freedofs as a numpy mask
         self.masses = vertex_masses(self.X, axisymmetric)
@@ -165,6 +172,7 @@ class GelProblem:
         self._inverse = None
         self.reuse = resolve_reuse(disc.reuse_factorization, self.X.ndof, self.dim)  #: lagged factorizations on?
         self._stale = True  # the kept factorization must be refreshed before it is reused
+        self.refresh = REUSE_REFRESH_LARGE if self.X.ndof >= REUSE_LARGE_DOFS else REUSE_REFRESH
         self.factorizations = 0     #: numeric factorizations so far
         self.krylov_iterations = 0  #: GMRES iterations so far (with reuse)
 
@@ -172,7 +180,7 @@ class GelProblem:
         """J^-1 rhs (a numpy array) for the Jacobian ``form.mat`` as assembled last. Without
         reuse by a fresh factorization; with reuse (Discretization.reuse_factorization) by
         GMRES preconditioned with the kept factorization of an earlier Jacobian, which is
-        refreshed when GMRES needs more than REUSE_REFRESH iterations (on the next call) or
+        refreshed when GMRES needs more than ``refresh`` iterations (on the next call) or
         does not converge (at once). Raises what the linear solver raises."""
         if self.reuse and self._inverse is not None and not self._stale:
             dx = self._lagged_gmres(rhs)
@@ -186,13 +194,13 @@ class GelProblem:
         """GMRES on ``form.mat`` preconditioned with the kept factorization: the increment, or
         None when GMRES breaks down or does not reach REUSE_RTOL (judged on the preconditioned
         residual it reports, not on its iteration count). Marks the factorization stale when
-        GMRES needed more than REUSE_REFRESH iterations."""
+        GMRES needed more than ``refresh`` iterations."""
         from ngsolve.krylovspace import GMResSolver
 
         sol = rhs.CreateVector()
         sol[:] = 0.0
         try:
-            gmres = GMResSolver(mat=self.form.mat, pre=self._inverse, tol=REUSE_RTOL, maxiter=3 * REUSE_REFRESH,
+            gmres = GMResSolver(mat=self.form.mat, pre=self._inverse, tol=REUSE_RTOL, maxiter=3 * self.refresh,
                                 printrates=False)
             gmres.Solve(rhs=rhs, sol=sol)
         except Exception:   # a breakdown: the caller factorizes afresh
@@ -202,7 +210,7 @@ class GelProblem:
         dx = sol.FV().NumPy().copy()
         if not (len(r) > 1 and r[-1] <= REUSE_RTOL * r[0] * (1 + 1e-9) and np.all(np.isfinite(dx))):
             return None
-        self._stale = gmres.iterations > REUSE_REFRESH
+        self._stale = gmres.iterations > self.refresh
         return dx
 
     def factorize(self):
