@@ -22,6 +22,18 @@ def _mesh(dim):
     return build_mesh(design, SolverSettings(dim=dim, size=0.5 if dim == 2 else 1.0, min_size=0.125 if dim == 2 else None))
 
 
+def _perturbed(pb, seed, amp_u):
+    """A deformed, partly swollen state of ``pb`` (random perturbation of the as-made one),
+    with the as-made state as the previous step and dt = 3 s."""
+    rng = np.random.default_rng(seed)
+    x = pb.initial_vector()
+    for rg, amp in ((pb.range_u, amp_u), (pb.range_mu, 0.1), (pb.range_w, 0.3)):
+        x[rg.start:rg.stop] += amp * rng.random(rg.stop - rg.start)
+    pb.gf_old.vec.FV().NumPy()[:] = pb.initial_vector()
+    pb.dt.Set(3.0)
+    return x
+
+
 def _csr(m):
     rows, cols, vals = m.COO()
     return sp.csr_matrix((np.array(vals), (np.array(rows), np.array(cols))), shape=(m.height, m.width))
@@ -33,12 +45,7 @@ def test_closed_form_equals_symbolic_derivative(dim, lumped):
     mat = preset("pdms")
     mesh = _mesh(dim)
     pb = GelProblem(mesh, mat, Discretization(lumped_coupling=lumped))
-    rng = np.random.default_rng(7)
-    x = pb.initial_vector()
-    for rg, amp in ((pb.range_u, 1e-3), (pb.range_mu, 0.1), (pb.range_w, 0.3)):
-        x[rg.start:rg.stop] += amp * rng.random(rg.stop - rg.start)
-    pb.gf_old.vec.FV().NumPy()[:] = pb.initial_vector()
-    pb.dt.Set(3.0)
+    x = _perturbed(pb, 7, 1e-3)
     pb.damping.Set(1e-3)
     forms = [gel_forms(pb.X, mat, pb.gf_old, pb.dt, dim, compile_cf=True, lumped_coupling=lumped,
                        damping=pb.damping, closed_form=cf) for cf in (True, False)]
@@ -66,12 +73,7 @@ def test_quadrature_degree_option(dim):
     res = {}
     for q in (None, 4, 2):
         pb = GelProblem(mesh, mat, Discretization(quadrature_degree=q))
-        rng = np.random.default_rng(3)
-        x = pb.initial_vector()
-        for rg, amp in ((pb.range_u, 1e-2), (pb.range_mu, 0.1), (pb.range_w, 0.3)):
-            x[rg.start:rg.stop] += amp * rng.random(rg.stop - rg.start)
-        pb.gf_old.vec.FV().NumPy()[:] = pb.initial_vector()
-        pb.dt.Set(3.0)
+        x = _perturbed(pb, 3, 1e-2)
         g = pb.gf.vec
         g.FV().NumPy()[:] = x
         r = g.CreateVector()
