@@ -184,9 +184,9 @@ def helix_correction(target: HelixTarget, achieved: dict, kappa_law: float, beta
     A power law through two runs is used only when they differ mainly in the knob being
     corrected (the curvature's: beta within SAME_BETA_DEG; the helix angle's: the law
     curvature, i.e. the gap, within SAME_KAPPA): the loops depend on beta as well as on the
-    gap, so a secant between runs that moved both reads the beta effect as the gap's (the
-    session-7 loop: 0.21 -> 0.22 loops while g and beta both moved sent the gap from 4.6 to
-    1.6 mm). Otherwise the last run's ratio (through the origin) is used.
+    gap, so a secant between runs that moved both reads the beta effect as the gap's (a loop of
+    docs/inverse.md, session 7: 0.21 -> 0.22 loops while g and beta both moved sent the gap
+    from 4.6 to 1.6 mm). Otherwise the last run's ratio (through the origin) is used.
     Raises GroovemorphError when the run gives no usable fit or the pitch is out of reach."""
     n_a, g_a = achieved.get("loops"), achieved.get("helix_angle_deg")
     developed = developed_length(achieved)                       # lambda L [mm]

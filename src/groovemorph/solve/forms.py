@@ -47,7 +47,7 @@ def lumped(mesh) -> ngs.comp.DifferentialSymbol:
     return ngs.dx(intrules=rules)
 
 
-def gauss(mesh, degree: int | None) -> ngs.comp.DifferentialSymbol:
+def gauss(degree: int | None) -> ngs.comp.DifferentialSymbol:
     """dx with Gauss rules of ``degree`` on every element type (None: NGSolve's default, which
     is degree 4 for these P2 integrands)."""
     if degree is None:
@@ -117,7 +117,7 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
 
     a = ngs.BilinearForm(X)
     dxl = lumped(mesh)
-    dxg = gauss(mesh, quadrature_degree)
+    dxg = gauss(quadrature_degree)
     mech = ngs.InnerProduct(P, ngs.Grad(v))
     if axisymmetric:
         mech = mech + extra["hoop_stress"] * v[0] / extra["safe_r"]
