@@ -134,3 +134,19 @@ def test_reuse_setting():
     assert resolve_reuse(True, 10, 2) and not resolve_reuse(False, 10 ** 7, 3)
     with pytest.raises(GroovemorphError, match="reuse_factorization"):
         resolve_reuse("yes", 10, 2)
+
+
+def test_cache_keys_ignore_roundoff_and_later_fields_at_their_old_value():
+    """Cache keys (strip laws, verified runs, sweeps) hash key_settings_dict. Reference: the
+    solver block of a summary.json written before ``quadrature_degree`` existed must give the
+    same key as today's defaults, with threads, direct solver and reuse changed (round-off
+    only); a non-default quadrature degree must give another key."""
+    from groovemorph.solve.simulate import key_settings_dict, settings_dict, without_roundoff
+
+    old = settings_dict(SolverSettings())
+    del old["discretization"]["quadrature_degree"]
+    old["discretization"].update(threads=2, linear_solver="umfpack", reuse_factorization=True)
+    old["linear_solver_used"] = "umfpack"
+    assert without_roundoff(old) == key_settings_dict(SolverSettings())
+    q2 = SolverSettings(discretization=Discretization(quadrature_degree=2))
+    assert key_settings_dict(q2) != key_settings_dict(SolverSettings())

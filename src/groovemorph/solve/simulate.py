@@ -81,11 +81,19 @@ def settings_dict(settings: SolverSettings) -> dict:
 ROUNDOFF_ONLY = ("threads", "linear_solver", "reuse_factorization")
 
 
+#: Discretization fields added after results and caches were made, with the value that
+#: reproduces the solver from before they existed: left out of keys at that value, so the
+#: cached strip laws and verified runs made before stay valid
+ADDED_LATER = {"quadrature_degree": None}
+
+
 def without_roundoff(d: dict) -> dict:
     """A copy of a settings dict (``settings_dict``, or the ``solver`` block of summary.json)
-    without the round-off-only Discretization fields and the solver-used record."""
+    without the round-off-only Discretization fields, the solver-used record and later-added
+    fields at their old behaviour (ADDED_LATER)."""
     d = {k: v for k, v in d.items() if k != "linear_solver_used"}
-    d["discretization"] = {k: v for k, v in (d.get("discretization") or {}).items() if k not in ROUNDOFF_ONLY}
+    d["discretization"] = {k: v for k, v in (d.get("discretization") or {}).items()
+                           if k not in ROUNDOFF_ONLY and not (k in ADDED_LATER and v == ADDED_LATER[k])}
     return d
 
 
