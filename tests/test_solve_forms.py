@@ -3,6 +3,8 @@ mixing_potential, elastic_potential; the default) against the ones NGSolve deriv
 symbolic differentiation of the free energy: two independent computations of the same
 residual and Jacobian. Reference: agreement to round-off (1e-12 relative) at a perturbed,
 swollen state, in plane strain and 3D, with both placements of the elastic coupling."""
+import shutil
+
 import numpy as np
 import ngsolve as ngs
 import pytest
@@ -81,3 +83,41 @@ def test_quadrature_degree_option(dim):
         res[q] = r.FV().NumPy().copy()
     assert np.linalg.norm(res[4] - res[None]) <= 1e-13 * np.linalg.norm(res[None])
     assert np.linalg.norm(res[2] - res[None]) > 1e-6 * np.linalg.norm(res[None])
+
+
+@pytest.mark.skipif(not (shutil.which("ngscxx") and shutil.which("c++")), reason="no C++ compiler for compile='real'")
+def test_real_compiled_forms_equal_the_interpreted_ones():
+    """Reference: the forms with NGSolve's Compile (True); compiled to C++ ("real", what
+    compile="auto" picks for large 3D meshes) the residual and Jacobian agree to 1e-12."""
+    mat = preset("pdms")
+    mesh = _mesh(2)
+    res, mats = [], []
+    for comp in (True, "real"):
+        pb = GelProblem(mesh, mat, Discretization(compile=comp))
+        assert pb.compile == comp
+        x = _perturbed(pb, 5, 1e-2)
+        g = pb.gf.vec
+        g.FV().NumPy()[:] = x
+        r = g.CreateVector()
+        pb.form.Apply(g, r)
+        res.append(r.FV().NumPy().copy())
+        pb.form.AssembleLinearization(g)
+        mats.append(_csr(pb.form.mat))
+    assert np.linalg.norm(res[1] - res[0]) <= 1e-12 * np.linalg.norm(res[0])
+    assert sp.linalg.norm(mats[1] - mats[0]) <= 1e-12 * sp.linalg.norm(mats[0])
+
+
+def test_compile_auto_resolution(monkeypatch):
+    """'auto' compiles to C++ only for 3D meshes from COMPILE_REAL_DOFS dofs and only when the
+    compiler wrapper is found; explicit values pass; anything else is refused."""
+    import groovemorph.solve.problem as gp
+
+    monkeypatch.setattr(shutil, "which", lambda name: f"/usr/bin/{name}")
+    assert gp.resolve_compile("auto", gp.COMPILE_REAL_DOFS, 3) == "real"
+    assert gp.resolve_compile("auto", gp.COMPILE_REAL_DOFS - 1, 3) is True
+    assert gp.resolve_compile("auto", 10 ** 6, 2) is True
+    assert gp.resolve_compile(False, 10 ** 6, 3) is False and gp.resolve_compile("real", 10, 2) == "real"
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    assert gp.resolve_compile("auto", 10 ** 6, 3) is True
+    with pytest.raises(Exception, match="compile"):
+        gp.resolve_compile("fast", 10, 2)

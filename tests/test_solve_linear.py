@@ -139,14 +139,16 @@ def test_reuse_setting():
 def test_cache_keys_ignore_roundoff_and_later_fields_at_their_old_value():
     """Cache keys (strip laws, verified runs, sweeps) hash key_settings_dict. Reference: the
     solver block of a summary.json written before ``quadrature_degree`` existed must give the
-    same key as today's defaults, with threads, direct solver and reuse changed (round-off
-    only); a non-default quadrature degree must give another key."""
+    same key as today's defaults (compile "auto" then, True before), with threads, direct
+    solver, reuse and compilation changed (round-off only); a non-default quadrature degree
+    must give another key."""
     from groovemorph.solve.simulate import key_settings_dict, settings_dict, without_roundoff
 
     old = settings_dict(SolverSettings())
     del old["discretization"]["quadrature_degree"]
-    old["discretization"].update(threads=2, linear_solver="umfpack", reuse_factorization=True)
+    old["discretization"].update(threads=2, linear_solver="umfpack", reuse_factorization=True, compile=True)
     old["linear_solver_used"] = "umfpack"
+    old["compile_used"] = "real"
     assert without_roundoff(old) == key_settings_dict(SolverSettings())
     q2 = SolverSettings(discretization=Discretization(quadrature_degree=2))
     assert key_settings_dict(q2) != key_settings_dict(SolverSettings())

@@ -25,8 +25,10 @@ from .forms import gel_forms, vertex_masses
 class Discretization:
     order: int = 2              #: polynomial order of u (mu~, w are P1)
     #: compile coefficient functions: True = NGSolve Compile (free, ~2x faster assembly),
-    #: "real" = C++ compilation (~30 s once, another ~2x; pays for long runs), False = none
-    compile: bool | str = True
+    #: "real" = C++ compilation (~30 s once per process, ~5 s when ccache has the forms; another
+    #: 1.6x on the assembly: pays for long runs), False = none; "auto" = "real" for 3D meshes
+    #: from COMPILE_REAL_DOFS dofs when NGSolve's compiler wrapper is on PATH, else True
+    compile: bool | str = "auto"
     #: sparse direct solver: "auto" = MKL Pardiso when MKL loads (a dependency on x86_64, ~1 GB),
     #: else UMFPACK; or name one ("umfpack", "pardiso"). With
     #: refactorization (see GelProblem.factorize) the demo took 39 s with Pardiso, 57 s with
@@ -104,6 +106,25 @@ def resolve_reuse(value, ndof: int, dim: int) -> bool:
     raise GroovemorphError(f"reuse_factorization = {value!r}: use true, false or 'auto'")
 
 
+#: ``compile="auto"`` compiles the forms to C++ for 3D meshes from this many dofs (measured:
+#: benchmarks/README.md, "Session 7")
+COMPILE_REAL_DOFS = 20_000
+
+
+def resolve_compile(value, ndof: int, dim: int):
+    """What Discretization.compile stands for on a ``dim``-dimensional mesh of ``ndof`` dofs:
+    True, False or "real" ("auto": "real" for large 3D meshes when ``ngscxx``, NGSolve's
+    compiler wrapper, is on PATH -- the CLI puts the interpreter's folder there)."""
+    import shutil
+
+    if value == "auto":
+        big = dim == 3 and ndof >= COMPILE_REAL_DOFS
+        return "real" if big and shutil.which("ngscxx") and shutil.which("c++") else True
+    if value in (True, False, "real"):
+        return value
+    raise GroovemorphError(f"compile = {value!r}: use true, false, 'real' or 'auto'")
+
+
 @functools.cache
 def pardiso_available() -> bool:
     """True when NGSolve can load MKL Pardiso (probed on a 1 x 1 matrix)."""
@@ -158,7 +179,8 @@ class GelProblem:
         self.dt = ngs.Parameter(1.0)
         self.damping = ngs.Parameter(0.0)  #: set to damping_value on stabilized retries
         self.damping_value = self._damping(disc.stabilization)
-        self.form = gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=disc.compile,
+        self.compile = resolve_compile(disc.compile, self.X.ndof, self.dim)  #: what compile resolved to
+        self.form = gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=self.compile,
                               axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling,
                               mixed=disc.mixed, damping=self.damping,
                               quadrature_degree=disc.quadrature_degree)

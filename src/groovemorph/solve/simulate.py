@@ -91,9 +91,11 @@ def without_roundoff(d: dict) -> dict:
     """A copy of a settings dict (``settings_dict``, or the ``solver`` block of summary.json)
     without the round-off-only Discretization fields, the solver-used record and later-added
     fields at their old behaviour (ADDED_LATER)."""
-    d = {k: v for k, v in d.items() if k != "linear_solver_used"}
+    d = {k: v for k, v in d.items() if k not in ("linear_solver_used", "compile_used")}
     d["discretization"] = {k: v for k, v in (d.get("discretization") or {}).items()
                            if k not in ROUNDOFF_ONLY and not (k in ADDED_LATER and v == ADDED_LATER[k])}
+    if "compile" in d["discretization"]:   # compiled or not, the same forms: round-off only
+        d["discretization"]["compile"] = True
     return d
 
 
@@ -182,7 +184,8 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "wall_time_s": time.perf_counter() - wall0,
         "design": _design_dict(design),
         "material": _material_dict(design.material),
-        "solver": {**settings_dict(settings), "linear_solver_used": problem.linear_solver},
+        "solver": {**settings_dict(settings), "linear_solver_used": problem.linear_solver,
+                   "compile_used": problem.compile},
         "version": __version__,
         "provenance": {"python": platform.python_version(), "ngsolve": _ngsolve_version(), "machine": platform.machine(),
                        "node": platform.node()},
