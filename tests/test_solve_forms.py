@@ -121,3 +121,24 @@ def test_compile_auto_resolution(monkeypatch):
     assert gp.resolve_compile("auto", 10 ** 6, 3) is True
     with pytest.raises(Exception, match="compile"):
         gp.resolve_compile("fast", 10, 2)
+
+
+def test_compile_auto_falls_back_when_the_compiler_fails(monkeypatch):
+    """'auto' chose C++ but compiling fails (a broken compiler): the problem is built with
+    NGSolve's Compile instead and says so; an explicit 'real' lets the error through."""
+    import groovemorph.solve.problem as gp
+
+    real_forms = gp.gel_forms
+
+    def failing(*a, compile_cf=True, **k):
+        if compile_cf == "real":
+            raise RuntimeError("compiler failed")
+        return real_forms(*a, compile_cf=compile_cf, **k)
+
+    monkeypatch.setattr(gp, "gel_forms", failing)
+    monkeypatch.setattr(gp, "COMPILE_REAL_DOFS", 0)
+    monkeypatch.setattr(shutil, "which", lambda name: f"/usr/bin/{name}")
+    mesh = _mesh(3)
+    assert GelProblem(mesh, preset("pdms"), Discretization(compile="auto")).compile is True
+    with pytest.raises(RuntimeError, match="compiler failed"):
+        GelProblem(mesh, preset("pdms"), Discretization(compile="real"))

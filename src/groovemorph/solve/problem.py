@@ -180,10 +180,18 @@ class GelProblem:
         self.damping = ngs.Parameter(0.0)  #: set to damping_value on stabilized retries
         self.damping_value = self._damping(disc.stabilization)
         self.compile = resolve_compile(disc.compile, self.X.ndof, self.dim)  #: what compile resolved to
-        self.form = gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=self.compile,
-                              axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling,
-                              mixed=disc.mixed, damping=self.damping,
-                              quadrature_degree=disc.quadrature_degree)
+
+        def forms(compile_cf):
+            return gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=compile_cf,
+                             axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling,
+                             mixed=disc.mixed, damping=self.damping, quadrature_degree=disc.quadrature_degree)
+        try:
+            self.form = forms(self.compile)
+        except Exception:
+            if not (disc.compile == "auto" and self.compile == "real"):
+                raise
+            self.compile = True   # "auto" chose C++ but the compiler failed: NGSolve's Compile instead
+            self.form = forms(True)
         self.freedofs = self._freedofs(sym)
         self.free_mask = np.array(self.freedofs, dtype=bool)  #: freedofs as a numpy mask
         self.masses = vertex_masses(self.X, axisymmetric)
