@@ -309,7 +309,7 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
     work.mkdir(parents=True, exist_ok=True)
     spec = work / "spec.json"
     spec.write_text(json.dumps({"case": asdict(case), "work": str(work), "ours_threads": args.ours_threads,
-                                "ours_compile": "real" if args.ours_compile == "real" else True}))
+                                "ours_compile": {"auto": "auto", "real": "real"}.get(args.ours_compile, True)}))
     res_path = work / "ours.json"
     rc, rss, cpu = _spawn([sys.executable, str(Path(__file__).resolve()), "--child", str(spec), str(res_path)],
                         work / "ours.log", env)
@@ -417,7 +417,7 @@ def table_markdown(rows) -> str:
     return "\n".join(out)
 
 
-def machine_line(threads, ours_threads=1, ours_compile="true") -> str:
+def machine_line(threads, ours_threads=1, ours_compile="auto") -> str:
     import ngsolve
 
     return (f"{platform.node()} {platform.machine()}, {os.cpu_count()} cores (shared), "
@@ -443,8 +443,9 @@ def main(argv=None) -> int:
     ap.add_argument("--ours-threads", type=int, default=1,
                     help="NGSolve task-manager threads of our runs (default 1, like the single-process peer; "
                          "2 = ours on both cores of the issue's 2-core machine)")
-    ap.add_argument("--ours-compile", choices=("true", "real"), default="true",
-                    help="our coefficient-function compilation: NGSolve Compile (default) or C++ ('real', ~30 s once)")
+    ap.add_argument("--ours-compile", choices=("auto", "true", "real"), default="auto",
+                    help="our coefficient-function compilation: the package's default 'auto' (C++ for 3D meshes "
+                         "from 20k dofs when a compiler is found), NGSolve Compile ('true') or C++ ('real', ~5-30 s)")
     ap.add_argument("--peer-predictor", action="store_true",
                     help="the peer starts Newton from the linear extrapolation, as ours (default: last state)")
     ap.add_argument("--out", help="folder for table.csv, table.md, table.txt and the per-case files")
