@@ -60,9 +60,11 @@ def add_run_options(p, default_threads: int = 1) -> None:
                         "(default auto: on for 3D meshes, where it pays; 2D from 150,000 dofs)")
 
 
-def reuse_arg(text: str):
-    """--reuse-factorization on/off/auto -> Discretization.reuse_factorization."""
-    return {"on": True, "off": False}.get(text, text)
+def run_options(args) -> dict:
+    """The Discretization fields that add_run_options' arguments set (threads, linear_solver,
+    reuse_factorization: --reuse-factorization on/off/auto -> True/False/"auto")."""
+    return {"threads": args.threads, "linear_solver": args.linear_solver,
+            "reuse_factorization": {"on": True, "off": False}.get(args.reuse_factorization, args.reuse_factorization)}
 
 
 def add_kinds(parser, dest: str, kinds: dict, extra=None) -> None:

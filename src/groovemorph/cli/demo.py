@@ -56,7 +56,7 @@ def demo_stepping():
 
 
 def run(args) -> int:
-    from ._common import reuse_arg
+    from ._common import run_options
     from .run_design import report, run_design
 
     design = demo_design()
@@ -65,6 +65,5 @@ def run(args) -> int:
               f"1 mm deep; {' then '.join(f'{s.kind} {s.duration:.0f} s' for s in design.protocol.stages)} "
               f"(2D half model, coarse mesh, {args.threads} thread(s): about a minute)")
     result = run_design(design, args.out, dim=2, size=DEMO_SIZE, min_size=DEMO_MIN_SIZE, quiet=args.quiet,
-                        stepping=demo_stepping(), threads=args.threads,
-                        linear_solver=args.linear_solver, reuse_factorization=reuse_arg(args.reuse_factorization))
+                        stepping=demo_stepping(), **run_options(args))
     return report(result, as_json=args.json)

@@ -155,12 +155,11 @@ def _verify_settings(args, law_settings, dim):
             raise GroovemorphError("--correct needs --verify")
         return None
     from ..solve.problem import Discretization
-    from ._common import reuse_arg
+    from ._common import run_options
 
     # threads, linear solver and factorization reuse change results by round-off or the GMRES
     # tolerance only (solve.simulate.ROUNDOFF_ONLY): runs that differ in them are reused
-    disc = Discretization(threads=args.threads, linear_solver=args.linear_solver,
-                          reuse_factorization=reuse_arg(args.reuse_factorization))
+    disc = Discretization(**run_options(args))
     if dim == 2:
         size = _length(args.verify_size, "--verify-size") or law_settings.size
         return dataclasses.replace(law_settings, size=size, frames=60, discretization=disc)

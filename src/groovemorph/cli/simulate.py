@@ -22,12 +22,11 @@ def add_args(p):
 
 def run(args) -> int:
     from ..design import load
-    from ._common import reuse_arg
+    from ._common import run_options
     from .run_design import report, run_design
 
     design = load(args.design)
     result = run_design(design, args.out, dim=args.dim, size=args.size, min_size=args.min_size,
                         end=args.end, resume=args.resume, quiet=args.quiet,
-                        threads=args.threads, linear_solver=args.linear_solver,
-                        reuse_factorization=reuse_arg(args.reuse_factorization))
+                        **run_options(args))
     return report(result, as_json=args.json)
