@@ -171,7 +171,8 @@ def helix_correction(target: HelixTarget, achieved: dict, kappa_law: float, beta
     (``achieved``: loops n_a, pitch, helix angle gamma_a [deg], fitted kappa_b) of a design
     with law curvature ``kappa_law`` and grooves at ``beta``; appends this run to the
     (model, achieved) point lists. In the swollen frame: the helix's developed length is
-    lambda L = 2 pi n_a / kappa_b (the sheet swells: lambda ~ 1.45 for PDMS at its peak), so
+    lambda L = 2 pi n_a / kappa_b (the sheet swells: lambda ~ 1.25 on the 60 mm PDMS strips of
+    docs/inverse.md at their peak), so
 
     * loops: n = L kappa_eff / 2 pi with kappa_eff = 2 pi n_a / L, the as-made-length
       curvature the run delivered; the law curvature is corrected by :func:`correction_scale`
