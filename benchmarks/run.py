@@ -63,7 +63,7 @@ def case_list(args) -> list[Case]:
                  ("fine", 0.125, 1 / 256), ("finer", 0.0625, 1 / 512)]
         end2, end3 = 600.0, 360.0
         # quarter model DOFs: 6k, 24k, 45k, then larger (groove size = min(size / 1.5, 0.5 mm))
-        sizes3 = [1.0, 0.5, 0.35, 0.25, 0.18, 0.14]
+        sizes3 = [1.0, 0.5, 0.35, 0.25, 0.19, 0.14]
     out = []
     for mat in ("pdms", "pasta"):
         for label, size, min_size in two_d:

@@ -66,23 +66,61 @@ def test_helix_loop_with_coupled_knobs_converges(monkeypatch, tmp_path):
     through runs of different beta reads the beta effect as the gap's: with it (session 6's
     step) the same loop was still 1.3 % off after four corrections and 1.8 % after five, and
     the 3D loop of docs/inverse.md sent the gap from 4.6 to 1.6 mm."""
+    rep, errors = _coupled_loop(monkeypatch, tmp_path, helix_target(0.3, 30.0, 80.0), 1.3,
+                                lambda k0, beta: 0.9 * k0 * math.sin(beta) ** 8,
+                                lambda k0, beta: 1.6 * (math.pi / 2 - beta) * (k0 / 0.03), correct=4, tolerance=0.005)
+    assert errors[0] > 0.1 and errors[-1] < 0.005, errors
+    assert rep["within_tolerance"]
+
+
+def _coupled_loop(monkeypatch, tmp_path, target, stretch, bending, helix_angle, correct, tolerance):
+    """The helix loop on a stand-in whose screw curvature is ``bending(kappa_law, beta)`` and
+    helix angle ``helix_angle(kappa_law, beta)`` [rad], the strip swelling by ``stretch``:
+    (report, the larger relative error of pitch and loops per run)."""
     law = fake_law()
-    target = helix_target(0.3, 30.0, 80.0)
 
     def fake(design, settings, out):
         g = design.grooves[0]
         k0 = law.kappa(g.width, g.gap, g.depth, design.protocol.end_time)
-        k = 0.9 * k0 * math.sin(g.angle) ** 8
-        gamma = 1.6 * (math.pi / 2 - g.angle) * (k0 / 0.03)
-        return {"kappa_b_per_mm": k, "helix_angle_deg": math.degrees(gamma),
-                "pitch_mm": 2 * math.pi / k * math.sin(gamma), "loops": 1.3 * 80.0 * k / (2 * math.pi)}, RUN
+        k, gamma = bending(k0, g.angle), helix_angle(k0, g.angle)
+        return {"kappa_b_per_mm": k, "helix_angle_deg": math.degrees(gamma), "pitch_mm": 2 * math.pi / k * math.sin(gamma),
+                "loops": stretch * target.length * k / (2 * math.pi)}, RUN
 
     monkeypatch.setattr(loop, "measure_helix", fake)
     design, rep = loop.helix_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
-                                  results_dir=tmp_path, correct=4, tolerance=0.005)
-    errors = [max(abs(i["comparison"][n]["rel_error"]) for n in ("pitch", "loops")) for i in rep["iterations"]]
-    assert errors[0] > 0.1 and errors[-1] < 0.005, errors
-    assert rep["within_tolerance"]
+                                  results_dir=tmp_path, correct=correct, tolerance=tolerance)
+    return rep, [max(abs(i["comparison"][n]["rel_error"]) for n in ("pitch", "loops")) for i in rep["iterations"]]
+
+
+def test_helix_loop_secant_model_follows_strongly_coupled_knobs(monkeypatch, tmp_path):
+    """Stand-in nearer the 3D runs of docs/inverse.md: the curvature falls by 4 % per degree
+    of beta (loops = 5.10 - 0.136 g/mm - 0.052 beta/deg on the 60 mm PDMS strip) and the helix
+    angle is atan(2.5 tan gamma_bar) x (kappa_law / 0.03)^0.5 (43 deg at gamma_bar = 21 deg,
+    the full-turn run). Reference: the target itself. The 2 x 2 secant model
+    (inverse.secant) lands within 3 % in five corrections; the one-knob secants of
+    helix_correction alone were 9.7 % off after five and never within 3 % in eight."""
+    rep, errors = _coupled_loop(monkeypatch, tmp_path, helix_target(0.3, 100.0, 80.0), 1.25,
+                                lambda k0, beta: 0.9 * k0 * (1 - 0.04 * (math.degrees(beta) - 68.0)),
+                                lambda k0, beta: math.atan(2.5 / math.tan(beta)) * (k0 / 0.03) ** 0.5,
+                                correct=5, tolerance=0.03)
+    assert errors[0] > 0.5 and errors[-1] < 0.03, errors
+    assert rep["within_tolerance"] and "secant" in rep["iterations"][1]
+
+
+def test_secant_model_with_one_other_run_is_the_broyden_update_of_eq1(monkeypatch):
+    """inverse.secant.fit_jacobian: with one other run and a vanishing ridge the fitted J
+    reproduces that run's secant exactly (Broyden: J dz = dy) and keeps Eq. 1's identity
+    across it (J w = w for w orthogonal to dz). Reference: both identities, 1e-6."""
+    import numpy as np
+    from groovemorph.inverse import secant
+
+    monkeypatch.setattr(secant, "RIDGE", 1e-9)
+    runs = [secant.HelixRun(0.03, 80.0, 0.25, 90.0, 30.0, 70.0), secant.HelixRun(0.033, 81.0, 0.3, 100.0, 25.0, 72.0)]
+    J = secant.fit_jacobian(runs, 1)
+    dz, dy = runs[0].z - runs[1].z, runs[0].y - runs[1].y
+    np.testing.assert_allclose(J @ dz, dy, atol=1e-6)
+    ortho = np.array([-dz[1], dz[0]]) / np.linalg.norm(dz)
+    np.testing.assert_allclose(J @ ortho, ortho, atol=1e-6)
 
 
 def test_helix_pitch_out_of_reach(monkeypatch, tmp_path):

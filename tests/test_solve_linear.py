@@ -124,6 +124,55 @@ def test_reused_factorizations_reproduce_fresh_ones(design):
     np.testing.assert_allclose(reused.curvature, fresh.curvature, rtol=1e-7, atol=1e-7 * np.abs(fresh.curvature).max())
 
 
+def test_differenced_jacobian_products_equal_the_assembled_jacobian(design):
+    """Reference: the assembled exact Jacobian (NGSolve's linearization) applied to the same
+    vectors (a random one at the dofs' scales, and the Newton increment), on the free dofs of a
+    deformed, partly swollen state; the forward difference of the residual
+    (Discretization.jacobian_products = "differenced") agrees to 1e-6 relative, the GMRES
+    tolerance it serves (measured 4.0e-7 and 4.4e-7)."""
+    from groovemorph.solve.problem import _DifferencedJacobian
+    from groovemorph.solve.stepping import _scales
+
+    problem = GelProblem(build_mesh(design, SETTINGS), design.material)
+    problem.dt.Set(1.0)
+    problem.gf_old.vec.FV().NumPy()[:] = problem.initial_vector()
+    x = _state(problem, 3.0)
+    g = problem.gf.vec
+    g.FV().NumPy()[:] = x
+    r0 = g.CreateVector()
+    problem.form.Apply(g, r0)
+    problem.form.AssembleLinearization(g)
+    free = problem.free_mask
+    increment = (problem.form.mat.Inverse(problem.freedofs, inverse="umfpack") * r0).Evaluate().FV().NumPy().copy()
+    random = np.random.default_rng(3).standard_normal(problem.ndof) * _scales(problem, 1.0)
+    for direction in (random, increment):
+        v = g.CreateVector()
+        v.FV().NumPy()[:] = direction * free
+        g.FV().NumPy()[:] = x
+        exact = (problem.form.mat * v).Evaluate().FV().NumPy()[free]
+        y = g.CreateVector()
+        _DifferencedJacobian(problem, x, r0, _scales(problem, 1.0)).Mult(v, y)
+        assert np.linalg.norm(y.FV().NumPy()[free] - exact) < 1e-6 * np.linalg.norm(exact)
+
+
+def test_differenced_products_reproduce_assembled_ones(design):
+    """Reference: the run whose lagged GMRES multiplies by the assembled Jacobian. With
+    differenced residuals (Jacobian-free Newton-Krylov) Newton takes the same steps and
+    iterations to within 5 %, the curvature history agrees to 1e-7 relative, and the Jacobian is
+    assembled only to refactorize (assemblies = factorizations, fewer than the iterations)."""
+    runs = {}
+    for products in ("assembled", "differenced"):
+        disc = Discretization(reuse_factorization=True, jacobian_products=products)
+        runs[products] = simulate(design, dataclasses.replace(SETTINGS, discretization=disc))
+    a, d = runs["assembled"], runs["differenced"]
+    assert a.ok and d.ok
+    s, r = a.summary, d.summary
+    assert s["steps"] == r["steps"] and abs(r["newton_iterations"] - s["newton_iterations"]) <= 0.05 * s["newton_iterations"]
+    assert s["jacobian_assemblies"] == s["newton_iterations"]
+    assert r["jacobian_assemblies"] == r["factorizations"] < r["newton_iterations"]
+    np.testing.assert_allclose(d.curvature, a.curvature, rtol=1e-7, atol=1e-7 * np.abs(a.curvature).max())
+
+
 def test_reuse_setting():
     """'auto' switches reuse on from REUSE_AUTO_DOFS[dim] dofs (2D: 150k; 3D: always, where it
     paid at every measured size); anything but a bool or 'auto' is refused."""
@@ -134,6 +183,10 @@ def test_reuse_setting():
     assert resolve_reuse(True, 10, 2) and not resolve_reuse(False, 10 ** 7, 3)
     with pytest.raises(GroovemorphError, match="reuse_factorization"):
         resolve_reuse("yes", 10, 2)
+    from groovemorph.solve.problem import resolve_products
+    assert resolve_products("auto") == "differenced" and resolve_products("assembled") == "assembled"
+    with pytest.raises(GroovemorphError, match="jacobian_products"):
+        resolve_products("matrix-free")
 
 
 def test_cache_keys_ignore_roundoff_and_later_fields_at_their_old_value():
@@ -146,6 +199,7 @@ def test_cache_keys_ignore_roundoff_and_later_fields_at_their_old_value():
 
     old = settings_dict(SolverSettings())
     del old["discretization"]["quadrature_degree"]
+    del old["discretization"]["jacobian_products"]          # added in session 8 (round-off only)
     old["discretization"].update(threads=2, linear_solver="umfpack", reuse_factorization=True, compile=True)
     old["linear_solver_used"] = "umfpack"
     old["compile_used"] = "real"

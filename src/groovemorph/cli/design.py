@@ -197,7 +197,7 @@ def _write(args, out, design, report) -> int:
         summary = {k: report[k] for k in ("kind", "target", "final", "within_tolerance", "tolerance", "chosen_iteration",
                                           "note") if k in report}
         summary["iterations"] = [{**{k: it.get(k) for k in ("design", "achieved", "comparison", "run")},
-                                  **({"developed_length_mm": it["developed_length_mm"]} if "developed_length_mm" in it else {})}
+                                  **{k: it[k] for k in ("developed_length_mm", "secant") if k in it}}
                                  for it in report["iterations"]]
         write_report(out.with_suffix(".verify.json"), summary)
         files.append(str(out.with_suffix(".verify.json")))

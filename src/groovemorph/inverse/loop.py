@@ -13,6 +13,7 @@ from .cone import ConeTarget, design_cone
 from .curvature import solve_curvature
 from .helix import HelixTarget, design_helix
 from .limits import FabricationLimits
+from .secant import HelixRun, next_knobs
 from .strip_law import StripLaw, strip_design
 from .verify import TOLERANCE, compare, correction_scale, measure_cone, measure_curvature, measure_helix, within
 
@@ -109,12 +110,14 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
                correct: int = 0, tolerance: float = TOLERANCE, cache=None, mesh=None):
     """A strip of ``target.length`` that coils into ``target.loops`` turns of ``target.pitch``
     at ``time`` [s] (None: the predicted peak of its bending). Verification: 3D, with the
-    design's mesh settings replaced by ``mesh`` (a MeshSettings) if given. Corrections:
-    :func:`helix_correction`."""
+    design's mesh settings replaced by ``mesh`` (a MeshSettings) if given. Corrections: after
+    the first run :func:`helix_correction` (one ratio per knob), from two runs on the 2 x 2
+    secant model of :mod:`.secant` over all runs (gap and beta together; its fit and trust
+    region are in the report's ``secant`` entries)."""
     report = {"kind": "helix", "target": target.to_dict(), "limits": limits.to_dict(),
               "law": _law_info(law, cache), "iterations": []}
     scale, offset, designs, runs = 1.0, 0.0, [], _steps(correct)
-    kappa_points, gamma_points = [], []
+    kappa_points, gamma_points, runs_so_far = [], [], []
     pairs = [("pitch", "pitch_mm", "pitch_mm"), ("loops", "loops", "loops")]
     for it in range(runs):
         made = _corrected(it, report, lambda: design_helix(target, law, limits, time, strip_width, name, scale,
@@ -142,6 +145,17 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
         except GroovemorphError as exc:
             report["note"] = f"no correction: {exc}"
             break
+        if target.pitch > 0 and (achieved.get("pitch_mm") or 0) > 0:
+            runs_so_far.append(HelixRun(sol.kappa, math.degrees(beta), achieved["loops"], achieved["pitch_mm"],
+                                        achieved["helix_angle_deg"], developed))
+        if len(runs_so_far) >= 2:
+            try:
+                kappa_next, beta_next, info = next_knobs(runs_so_far, target.loops, target.pitch)
+            except ValueError as exc:
+                entry["secant"] = {"fallback": str(exc)}
+            else:
+                scale, offset = target.kappa_b / kappa_next, math.radians(beta_next) - target.groove_angle
+                entry["secant"] = {**info, "next_kappa_law_per_mm": kappa_next, "next_beta_deg": beta_next}
     return _finish(report, designs, ["pitch", "loops"], tolerance)
 
 

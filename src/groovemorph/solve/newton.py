@@ -8,10 +8,12 @@ backtracking whenever the residual is not finite or grows by more than ``growth_
 The residual the line search computed at the accepted iterate is the right-hand side of the
 next iteration (one residual evaluation per iteration instead of two).
 
-The increment comes from ``problem.solve_jacobian``: a fresh factorization, or on large problems
-GMRES on the exact Jacobian preconditioned with a kept (lagged) factorization
-(Discretization.reuse_factorization): exact up to the GMRES tolerance, so Newton's iterations
-barely change (19 = 19 at 252k dofs; 125 vs 123 on the demo's first 60 s).
+The increment comes from ``problem.newton_increment``: a fresh factorization, or on large
+problems GMRES preconditioned with a kept (lagged) factorization
+(Discretization.reuse_factorization) on the exact Jacobian or on differenced residuals
+(Discretization.jacobian_products, then the Jacobian is assembled only to refactorize):
+exact up to the GMRES tolerance, so Newton's iterations barely change (19 = 19 at 252k dofs;
+125 vs 123 on the demo's first 60 s).
 
 Measured and not adopted (docs/convergence.md, "The demo"): reusing factorized Jacobians
 in place of the Jacobian (modified Newton): 590 instead of 835 factorizations but 1827
@@ -106,10 +108,8 @@ def _newton(problem, x, scales, settings):
         return x, NewtonReport(False, 0, (r0,), "residual of the initial guess is not finite")
     history = [r0]
     for it in range(1, settings.max_iterations + 1):
-        gvec.FV().NumPy()[:] = x
-        form.AssembleLinearization(gvec)
         try:
-            dx = problem.solve_jacobian(res)
+            dx = problem.newton_increment(x, res, scales)
         except Exception as exc:  # factorization breakdown
             return x, NewtonReport(False, it, tuple(history), f"linear solver failed: {exc}")
         if not np.all(np.isfinite(dx)):

@@ -58,6 +58,14 @@ class Discretization:
     #: 28.9 s, 73k 131.6 -> 108.7 s, 252k 637.5 -> 380.6 s; 2D half strip 16k dofs 33.5 -> 34.6
     #: s (there the assembly, not the factorization, dominates an iteration)
     reuse_factorization: bool | str = "auto"
+    #: how the lagged GMRES applies the Jacobian: "assembled" (the exact Jacobian, assembled
+    #: every Newton iteration) or "differenced" (forward differences of the residual,
+    #: J v ~ (R(x + h v) - R(x)) / h: Jacobian-free Newton-Krylov, Knoll & Keyes 2004; the
+    #: Jacobian is assembled only to refactorize). Measured on the 3D quarter strip, one thread,
+    #: compiled forms: a residual costs 1/21 of a Jacobian assembly (24k dofs: 29 vs 602 ms),
+    #: so a GMRES iteration (residual + triangular solve) is ~1/14 of one. "auto" = differenced
+    #: (benchmarks/README.md, "Session 8")
+    jacobian_products: str = "auto"
     #: viscous stabilization of the mechanics for the retries of a step whose Newton failed, as a
     #: fraction: damping = stabilization * G t_d / l^2 (l = smallest extent of the mesh), so a
     #: step of t_d feels 'stabilization' times the elastic stiffness of the sheet. Used only
@@ -94,6 +102,22 @@ PARDISO_FLAGS = {"refinement": 0}
 #: factors 506M -> 410M nonzeros; 45k: 0.87 -> 0.77 s), NGSolve's minimum degree in 2D
 #: (METIS no better there: 34 vs 38 ms on 16k dofs)
 PARDISO_ORDERING = {2: "minimum_degree", 3: "metis"}
+
+
+#: relative size of the forward-difference step of Jacobian products, in Newton's dof scales.
+#: Measured on the demo strip (a deformed, partly swollen state; error of J v against the
+#: assembled Jacobian): 1e-7: 3.1e-6 (truncation, ~linear in the step), 1e-8: 4.4e-7, 1e-9:
+#: 2.9e-6 (round-off); GMRES stops at 1e-6
+DIFFERENCE_STEP = 1e-8
+
+
+def resolve_products(value: str) -> str:
+    """What Discretization.jacobian_products stands for ("auto": "differenced")."""
+    if value == "auto":
+        return "differenced"
+    if value in ("assembled", "differenced"):
+        return value
+    raise GroovemorphError(f"jacobian_products = {value!r}: use 'assembled', 'differenced' or 'auto'")
 
 
 def resolve_reuse(value, ndof: int, dim: int) -> bool:
@@ -201,36 +225,57 @@ class GelProblem:
         self.exposed_vertices = self._boundary_vertices("exposed")
         self._inverse = None
         self.reuse = resolve_reuse(disc.reuse_factorization, self.X.ndof, self.dim)  #: lagged factorizations on?
+        self.products = resolve_products(disc.jacobian_products)  #: how the lagged GMRES applies J
         self._stale = True  # the kept factorization must be refreshed before it is reused
         self.refresh = REUSE_REFRESH_LARGE if self.X.ndof >= REUSE_LARGE_DOFS else REUSE_REFRESH
         self.factorizations = 0     #: numeric factorizations so far
         self.krylov_iterations = 0  #: GMRES iterations so far (with reuse)
+        self.assemblies = 0         #: Jacobian assemblies so far
 
-    def solve_jacobian(self, rhs):
-        """J^-1 rhs (a numpy array) for the Jacobian ``form.mat`` as assembled last. Without
-        reuse by a fresh factorization; with reuse (Discretization.reuse_factorization) by
-        GMRES preconditioned with the kept factorization of an earlier Jacobian, which is
-        refreshed when GMRES needs more than ``refresh`` iterations (on the next call) or
-        does not converge (at once). Raises what the linear solver raises."""
+    def newton_increment(self, x: np.ndarray, rhs, scales: np.ndarray) -> np.ndarray:
+        """J(x)^-1 rhs (a numpy array) for the residual ``rhs`` = R(x) (an NGSolve vector) at
+        the state ``x``; ``scales``: a typical magnitude per dof. Without reuse by a fresh
+        assembly and factorization; with reuse (Discretization.reuse_factorization) by GMRES
+        preconditioned with the kept factorization of an earlier Jacobian, on the assembled
+        Jacobian or on differenced residuals (Discretization.jacobian_products); the
+        factorization is refreshed when GMRES needs more than ``refresh`` iterations (on the
+        next call) or does not converge (at once). Leaves ``gf.vec`` = x. Raises what the
+        linear solver raises."""
+        gvec = self.gf.vec
+        gvec.FV().NumPy()[:] = x
+        assembled = False
         if self.reuse and self._inverse is not None and not self._stale:
-            dx = self._lagged_gmres(rhs)
+            if self.products == "differenced":
+                dx = self._lagged_gmres(rhs, _DifferencedJacobian(self, x, rhs, scales))
+                gvec.FV().NumPy()[:] = x
+            else:
+                self._assemble()
+                assembled = True
+                dx = self._lagged_gmres(rhs, self.form.mat)
             if dx is not None:
                 return dx
+        if not assembled:
+            self._assemble()
         inv = self.factorize()
         self._stale = False
         return (inv * rhs).Evaluate().FV().NumPy().copy()
 
-    def _lagged_gmres(self, rhs):
-        """GMRES on ``form.mat`` preconditioned with the kept factorization: the increment, or
-        None when GMRES breaks down or does not reach REUSE_RTOL (judged on the preconditioned
-        residual it reports, not on its iteration count). Marks the factorization stale when
-        GMRES needed more than ``refresh`` iterations."""
+    def _assemble(self):
+        """The Jacobian at ``gf.vec`` into ``form.mat``."""
+        self.form.AssembleLinearization(self.gf.vec)
+        self.assemblies += 1
+
+    def _lagged_gmres(self, rhs, operator):
+        """GMRES on ``operator`` (J) preconditioned with the kept factorization: the increment,
+        or None when GMRES breaks down or does not reach REUSE_RTOL (judged on the
+        preconditioned residual it reports, not on its iteration count). Marks the
+        factorization stale when GMRES needed more than ``refresh`` iterations."""
         from ngsolve.krylovspace import GMResSolver
 
         sol = rhs.CreateVector()
         sol[:] = 0.0
         try:
-            gmres = GMResSolver(mat=self.form.mat, pre=self._inverse, tol=REUSE_RTOL, maxiter=3 * self.refresh,
+            gmres = GMResSolver(mat=operator, pre=self._inverse, tol=REUSE_RTOL, maxiter=3 * self.refresh,
                                 printrates=False)
             gmres.Solve(rhs=rhs, sol=sol)
         except Exception:   # a breakdown: the caller factorizes afresh
@@ -378,3 +423,47 @@ class GelProblem:
 
     def vertex_points(self) -> np.ndarray:
         return np.array([v.point for v in self.mesh.vertices])
+
+
+class _DifferencedJacobian(ngs.BaseMatrix):
+    """J(x) v ~ (R(x + h v) - R(x)) / h on the free dofs (zero rows elsewhere), h =
+    DIFFERENCE_STEP max(1, |x / s|_inf) / |v / s|_inf in the dof scales s: a perturbation of
+    1e-8 of each dof's typical magnitude, where the forward difference's truncation
+    (~h |v|^2 R'') and round-off (~1e-16 |R| / h) errors are about equal and below GMRES's
+    1e-6 (DIFFERENCE_STEP)."""
+
+    def __init__(self, problem: GelProblem, x: np.ndarray, r0, scales: np.ndarray):
+        super().__init__()
+        self.problem, self.x, self.scales = problem, x, scales
+        self.r0 = r0.FV().NumPy().copy()
+        self.free = problem.free_mask
+        self.size = max(1.0, float(np.max(np.abs(x) / scales)))
+        self.work = problem.gf.vec.CreateVector()
+
+    def Height(self):
+        return self.problem.ndof
+
+    def Width(self):
+        return self.problem.ndof
+
+    def IsComplex(self):
+        return False
+
+    def CreateRowVector(self):
+        return self.problem.gf.vec.CreateVector()
+
+    def CreateColVector(self):
+        return self.problem.gf.vec.CreateVector()
+
+    def Mult(self, v, y):
+        vv = v.FV().NumPy() * self.free
+        vmax = float(np.max(np.abs(vv) / self.scales))
+        out = y.FV().NumPy()
+        if vmax == 0.0:
+            out[:] = 0.0
+            return
+        h = DIFFERENCE_STEP * self.size / vmax
+        gvec = self.problem.gf.vec
+        gvec.FV().NumPy()[:] = self.x + h * vv
+        self.problem.form.Apply(gvec, self.work)
+        out[:] = (self.work.FV().NumPy() - self.r0) / h * self.free

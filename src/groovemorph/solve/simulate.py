@@ -78,7 +78,7 @@ def settings_dict(settings: SolverSettings) -> dict:
 #: Discretization fields that change results by round-off or linear-solver tolerance only
 #: (tests/test_solve_linear.py: 1e-8 for threads and the direct solver, 1e-7 for reusing
 #: factorizations as GMRES preconditioners)
-ROUNDOFF_ONLY = ("threads", "linear_solver", "reuse_factorization")
+ROUNDOFF_ONLY = ("threads", "linear_solver", "reuse_factorization", "jacobian_products")
 
 
 #: Discretization fields added after results and caches were made, with the value that
@@ -180,6 +180,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "newton_iterations": state.total_newton_iterations if state else 0,
         "rejected_steps": state.rejected if state else 0,
         "factorizations": problem.factorizations, "krylov_iterations": problem.krylov_iterations,
+        "jacobian_assemblies": problem.assemblies,
         "end_time_s": end, "reached_time_s": state.t if state else 0.0,
         "wall_time_s": time.perf_counter() - wall0,
         "design": _design_dict(design),
