@@ -123,6 +123,19 @@ def test_secant_model_with_one_other_run_is_the_broyden_update_of_eq1(monkeypatc
     np.testing.assert_allclose(J @ ortho, ortho, atol=1e-6)
 
 
+def test_helix_correction_beyond_the_law_is_made_at_its_limit(monkeypatch, tmp_path):
+    """A first run that bends 0.3 x the law asks the ratio rule for a law curvature beyond the
+    law's reach (0.008-0.075 /mm here); the loop makes the correction at the reachable limit
+    (a note in the iteration) and goes on instead of stopping. Reference: the law's largest
+    curvature, 1e-4."""
+    rep, errors = _coupled_loop(monkeypatch, tmp_path, helix_target(0.5, 40.0, 80.0), 1.25,
+                                lambda k0, beta: 0.3 * k0, lambda k0, beta: 2.0 * (math.pi / 2 - beta),
+                                correct=2, tolerance=0.01)
+    its = rep["iterations"]
+    assert len(its) == 3 and "clamped" not in its[0] and "out of reach" in its[1]["clamped"]
+    assert its[1]["design"]["kappa_b_law_per_mm"] == pytest.approx(0.075, rel=1e-4)
+
+
 def test_helix_pitch_out_of_reach(monkeypatch, tmp_path):
     """A run whose swollen strip is shorter than the target's axial length n p stops the
     loop with a note (no correction can reach it), keeping the verified first design."""

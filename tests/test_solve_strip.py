@@ -134,7 +134,8 @@ def test_cli_simulate_writes_results_folder(tmp_path, capsys):
     assert rc == 0
     s = json.loads((out / "summary.json").read_text())
     for key in ("peak_curvature_per_mm", "time_of_peak_s", "final_curvature_per_mm", "peak_curvature_fit_per_mm",
-                "dofs", "steps", "newton_iterations", "factorizations", "krylov_iterations", "wall_time_s", "design",
+                "dofs", "steps", "newton_iterations", "factorizations", "krylov_iterations", "jacobian_assemblies",
+                "wall_time_s", "design",
                 "material", "solver", "version"):
         assert key in s
     assert s["solver"]["discretization"]["reuse_factorization"] is True

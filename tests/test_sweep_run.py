@@ -29,7 +29,7 @@ frames = 5
 """
 # measures compared between runs: the solver is deterministic, so equal to round-off (not the
 # effort counters: a resumed run counts only the factorizations and GMRES iterations it did)
-NUMERIC = [c for c in MEASURES if c not in ("factorizations", "krylov_iterations")]
+NUMERIC = [c for c in MEASURES if c not in ("factorizations", "krylov_iterations", "jacobian_assemblies")]
 
 
 def spec(vary=VARY):

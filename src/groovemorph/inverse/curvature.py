@@ -72,6 +72,15 @@ def _candidates(law, name, limits, h):
     return [v for v in _axis(law, name) if lo - 1e-12 <= v <= hi + 1e-12]
 
 
+class OutOfReach(GroovemorphError):
+    """No groove within the limits gives the target curvature; ``reach`` = (lowest, highest)
+    law curvature [1/mm] they give (None: none)."""
+
+    def __init__(self, reach, message):
+        super().__init__(message)
+        self.reach = reach
+
+
 def solve_curvature(law: StripLaw, target: float, time: float | None = None,
                     limits: FabricationLimits = FabricationLimits(), width: float | None = None,
                     gap: float | None = None, depth: float | None = None) -> CurvatureSolution:
@@ -139,7 +148,7 @@ def solve_curvature(law: StripLaw, target: float, time: float | None = None,
     if not sols:
         when = "at its peak" if time is None else f"at t = {time:g} s"
         rng = f"{min(reach):.4g} to {max(reach):.4g} 1/mm" if reach else "nothing"
-        raise GroovemorphError(f"target kappa_b = {target:.4g} 1/mm {when} is out of reach: within the fabrication "
+        raise OutOfReach((min(reach), max(reach)) if reach else None,f"target kappa_b = {target:.4g} 1/mm {when} is out of reach: within the fabrication "
                                f"limits the strip law ({_span(law)}) gives {rng}")
     axis = np.asarray(_axis(law, solve))
     spacing = float(np.min(np.diff(axis)))

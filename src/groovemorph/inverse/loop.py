@@ -10,7 +10,7 @@ from pathlib import Path
 from ..design.model import Protocol, Stage
 from ..errors import GroovemorphError
 from .cone import ConeTarget, design_cone
-from .curvature import solve_curvature
+from .curvature import OutOfReach, solve_curvature
 from .helix import HelixTarget, design_helix
 from .limits import FabricationLimits
 from .secant import HelixRun, next_knobs
@@ -120,8 +120,9 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
     kappa_points, gamma_points, runs_so_far = [], [], []
     pairs = [("pitch", "pitch_mm", "pitch_mm"), ("loops", "loops", "loops")]
     for it in range(runs):
-        made = _corrected(it, report, lambda: design_helix(target, law, limits, time, strip_width, name, scale,
-                                                           offset, **fixed))
+        clamped = []
+        made = _corrected(it, report, lambda: _reachable_helix(target, law, limits, time, strip_width, name, scale,
+                                                               offset, fixed, it, clamped))
         if made is None:
             break
         design, sol, pred = made
@@ -129,6 +130,8 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
         beta = design.grooves[0].angle
         entry = {"design": {**sol.to_dict(), "groove_angle_deg": math.degrees(beta), "strip_width_mm": strip_width},
                  "prediction_eq1": pred, "kappa_scale": scale, "gamma_offset_deg": math.degrees(offset)}
+        if clamped:
+            entry["clamped"] = clamped[0]
         designs.append(design)
         report["iterations"].append(entry)
         if verify_settings is None:
@@ -157,6 +160,23 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
                 scale, offset = target.kappa_b / kappa_next, math.radians(beta_next) - target.groove_angle
                 entry["secant"] = {**info, "next_kappa_law_per_mm": kappa_next, "next_beta_deg": beta_next}
     return _finish(report, designs, ["pitch", "loops"], tolerance)
+
+
+def _reachable_helix(target, law, limits, time, strip_width, name, scale, offset, fixed, it, clamped):
+    """design_helix; a correction (it > 0) whose law curvature is out of the law's reach is
+    made at the nearest reachable one instead (a note appended to ``clamped``), so the loop
+    goes on along beta at the fabrication limit rather than stopping (the full-turn helix of
+    docs/inverse.md asked for 0.101 /mm of a law reaching 0.073 /mm after its first run)."""
+    try:
+        return design_helix(target, law, limits, time, strip_width, name, scale, offset, **fixed)
+    except OutOfReach as exc:
+        if it == 0 or exc.reach is None:
+            raise
+        asked = target.kappa_b / scale
+        lo, hi = exc.reach
+        kappa = min(max(asked, lo * (1 + 1e-6)), hi * (1 - 1e-6))
+        clamped.append(f"law curvature {asked:.4g} 1/mm out of reach ({lo:.4g} to {hi:.4g}): made at {kappa:.4g}")
+        return design_helix(target, law, limits, time, strip_width, name, target.kappa_b / kappa, offset, **fixed)
 
 
 #: two helix runs count as "the same beta" / "the same gap" for a secant between them (helix_correction)
