@@ -148,8 +148,9 @@ def solve_curvature(law: StripLaw, target: float, time: float | None = None,
     if not sols:
         when = "at its peak" if time is None else f"at t = {time:g} s"
         rng = f"{min(reach):.4g} to {max(reach):.4g} 1/mm" if reach else "nothing"
-        raise OutOfReach((min(reach), max(reach)) if reach else None,f"target kappa_b = {target:.4g} 1/mm {when} is out of reach: within the fabrication "
-                               f"limits the strip law ({_span(law)}) gives {rng}")
+        raise OutOfReach((min(reach), max(reach)) if reach else None,
+                         f"target kappa_b = {target:.4g} 1/mm {when} is out of reach: within the fabrication "
+                         f"limits the strip law ({_span(law)}) gives {rng}")
     axis = np.asarray(_axis(law, solve))
     spacing = float(np.min(np.diff(axis)))
 

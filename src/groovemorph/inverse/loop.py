@@ -120,18 +120,17 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
     kappa_points, gamma_points, runs_so_far = [], [], []
     pairs = [("pitch", "pitch_mm", "pitch_mm"), ("loops", "loops", "loops")]
     for it in range(runs):
-        clamped = []
         made = _corrected(it, report, lambda: _reachable_helix(target, law, limits, time, strip_width, name, scale,
-                                                               offset, fixed, it, clamped))
+                                                               offset, fixed, it))
         if made is None:
             break
-        design, sol, pred = made
+        design, sol, pred, clamped = made
         design = _with_mesh(design, mesh)
         beta = design.grooves[0].angle
         entry = {"design": {**sol.to_dict(), "groove_angle_deg": math.degrees(beta), "strip_width_mm": strip_width},
                  "prediction_eq1": pred, "kappa_scale": scale, "gamma_offset_deg": math.degrees(offset)}
         if clamped:
-            entry["clamped"] = clamped[0]
+            entry["clamped"] = clamped
         designs.append(design)
         report["iterations"].append(entry)
         if verify_settings is None:
@@ -162,21 +161,23 @@ def helix_loop(law: StripLaw, target: HelixTarget, time: float | None, limits: F
     return _finish(report, designs, ["pitch", "loops"], tolerance)
 
 
-def _reachable_helix(target, law, limits, time, strip_width, name, scale, offset, fixed, it, clamped):
-    """design_helix; a correction (it > 0) whose law curvature is out of the law's reach is
-    made at the nearest reachable one instead (a note appended to ``clamped``), so the loop
-    goes on along beta at the fabrication limit rather than stopping (the full-turn helix of
-    docs/inverse.md asked for 0.101 /mm of a law reaching 0.073 /mm after its first run)."""
+def _reachable_helix(target, law, limits, time, strip_width, name, scale, offset, fixed, it):
+    """design_helix's (design, solution, prediction) and a note (None: as asked): a correction
+    (it > 0) whose law curvature is out of the law's reach is made at the nearest reachable
+    one instead, so the loop goes on along beta at the fabrication limit rather than stopping
+    (the full-turn helix of docs/inverse.md asked for 0.101 /mm of a law reaching 0.073 /mm
+    after its first run)."""
     try:
-        return design_helix(target, law, limits, time, strip_width, name, scale, offset, **fixed)
+        return (*design_helix(target, law, limits, time, strip_width, name, scale, offset, **fixed), None)
     except OutOfReach as exc:
         if it == 0 or exc.reach is None:
             raise
         asked = target.kappa_b / scale
         lo, hi = exc.reach
         kappa = min(max(asked, lo * (1 + 1e-6)), hi * (1 - 1e-6))
-        clamped.append(f"law curvature {asked:.4g} 1/mm out of reach ({lo:.4g} to {hi:.4g}): made at {kappa:.4g}")
-        return design_helix(target, law, limits, time, strip_width, name, target.kappa_b / kappa, offset, **fixed)
+        note = f"law curvature {asked:.4g} 1/mm out of reach ({lo:.4g} to {hi:.4g}): made at {kappa:.4g}"
+        return (*design_helix(target, law, limits, time, strip_width, name, target.kappa_b / kappa, offset, **fixed),
+                note)
 
 
 #: two helix runs count as "the same beta" / "the same gap" for a secant between them (helix_correction)

@@ -32,7 +32,7 @@ import numpy as np
 
 #: knob scales: 10 % of the law curvature, 10 % of the ideal helix angle
 SCALES = np.array([0.1, 0.1])
-#: runs further than this many scales from the best count half
+#: runs further than this many scales from the last one count half
 RADIUS = 3.0
 #: weight of the Eq. 1 Jacobian (one pseudo-run per knob, relative to a run at the base)
 RIDGE = 0.1
