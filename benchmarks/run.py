@@ -215,7 +215,8 @@ def _export_case(path: Path, case: Case, design, mesh, result) -> None:
     bc_t = np.union1d(np.linspace(0.0, design.protocol.end_time, 20001), times)
     line = MeasureLine(result.problem, design.sheet.thickness, grooved_side(design))
     mat = design.material
-    np.savez(path, points=m.points[:, :2], triangles=tris, exposed_edges=exposed, times=times,
+    orders = np.asarray(result.orders if result.orders is not None else np.ones(len(times)), dtype=int)
+    np.savez(path, points=m.points[:, :2], triangles=tris, exposed_edges=exposed, times=times, orders=orders,
              mu_b=np.array([bc(t) for t in times]), bc_t=bc_t, bc_mu=np.array([bc(t) for t in bc_t]),
              outline=line.vertices, side=grooved_side(design),
              G=mat.shear_modulus, K=mat.bulk_modulus, phi0=mat.phi0, chi=mat.chi,
@@ -238,9 +239,12 @@ def child(spec_path: str, out_path: str) -> int:
     mesh_s = time.perf_counter() - t0
     from groovemorph.solve.problem import Discretization
 
+    from groovemorph.solve.stepping import StepSettings
+
     disc = Discretization(threads=spec.get("ours_threads", 1), compile=spec.get("ours_compile", True))
+    stepping = StepSettings(scheme=spec.get("time_scheme", "bdf2"))
     result = simulate(design, SolverSettings(dim=case.dim, size=case.size, min_size=case.min_size,
-                                             discretization=disc), mesh=mesh)
+                                             discretization=disc, stepping=stepping), mesh=mesh)
     s = result.summary
     with open(work / "curvature.csv", "w", newline="") as fh:
         w = csv.writer(fh)
@@ -309,6 +313,7 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
     work.mkdir(parents=True, exist_ok=True)
     spec = work / "spec.json"
     spec.write_text(json.dumps({"case": asdict(case), "work": str(work), "ours_threads": args.ours_threads,
+                                "time_scheme": args.time_scheme,
                                 "ours_compile": {"auto": "auto", "real": "real"}.get(args.ours_compile, True)}))
     res_path = work / "ours.json"
     rc, rss, cpu = _spawn([sys.executable, str(Path(__file__).resolve()), "--child", str(spec), str(res_path)],
@@ -417,12 +422,13 @@ def table_markdown(rows) -> str:
     return "\n".join(out)
 
 
-def machine_line(threads, ours_threads=1, ours_compile="auto") -> str:
+def machine_line(threads, ours_threads=1, ours_compile="auto", time_scheme="bdf2") -> str:
     import ngsolve
 
     return (f"{platform.node()} {platform.machine()}, {os.cpu_count()} cores (shared), "
             f"python {platform.python_version()}, NGSolve {ngsolve.__version__}, "
-            f"threads per process {threads or 'default'} (ours: task manager {ours_threads}, compile {ours_compile}), "
+            f"threads per process {threads or 'default'} (ours: task manager {ours_threads}, compile {ours_compile}, "
+            f"time scheme {time_scheme}), "
             f"load average {os.getloadavg()[0]:.2f} at start")
 
 
@@ -446,6 +452,9 @@ def main(argv=None) -> int:
     ap.add_argument("--ours-compile", choices=("auto", "true", "real"), default="auto",
                     help="our coefficient-function compilation: the package's default 'auto' (C++ for 3D meshes "
                          "from 20k dofs when a compiler is found), NGSolve Compile ('true') or C++ ('real', ~5-30 s)")
+    ap.add_argument("--time-scheme", choices=("bdf2", "euler"), default="bdf2",
+                    help="our time scheme (default bdf2, the package's; the peer takes each step by the "
+                         "scheme our run took it with)")
     ap.add_argument("--peer-predictor", action="store_true",
                     help="the peer starts Newton from the linear extrapolation, as ours (default: last state)")
     ap.add_argument("--out", help="folder for table.csv, table.md, table.txt and the per-case files")
@@ -457,7 +466,7 @@ def main(argv=None) -> int:
     env = _env(args.threads)
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="groovemorph-bench-"))
     out.mkdir(parents=True, exist_ok=True)
-    print(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile)}", flush=True)
+    print(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme)}", flush=True)
     peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else peer_available(env)
     print(f"peer: {peer_msg}" if peer_ok else f"peer skipped: {peer_msg}", flush=True)
     rows = []
@@ -489,7 +498,7 @@ def main(argv=None) -> int:
     text = table_text(rows)
     print()
     print(text)
-    (out / "table.txt").write_text(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile)}\n\n{text}\n")
+    (out / "table.txt").write_text(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme)}\n\n{text}\n")
     (out / "table.md").write_text(table_markdown(rows) + "\n")
     with open(out / "table.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=[k for _, k, _ in COLUMNS])

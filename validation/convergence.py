@@ -54,8 +54,8 @@ _VARIANTS = ("radius", "mixed")
 def run_case(design, size, min_size, dt_factor, options):
     if "radius" in options:
         design = dataclasses.replace(design, mesh=dataclasses.replace(design.mesh, corner_radius=options["radius"]))
-    base = StepSettings()
-    step = dataclasses.replace(base, u_tol=2e-3 * design.sheet.thickness * dt_factor, js_tol=base.js_tol * dt_factor)
+    u_tol, js_tol = StepSettings().tolerances(design.sheet.thickness)
+    step = StepSettings(u_tol=u_tol * dt_factor, js_tol=js_tol * dt_factor)
     disc = dataclasses.replace(Discretization(), **({"mixed": options["mixed"]} if "mixed" in options else {}))
     settings = SolverSettings(dim=2, size=size, min_size=min_size, stepping=step, discretization=disc, frames=0,
                               checkpoint_every=0)

@@ -10,14 +10,18 @@ Model (reference configuration, plane strain F33 = 1; units mm, s, MPa):
   psi(F, J^s) = G/2 (I1 - 3 - 2 ln J) + K/2 ln(J/J^s)^2
               + (R theta/Omega)(J^s - phi0)[ln(1 - phi0/J^s) + chi phi0/J^s],  I1 = tr(F^T F) + 1
   mechanics     int P : grad v dx                                     P = dpsi/dF   (Eq. 2)
-  balance       int (J^s - J^s_old)/dt q dx_vertex + int M grad mu~ . grad q dx     (Eq. 4)
+  balance       int D_t J^s q dx_vertex + int M grad mu~ . grad q dx                  (Eq. 4)
+                D_t J^s = (c0 (J^s - J^s_n) - c2 (J^s_n - J^s_n-1)) / dt: backward Euler
+                (c0 = 1, c2 = 0) or the variable-step BDF2, om = dt / dt_n-1,
+                c0 = (1 + 2 om)/(1 + om), c2 = om^2/(1 + om), per entry as in our run
                 M = D (J^s - phi0)/(R theta/Omega) C^-1,  C = F^T F (2x2)
   constitutive  int (mu~ - dpsi/dJ^s) r dx_vertex                                    (Eq. 5)
   mu~ = mu_b(t) (Eq. 6, values precomputed per step by run.py) on the facets tagged exposed;
   rigid motions: u_x = u_z = 0 at the left end vertex of the bottom edge, u_z = 0 at the
   right one (statically determinate, no reaction on a free body).
 dx uses a degree-4 rule (what NGSolve picks for the P2/P1/P1 integrands: measured), dx_vertex
-the vertex (lumped) rule. Backward Euler, one step per entry of the given time list, Newton
+the vertex (lumped) rule. One step per entry of the given time list, of the order our run
+took it (``orders`` in the case file: 1 backward Euler, 2 BDF2; halved steps: Euler), Newton
 (DOLFINx NewtonSolver, exact UFL Jacobian, direct LU through PETSc: MUMPS by default).
 
 Input (--case CASE.npz): points (n, 2), triangles (m, 3), exposed_edges (k, 2) [vertex ids
@@ -111,12 +115,14 @@ class Gel:
                                ufl.FiniteElement("Lagrange", cell, 1),
                                ufl.FiniteElement("Lagrange", cell, 1)])
         W = self.W = fem.FunctionSpace(msh, el)
-        self.x, self.x_old = fem.Function(W), fem.Function(W)
+        self.x, self.x_old, self.x_old2 = fem.Function(W), fem.Function(W), fem.Function(W)
         c = lambda v: fem.Constant(msh, PETSc.ScalarType(v))
         G, K, phi0, chi, rt, D = (c(prm[k]) for k in ("G", "K", "phi0", "chi", "rt_over_omega", "D"))
         self.dt, self.mu_b = c(1.0), c(0.0)
+        self.c0, self.c2 = c(1.0), c(0.0)
         u, mu, w = ufl.split(self.x)
         _, _, w_old = ufl.split(self.x_old)
+        _, _, w_old2 = ufl.split(self.x_old2)
         v, q, r = ufl.TestFunctions(W)
         F = ufl.variable(ufl.Identity(2) + ufl.grad(u))
         js = ufl.variable(phi0 + ufl.exp(w))
@@ -130,10 +136,11 @@ class Gel:
         Fu = ufl.Identity(2) + ufl.grad(u)
         M = D * (js - phi0) / rt * ufl.inv(Fu.T * Fu)
         js_old = phi0 + ufl.exp(w_old)
+        js_old2 = phi0 + ufl.exp(w_old2)
         dxq = ufl.dx(metadata={"quadrature_degree": 4})
         dxl = ufl.dx(metadata={"quadrature_rule": "vertex", "quadrature_degree": 1})
         self.residual = (ufl.inner(P, ufl.grad(v)) * dxq
-                         + (js - js_old) / self.dt * q * dxl
+                         + (self.c0 * (js - js_old) - self.c2 * (js_old - js_old2)) / self.dt * q * dxl
                          + ufl.inner(M * ufl.grad(mu), ufl.grad(q)) * dxq
                          + (mu - mu_state) * r * dxl)
         # Dirichlet: mu~ on exposed facets, rigid-motion supports on the bottom edge
@@ -272,14 +279,26 @@ def main(argv=None) -> int:
     substeps = np.zeros(len(times) - 1, dtype=int)
     failed_at = None
 
-    def step(t0, t1, mub1, depth, dt_prev):
-        """Backward Euler t0 -> t1 with mu~ = mub1 on exposed facets, halved recursively
-        when Newton fails. Returns (iterations, substeps)."""
+    # the order of each entry's step in our run (the --times list is that run's, entry by entry)
+    orders = case["orders"].astype(int) if "orders" in case.files else np.ones(len(times), dtype=int)
+    if len(orders) != len(times):
+        orders = np.ones(len(times), dtype=int)
+
+    def step(t0, t1, mub1, depth, dt_prev, before=None):
+        """One step t0 -> t1 with mu~ = mub1 on exposed facets: BDF2 when ``before`` (the level
+        dt_prev before t0) is given, else backward Euler; halved recursively (by Euler) when
+        Newton fails. Returns (iterations, substeps)."""
         nonlocal prev
         dt = t1 - t0
         state = gel.x.x.array.copy()
         gel.x_old.x.array[:] = state
         gel.dt.value = dt
+        if before is not None:
+            om = dt / dt_prev
+            gel.x_old2.x.array[:] = before
+            gel.c0.value, gel.c2.value = (1 + 2 * om) / (1 + om), om * om / (1 + om)
+        else:
+            gel.c0.value, gel.c2.value = 1.0, 0.0
         gel.mu_b.value = mub1
         if args.predictor and prev is not None and dt_prev > 0:
             gel.x.x.array[:] = state + (dt / dt_prev) * (state - prev)
@@ -300,10 +319,13 @@ def main(argv=None) -> int:
         i2, s2 = step(tm, t1, mub1, depth + 1, tm - t0)
         return n + i1 + i2, s1 + s2
 
+    levels = [None, gel.x.x.array.copy()]  # the states at times[k - 2], times[k - 1]
     for k in range(1, len(times)):
         dt_prev = times[k - 1] - times[k - 2] if k >= 2 else 0.0
+        before = levels[0] if (orders[k] == 2 and k >= 2) else None
         try:
-            newton_its[k - 1], substeps[k - 1] = step(times[k - 1], times[k], float(mu_b[k]), 0, dt_prev)
+            newton_its[k - 1], substeps[k - 1] = step(times[k - 1], times[k], float(mu_b[k]), 0, dt_prev, before)
+            levels = [levels[1], gel.x.x.array.copy()]
         except RuntimeError as exc:
             failed_at = (float(times[k - 1]), str(exc))
             outline_xz = outline_xz[:k]

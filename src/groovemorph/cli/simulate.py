@@ -15,6 +15,9 @@ def add_args(p):
     p.add_argument("--min-size", type=quantity("length", "--min-size"), help="element size at exposed faces (2D)")
     p.add_argument("--end", type=quantity("time", "--end"), help="stop at this time (shortens the protocol)")
     p.add_argument("--resume", action="store_true", help="continue from the folder's last checkpoint")
+    p.add_argument("--time-scheme", choices=("bdf2", "euler"), default="bdf2",
+                   help="time integration of the fluid balance (default bdf2: second order, variable steps; "
+                        "euler: backward Euler, the scheme of groovemorph 0.1)")
     add_run_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print summary.json")
@@ -22,11 +25,12 @@ def add_args(p):
 
 def run(args) -> int:
     from ..design import load
+    from ..solve.stepping import StepSettings
     from ._common import run_options
     from .run_design import report, run_design
 
     design = load(args.design)
     result = run_design(design, args.out, dim=args.dim, size=args.size, min_size=args.min_size,
                         end=args.end, resume=args.resume, quiet=args.quiet,
-                        **run_options(args))
+                        stepping=StepSettings(scheme=args.time_scheme), **run_options(args))
     return report(result, as_json=args.json)

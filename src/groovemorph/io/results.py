@@ -14,17 +14,24 @@ import numpy as np
 class CurvatureLog:
     """Observer: curvature history (and solver counters) at every accepted step."""
 
-    columns = ("time_s", "curvature_per_mm", "curvature_fit_per_mm", "dt_s", "newton_iterations")
+    #: order: of the time scheme of the step (1 backward Euler, 2 BDF2; solve/stepping.py)
+    columns = ("time_s", "curvature_per_mm", "curvature_fit_per_mm", "dt_s", "newton_iterations", "order")
 
     def __init__(self, rows=None):
-        self.rows = [list(r) for r in (rows or [])]
+        # rows of checkpoints written before the order column: backward Euler (order 1)
+        self.rows = [list(r) + [1] * (len(self.columns) - len(r)) for r in (rows or [])]
 
     def append(self, t, k, kfit, state):
-        self.rows.append([float(t), float(k), float(kfit), float(state.dt), int(state.newton_iterations)])
+        self.rows.append([float(t), float(k), float(kfit), float(state.dt), int(state.newton_iterations),
+                          int(getattr(state, "order", 1))])
 
     def arrays(self):
         a = np.array(self.rows, dtype=float).reshape(-1, len(self.columns))
         return a[:, 0], a[:, 1], a[:, 2]
+
+    def orders(self) -> np.ndarray:
+        """Order of the time scheme of each row's step (the first row, t = 0: 1)."""
+        return np.array([int(r[5]) for r in self.rows], dtype=int)
 
     def measures(self) -> dict:
         t, k, kf = self.arrays()
@@ -44,7 +51,7 @@ class CurvatureLog:
             w = csv.writer(fh)
             w.writerow(self.columns)
             for r in self.rows:
-                w.writerow([f"{r[0]:.9g}", f"{r[1]:.9g}", f"{r[2]:.9g}", f"{r[3]:.6g}", r[4]])
+                w.writerow([f"{r[0]:.9g}", f"{r[1]:.9g}", f"{r[2]:.9g}", f"{r[3]:.6g}", r[4], r[5]])
 
 
 def _clean(obj):

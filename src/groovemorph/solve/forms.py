@@ -4,11 +4,17 @@ Fields: u (P2 vector, mm), mu~ = (mu - mu0)/Omega (P1, MPa), w = ln(Omega c_R) =
 (P1, log of the solvent volume per reference volume: J^s = phi0 + e^w stays > phi0 by
 construction, and mu~ is nearly linear in w near the dry state, which Newton likes).
 
-Backward Euler from (u_n, w_n) to (u, mu~, w) over dt; test functions (v, q, r):
+One implicit step from (u_n, w_n) (and w_n-1) to (u, mu~, w) over dt; test functions (v, q, r):
 
   mechanics (Eq. 2)       int P(F, J^s) : Grad v                                     = 0
-  solvent balance (Eq. 4) int (J^s - J^s_n)/dt q  [lumped]  +  int M Grad mu~ . Grad q  = 0
+  solvent balance (Eq. 4) int D_t J^s q  [lumped]  +  int M Grad mu~ . Grad q  = 0
   constitutive (Eq. 5)    int (mu~ - dpsi/dJ^s(F, J^s)) r   [lumped]                  = 0
+
+with the rate D_t J^s = (c0 (J^s - J^s_n) - c2 (J^s_n - J^s_n-1)) / dt: backward Euler for
+c0 = 1, c2 = 0; the variable-step BDF2 (the derivative of the quadratic through the last
+three levels) for c0 = (1 + 2 om)/(1 + om), c2 = om^2/(1 + om), om = dt/dt_n-1
+(bdf2_coefficients). Only the fluid balance has a time derivative: the mechanics is
+quasi-static, a constraint that any implicit scheme meets at every level.
 
 with P = dpsi/dF and dpsi/dJ^s of the one free energy of physics.gel: in closed form
 (physics.gel.piola_from, mixing_potential, elastic_potential: checked against finite differences of the energy
@@ -63,6 +69,12 @@ def kinematics(u, dim: int):
     return F, I1, ngs.Det(F)
 
 
+def bdf2_coefficients(dt: float, dt_old: float) -> tuple[float, float]:
+    """(c0, c2) of the variable-step BDF2 rate (module docstring) for the steps dt, dt_old."""
+    om = dt / dt_old
+    return (1.0 + 2.0 * om) / (1.0 + om), om * om / (1.0 + om)
+
+
 def swelling_ratio(material: Material, w):
     """J^s = phi0 + exp(w)."""
     return material.phi0 + ngs.exp(w)
@@ -70,8 +82,12 @@ def swelling_ratio(material: Material, w):
 
 def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compile_cf: bool = False,
               axisymmetric: bool = False, lumped_coupling: bool = True, mixed: bool = False,
-              damping=None, closed_form: bool = True, quadrature_degree: int | None = None):
-    """The nonlinear BilinearForm of one backward-Euler step (residual + exact linearization).
+              damping=None, closed_form: bool = True, quadrature_degree: int | None = None,
+              history=None):
+    """The nonlinear BilinearForm of one implicit step (residual + exact linearization).
+
+    ``history``: (gf_old2, c0, c2) -- the level before ``gf_old`` and the two rate coefficients
+    (ngs.Parameter) of the module docstring; None = backward Euler only.
 
     ``closed_form``: P and mu~ from their closed forms (module docstring; plane strain and 3D
     without the mixed pressure); False: by NGSolve's symbolic differentiation of psi.
@@ -122,7 +138,12 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     if axisymmetric:
         mech = mech + extra["hoop_stress"] * v[0] / extra["safe_r"]
     a += c(mech * weight) * dxg
-    a += c((js - swelling_ratio(material, w_old)) / dt * q * lumped_weight) * dxl
+    js_old = swelling_ratio(material, w_old)
+    rate = js - js_old
+    if history is not None:
+        gf_old2, c0, c2 = history
+        rate = c0 * rate - c2 * (js_old - swelling_ratio(material, gf_old2.components[2]))
+    a += c(rate / dt * q * lumped_weight) * dxl
     a += c(flux_term * weight) * dxg
     if lumped_coupling or axisymmetric:
         # (axisymmetric: the lumped and Gauss weights of a vertex differ when r varies, so the

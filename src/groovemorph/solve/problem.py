@@ -18,7 +18,7 @@ import numpy as np
 from ..errors import GroovemorphError
 from ..materials import Material
 from ..physics.gel import as_made_potential
-from .forms import gel_forms, vertex_masses
+from .forms import bdf2_coefficients, gel_forms, vertex_masses
 
 
 @dataclass(frozen=True)
@@ -200,7 +200,9 @@ class GelProblem:
         self.X = ngs.FESpace(spaces)
         self.gf = ngs.GridFunction(self.X)
         self.gf_old = ngs.GridFunction(self.X)
+        self.gf_old2 = ngs.GridFunction(self.X)   #: the level before gf_old (BDF2)
         self.dt = ngs.Parameter(1.0)
+        self.rate_c0, self.rate_c2 = ngs.Parameter(1.0), ngs.Parameter(0.0)  #: forms.bdf2_coefficients
         self.damping = ngs.Parameter(0.0)  #: set to damping_value on stabilized retries
         self.damping_value = self._damping(disc.stabilization)
         self.compile = resolve_compile(disc.compile, self.X.ndof, self.dim)  #: what compile resolved to
@@ -208,7 +210,8 @@ class GelProblem:
         def forms(compile_cf):
             return gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=compile_cf,
                              axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling,
-                             mixed=disc.mixed, damping=self.damping, quadrature_degree=disc.quadrature_degree)
+                             mixed=disc.mixed, damping=self.damping, quadrature_degree=disc.quadrature_degree,
+                             history=(self.gf_old2, self.rate_c0, self.rate_c2))
         try:
             self.form = forms(self.compile)
         except Exception:
@@ -306,6 +309,21 @@ class GelProblem:
             self._inverse = None  # a breakdown leaves the factorization unusable: analyse afresh next time
             raise
         return self._inverse
+
+    def set_levels(self, x_old: np.ndarray, dt: float, x_old2: np.ndarray | None = None,
+                   dt_old: float | None = None) -> None:
+        """The step's known levels: backward Euler from ``x_old`` over ``dt``, or with ``x_old2``
+        (the level dt_old before x_old) the variable-step BDF2 (forms.bdf2_coefficients)."""
+        self.gf_old.vec.FV().NumPy()[:] = x_old
+        self.dt.Set(dt)
+        if x_old2 is None:
+            self.rate_c0.Set(1.0)
+            self.rate_c2.Set(0.0)
+            return
+        self.gf_old2.vec.FV().NumPy()[:] = x_old2
+        c0, c2 = bdf2_coefficients(dt, dt_old)
+        self.rate_c0.Set(c0)
+        self.rate_c2.Set(c2)
 
     def stabilize(self, on: bool) -> bool:
         """Switch the viscous stabilization of the mechanics on or off; True if it is on."""

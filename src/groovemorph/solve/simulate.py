@@ -49,6 +49,8 @@ class Result:
     out: Path | None
     final_state: object = field(repr=False, default=None)
     problem: object = field(repr=False, default=None)
+    #: order of the time scheme of each step (1 backward Euler, 2 BDF2), aligned with ``times``
+    orders: np.ndarray = field(repr=False, default=None)
 
     @property
     def ok(self) -> bool:
@@ -96,7 +98,24 @@ def without_roundoff(d: dict) -> dict:
                            if k not in ROUNDOFF_ONLY and not (k in ADDED_LATER and v == ADDED_LATER[k])}
     if "compile" in d["discretization"]:   # compiled or not, the same forms: round-off only
         d["discretization"]["compile"] = True
+    if "stepping" in d:
+        d["stepping"] = _stepping_key(d["stepping"])
     return d
+
+
+def _stepping_key(step: dict) -> dict:
+    """The stepping block of a key: J^s tolerance resolved to the scheme's default and the
+    scheme left out when it is backward Euler, so keys written before the time scheme existed
+    (groovemorph 0.1: Euler, js_tol 1e-2 explicit) match an explicit scheme="euler" run's."""
+    from .stepping import DEFAULT_TOLERANCES
+
+    step = dict(step)
+    scheme = step.pop("scheme", "euler")
+    if step.get("js_tol") is None:
+        step["js_tol"] = DEFAULT_TOLERANCES[scheme][1]
+    if scheme != "euler":
+        step["scheme"] = scheme
+    return step
 
 
 def key_settings_dict(settings: SolverSettings) -> dict:
@@ -195,7 +214,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         log.write(out)
         write_summary(out, summary)
     t_arr, k_arr, kf_arr = log.arrays()
-    return Result(t_arr, k_arr, kf_arr, summary, out, state, problem)
+    return Result(t_arr, k_arr, kf_arr, summary, out, state, problem, log.orders())
 
 
 def _corner_radius(design, dim):

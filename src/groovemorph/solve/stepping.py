@@ -1,28 +1,46 @@
-"""Adaptive backward-Euler time stepping as a generator of (t, State).
+"""Adaptive implicit time stepping (backward Euler, variable-step BDF2) as a generator of (t, State).
 
-Each step starts Newton from the linear extrapolation of the last two states (the
-predictor) and estimates the local error of backward Euler from the predictor-corrector
-difference, e ~ dt / (dt + dt_prev) (x - x_pred) (first-order Milne device). A step is
-accepted when the largest displacement error is below ``u_tol`` (mm) and the largest error of
-the swelling ratio J^s below ``js_tol``; the next step is scaled by 0.9 / sqrt(err), bounded.
-Newton failures cut the step by four. Steps never cross a stage switch or the end time.
+Each step starts Newton from the extrapolation of the last states (the predictor) and
+estimates the local error from the predictor-corrector difference (Milne's device):
+
+- backward Euler (``scheme="euler"``, and the first two steps of every stage under BDF2):
+  e ~ dt / (dt + dt_1) (x - x_lin), x_lin the linear extrapolation of the last two levels;
+- BDF2 (``scheme="bdf2"``, the default, once three levels are known): the rate of the fluid
+  balance is the derivative of the quadratic through the last three levels (forms.py) and
+  e ~ B / (B + P) (x - x_quad), x_quad the quadratic extrapolation through the last three,
+  P = dt (dt + dt_1) (dt + dt_1 + dt_2) / 6 its error constant and B the scheme's
+  (bdf2_error_constant); for equal steps B / (B + P) = 2/11.
+
+A step is accepted when the largest displacement error is below ``u_tol`` (mm) and the
+largest error of the swelling ratio J^s below ``js_tol``; the next step is scaled by
+0.9 err^(-1/(p+1)) (p = 1 or 2, the order), bounded by ``grow_max`` (2: variable-step BDF2 is
+zero-stable for step ratios below 1 + sqrt 2). Newton failures cut the step by four. Steps
+never cross a stage switch or the end time.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 from typing import Iterator
 
 import numpy as np
 
 from ..errors import ConvergenceError
+from .forms import bdf2_coefficients
 from .newton import NewtonSettings, newton
+
+SCHEMES = ("bdf2", "euler")
+#: default local-error tolerances per scheme: (u as a fraction of the thickness, J^s). BDF2's
+#: are half of backward Euler's: on the Movie S2 half strip (2D, 0-200 s) BDF2 took 216 Newton
+#: iterations at these, 378 at Euler's (its larger steps run into the fast local events near
+#: 63 s and 101 s and are rejected in cascades), against 276 for Euler; the peak is
+#: time-converged to 2e-4 at either (docs/model.md, "Time stepping")
+DEFAULT_TOLERANCES = {"euler": (2e-3, 1e-2), "bdf2": (1e-3, 5e-3)}
 
 
 @dataclass(frozen=True)
 class StepSettings:
-    u_tol: float | None = None     #: local error per step in u [mm]; None = 2e-3 x thickness
-    js_tol: float = 1e-2           #: local error per step in J^s [-]
+    u_tol: float | None = None     #: local error per step in u [mm]; None: DEFAULT_TOLERANCES x thickness
+    js_tol: float | None = None    #: local error per step in J^s [-]; None: DEFAULT_TOLERANCES
     dt_initial: float | None = None  #: first step [s]; None = t_d / 50
     dt_min: float = 1e-6           #: give up below this step [s]
     dt_max: float | None = None    #: None = end time / 40
@@ -32,6 +50,18 @@ class StepSettings:
     #: start Newton from the quadratic extrapolation of the last three states (the error
     #: estimate still uses the linear one)
     quadratic_start: bool = True
+    #: "bdf2" (variable-step BDF2 once three levels are known) or "euler" (backward Euler)
+    scheme: str = "bdf2"
+
+    def __post_init__(self):
+        if self.scheme not in SCHEMES:
+            raise ValueError(f"unknown time scheme {self.scheme!r}: use one of {', '.join(SCHEMES)}")
+
+    def tolerances(self, thickness: float) -> tuple[float, float]:
+        """(u_tol [mm], js_tol) with the scheme's defaults filled in."""
+        u, js = DEFAULT_TOLERANCES[self.scheme]
+        return (self.u_tol if self.u_tol is not None else u * thickness,
+                self.js_tol if self.js_tol is not None else js)
 
 
 @dataclass(frozen=True)
@@ -48,6 +78,7 @@ class State:
     error: float = 0.0               #: estimated local error of the step (1 = tolerance)
     dt_next: float = 0.0             #: the step the controller will try next [s]
     history: bool = True             #: the next step extrapolates from this and the previous state
+    order: int = 1                   #: 1: the step was backward Euler; 2: BDF2 (from the two levels before)
 
 
 def _quadratic(s0: State, s1: State, s2: State, t: float) -> np.ndarray:
@@ -57,6 +88,21 @@ def _quadratic(s0: State, s1: State, s2: State, t: float) -> np.ndarray:
     l1 = (t - t0) * (t - t2) / ((t1 - t0) * (t1 - t2))
     l2 = (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1))
     return l0 * s0.x + l1 * s1.x + l2 * s2.x
+
+
+def bdf2_error_constant(dt: float, dt1: float) -> float:
+    """B with x_BDF2 - x_exact ~ B d3x/dt3 [s^3] for the steps dt, dt1 (Taylor expansion of
+    the variable-step formula, forms.bdf2_coefficients; equal steps: 2 dt^3 / 9)."""
+    c0, c2 = bdf2_coefficients(dt, dt1)
+    return (-(c0 + c2) * dt ** 3 + c2 * (dt + dt1) ** 3) / (6.0 * c0)
+
+
+def _local_error(problem, x_new, x_ref, weight, u_tol, js_tol) -> float:
+    """max over u and J^s of weight |x_new - x_ref| / tolerance."""
+    e = weight * (x_new - x_ref)
+    eu = np.max(np.abs(e[problem.range_u.start:problem.range_u.stop])) / u_tol
+    ejs = weight * np.max(np.abs(problem.swelling_ratio(x_new) - problem.swelling_ratio(x_ref))) / js_tol
+    return max(eu, ejs)
 
 
 def initial_state(problem, bc) -> State:
@@ -85,8 +131,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
     the break.
     Raises ConvergenceError (with .time and .reason) if it gives up; every state yielded
     before stays valid."""
-    u_tol = settings.u_tol if settings.u_tol is not None else 2e-3 * thickness
-    js_tol = settings.js_tol
+    u_tol, js_tol = settings.tolerances(thickness)
     dt_max = settings.dt_max or end_time / 40.0
     first_t_d = bc.laws[0].t_d
     dt = settings.dt_initial or first_t_d / 50.0
@@ -110,39 +155,40 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
         stabilized = False  # Newton failed on this step: retry with viscous stabilization
         while True:
             t_new = state.t + dt
+            x_pred = state.x.copy()
             if prev is not None and state.dt > 0:
                 x_pred = state.x + (dt / state.dt) * (state.x - prev.x)
+            x_quad = None
+            if prev is not None and prev2 is not None and prev.dt > 0 and state.dt > 0:
+                x_quad = _quadratic(prev2, prev, state, t_new)
+            bdf2 = settings.scheme == "bdf2" and x_quad is not None
+            x_start = x_quad if (x_quad is not None and (settings.quadratic_start or bdf2)) else x_pred
+            for xv in (x_pred, x_start) + ((x_quad,) if bdf2 else ()):
+                problem.set_boundary_potential(xv, bc(t_new))
+            if bdf2:
+                problem.set_levels(state.x, dt, prev.x, state.dt)
             else:
-                x_pred = state.x.copy()
-            x_start = x_pred
-            if settings.quadratic_start and prev is not None and prev2 is not None and prev.dt > 0 and state.dt > 0:
-                x_start = _quadratic(prev2, prev, state, t_new)
-            problem.set_boundary_potential(x_pred, bc(t_new))
-            problem.set_boundary_potential(x_start, bc(t_new))
-            problem.gf_old.vec.FV().NumPy()[:] = state.x
-            problem.dt.Set(dt)
+                problem.set_levels(state.x, dt)
             stabilize = getattr(problem, "stabilize", None)
             if stabilize is not None:
                 stabilize(stabilized)
             x_new, rep = newton(problem, x_start, scales, settings.newton)
             total_its += rep.iterations
-            err = 0.0
-            if rep.converged and prev is not None and state.dt > 0:
-                e = (dt / (dt + state.dt)) * (x_new - x_pred)
-                eu = np.max(np.abs(e[problem.range_u.start:problem.range_u.stop])) / u_tol
-                js_new = problem.swelling_ratio(x_new)
-                js_pred = problem.swelling_ratio(x_pred)
-                ejs = (dt / (dt + state.dt)) * np.max(np.abs(js_new - js_pred)) / js_tol
-                err = max(eu, ejs)
+            err, order = 0.0, 2 if bdf2 else 1
+            if rep.converged and bdf2:
+                b = bdf2_error_constant(dt, state.dt)
+                p = dt * (dt + state.dt) * (dt + state.dt + prev.dt) / 6.0
+                err = _local_error(problem, x_new, x_quad, abs(b / (b + p)), u_tol, js_tol)
+            elif rep.converged and prev is not None and state.dt > 0:
+                err = _local_error(problem, x_new, x_pred, dt / (dt + state.dt), u_tol, js_tol)
             if rep.converged and err <= 1.0:
                 break
             attempts += 1
             rejected += 1
             if rep.converged:
-                dt *= max(0.2, 0.9 / math.sqrt(err))
+                dt *= max(0.2, 0.9 * err ** (-1.0 / (order + 1)))
             else:
                 dt *= 0.25
-                last_reason = rep.reason
                 stabilized = True
             if dt < settings.dt_min or attempts > settings.max_rejections:
                 reason = rep.reason if not rep.converged else f"local error {err:.3g} x tolerance"
@@ -150,7 +196,8 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
                     f"solver gave up at t = {state.t:.6g} s trying to reach {t_new:.6g} s "
                     f"(step {dt:.3g} s, {attempts} attempts): {reason}", time=state.t, reason=reason)
         # next step size from the error estimate (grow at most grow_max)
-        grow = settings.grow_max if err == 0.0 else min(settings.grow_max, max(0.2, 0.9 / math.sqrt(max(err, 1e-12))))
+        grow = settings.grow_max if err == 0.0 else min(
+            settings.grow_max, max(0.2, 0.9 * max(err, 1e-12) ** (-1.0 / (order + 1))))
         if rep.iterations > 6:
             grow = min(grow, 1.0)
         dt_next = dt * grow
@@ -159,6 +206,6 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
             dt_next = settings.dt_initial or first_t_d / 50.0  # a stage switch: restart small
             prev = prev2 = None
         state = State(t_new, dt, state.step + 1, x_new, rep.iterations, total_its, rejected, err, dt_next,
-                      history=prev is not None)
+                      history=prev is not None, order=order)
         yield state.t, state
         dt = dt_next
