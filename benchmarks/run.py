@@ -242,7 +242,7 @@ def child(spec_path: str, out_path: str) -> int:
     from groovemorph.solve.stepping import StepSettings
 
     disc = Discretization(threads=spec.get("ours_threads", 1), compile=spec.get("ours_compile", True))
-    stepping = StepSettings(scheme=spec.get("time_scheme", "bdf2"))
+    stepping = StepSettings(scheme=spec.get("time_scheme", "euler"))
     result = simulate(design, SolverSettings(dim=case.dim, size=case.size, min_size=case.min_size,
                                              discretization=disc, stepping=stepping), mesh=mesh)
     s = result.summary
@@ -422,7 +422,7 @@ def table_markdown(rows) -> str:
     return "\n".join(out)
 
 
-def machine_line(threads, ours_threads=1, ours_compile="auto", time_scheme="bdf2") -> str:
+def machine_line(threads, ours_threads=1, ours_compile="auto", time_scheme="euler") -> str:
     import ngsolve
 
     return (f"{platform.node()} {platform.machine()}, {os.cpu_count()} cores (shared), "
@@ -452,8 +452,8 @@ def main(argv=None) -> int:
     ap.add_argument("--ours-compile", choices=("auto", "true", "real"), default="auto",
                     help="our coefficient-function compilation: the package's default 'auto' (C++ for 3D meshes "
                          "from 20k dofs when a compiler is found), NGSolve Compile ('true') or C++ ('real', ~5-30 s)")
-    ap.add_argument("--time-scheme", choices=("bdf2", "euler"), default="bdf2",
-                    help="our time scheme (default bdf2, the package's; the peer takes each step by the "
+    ap.add_argument("--time-scheme", choices=("euler", "bdf2"), default="euler",
+                    help="our time scheme (default euler, the package's; the peer takes each step by the "
                          "scheme our run took it with)")
     ap.add_argument("--peer-predictor", action="store_true",
                     help="the peer starts Newton from the linear extrapolation, as ours (default: last state)")

@@ -1,4 +1,6 @@
 """FE free swelling of a block converges to the analytic equilibrium (physics.gel.free_swelling)."""
+import dataclasses
+
 import ngsolve as ngs
 import numpy as np
 import pytest
@@ -21,36 +23,44 @@ def cube():
     return ngs.Mesh(OCCGeometry(box).GenerateMesh(maxh=0.6))
 
 
-@pytest.mark.parametrize("mixed", [False, True], ids=["u-mu-w", "mixed-pressure"])
+SCHEMES = [("euler", False), ("euler", True), ("bdf2", False)]
+
+
+@pytest.mark.parametrize("scheme,mixed", SCHEMES, ids=["u-mu-w", "mixed-pressure", "u-mu-w-bdf2"])
 @pytest.mark.parametrize("name,end", [("pdms", 2e5), ("pasta", 2e6)])
-def test_block_reaches_free_swelling_equilibrium(cube, name, end, mixed):
+def test_block_reaches_free_swelling_equilibrium(cube, name, end, scheme, mixed):
     """Reference: analytic free swelling (T = 0, mu = mu0); tolerance 1e-6 relative on J^s and
     on the stretch (the exact field u = (lambda - 1) X lies in the P2 space). Along the way every
-    step conserves solvent: uptake = dt * consistent boundary inflow to 1e-8 relative (the
-    BDF2 steps' uptake is the scheme's rate times dt, solve/balance.py)."""
+    step conserves solvent: uptake = dt * consistent boundary inflow to 1e-8 relative (a BDF2
+    step's uptake is the scheme's rate times dt, solve/balance.py)."""
     mat = PRESETS[name]
     prob = GelProblem(cube, mat, Discretization(mixed=mixed))
     bc = boundary_potential(mat, Protocol((Stage("swell", end),)))
     prev = prev2 = None
     balance = []
-    # Newton to 1e-10 (default 1e-7, which leaves up to ~2e-8 of a BDF2 step's uptake): the
-    # balance tests the forms' consistency, not Newton's stopping test
-    tight = StepSettings(dt_max=end / 10, newton=NewtonSettings(tol=1e-10, rtol=1e-10))
-    for _, st in run(prob, bc, end, tight, thickness=1.0):
+    settings = StepSettings(dt_max=end / 10, scheme=scheme)
+    if scheme == "bdf2":
+        # Newton to 1e-10 (the default 1e-7 leaves up to ~2e-8 of a BDF2 step's uptake here):
+        # the balance tests the forms' consistency, not Newton's stopping test
+        settings = dataclasses.replace(settings, newton=NewtonSettings(tol=1e-10, rtol=1e-10))
+    for _, st in run(prob, bc, end, settings, thickness=1.0):
         if prev is not None:
             two = st.order == 2
             balance.append(step_balance(prob, prev.x, st.x, st.dt, prev2.x if two else None, prev.dt if two else None))
         prev2, prev = prev, st
+    assert (st.order == 2) == (scheme == "bdf2")
     uptake, inflow = np.array(balance).T
     total = uptake.sum()
     # per step, relative to the step's uptake; steps taking < 1e-4 of the total (late, nearly
-    # saturated) are held to 1e-7 of the total instead: on them the residual norm, which mixes
-    # forces and fluxes, is at the forces' round-off while the flux rows are ~1e-9, so Newton
-    # may stop by its stagnation floor (NewtonSettings.atol) with the balance not yet exact
-    # (measured: 3e-8 of the total on one BDF2 step at 7.6e4 s, the others below 1e-14)
+    # saturated) are held to 1e-12 of the total instead (Euler: their uptake is near
+    # round-off), BDF2: to 1e-7 -- on them the residual norm, which mixes forces and fluxes, is
+    # at the forces' round-off while the flux rows are ~1e-9, so Newton may stop by its
+    # stagnation floor (NewtonSettings.atol) with the balance not yet exact (measured: 3e-8 of
+    # the total on one step at 7.6e4 s, the others below 1e-14)
     big = np.abs(uptake) > 1e-4 * total
     worst = np.max(np.abs(uptake - inflow)[big] / np.abs(uptake[big]))
-    assert np.all(np.abs(uptake - inflow)[~big] < 1e-7 * total)
+    small = 1e-7 if scheme == "bdf2" else 1e-12
+    assert np.all(np.abs(uptake - inflow)[~big] < small * total)
     eq = free_swelling(mat)
     js = prob.swelling_ratio(st.x)
     assert np.abs(js / eq.swelling_ratio - 1).max() < 1e-6

@@ -210,14 +210,15 @@ def test_cache_keys_ignore_roundoff_and_later_fields_at_their_old_value():
 
 def test_cache_keys_of_euler_runs_made_before_the_time_scheme_existed():
     """Reference: a groovemorph 0.1 solver block (backward Euler, no ``scheme``, js_tol 1e-2
-    written out) keys like an explicit scheme="euler" run today, and unlike the BDF2 default
-    (other numerics: a cached Euler strip law is not reused for a BDF2 request)."""
+    written out) keys like today's default (Euler, js_tol None), so caches made before stay
+    valid, and unlike a BDF2 run (other numerics: a cached Euler strip law is not reused for a
+    BDF2 request)."""
     from groovemorph.solve.simulate import key_settings_dict, settings_dict, without_roundoff
     from groovemorph.solve.stepping import StepSettings
 
     old = settings_dict(SolverSettings())
     del old["stepping"]["scheme"]
     old["stepping"]["js_tol"] = 1e-2
-    euler = SolverSettings(stepping=StepSettings(scheme="euler"))
-    assert without_roundoff(old) == key_settings_dict(euler)
-    assert without_roundoff(old) != key_settings_dict(SolverSettings())
+    assert without_roundoff(old) == key_settings_dict(SolverSettings())
+    assert without_roundoff(old) == key_settings_dict(SolverSettings(stepping=StepSettings(scheme="euler")))
+    assert without_roundoff(old) != key_settings_dict(SolverSettings(stepping=StepSettings(scheme="bdf2")))

@@ -20,9 +20,9 @@ DEMO_SIZE, DEMO_MIN_SIZE = 0.5, 1 / 64  # mm: bulk, first layer (the dried skin 
 DEMO_CORNER_RADIUS = 0.2
 DEMO_STAGES = (("swell", 300.0), ("deswell", 300.0))  # s
 #: time scheme, time-step and Newton tolerances: backward Euler at 6x its default tolerances
-#: (u 2e-3 x thickness, J^s 1e-2) and Newton 1e-5, a quick look. The default BDF2 at these
-#: loose tolerances takes larger steps into the fast events near the end of the swell and
-#: the switch and is rejected in cascades (827 Newton iterations against Euler's 370; at BDF2's
+#: (u 2e-3 x thickness, J^s 1e-2) and Newton 1e-5, a quick look. BDF2 at these loose
+#: tolerances takes larger steps into the fast events near the end of the swell and the
+#: switch and is rejected in cascades (827 Newton iterations against Euler's 370; at BDF2's
 #: own defaults 401, with a peak 1.1 % and a reversal 5.5 % from Euler's here: measured,
 #: docs/model.md, "Time stepping")
 DEMO_SCHEME, DEMO_U_TOL, DEMO_JS_TOL, DEMO_NEWTON_TOL = "euler", 2.4e-2, 6e-2, 1e-5

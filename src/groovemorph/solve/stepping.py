@@ -3,9 +3,10 @@
 Each step starts Newton from the extrapolation of the last states (the predictor) and
 estimates the local error from the predictor-corrector difference (Milne's device):
 
-- backward Euler (``scheme="euler"``, and the first two steps of every stage under BDF2):
+- backward Euler (``scheme="euler"``, the default, and the first two steps of every stage
+  under BDF2):
   e ~ dt / (dt + dt_1) (x - x_lin), x_lin the linear extrapolation of the last two levels;
-- BDF2 (``scheme="bdf2"``, the default, once three levels are known): the rate of the fluid
+- BDF2 (``scheme="bdf2"``, an option, once three levels are known): the rate of the fluid
   balance is the derivative of the quadratic through the last three levels (forms.py) and
   e ~ B / (B + P) (x - x_quad), x_quad the quadratic extrapolation through the last three,
   P = dt (dt + dt_1) (dt + dt_1 + dt_2) / 6 its error constant and B the scheme's
@@ -28,7 +29,7 @@ from ..errors import ConvergenceError
 from .forms import bdf2_coefficients
 from .newton import NewtonSettings, newton
 
-SCHEMES = ("bdf2", "euler")
+SCHEMES = ("euler", "bdf2")
 #: default local-error tolerances per scheme: (u as a fraction of the thickness, J^s). BDF2's
 #: are half of backward Euler's: on the Movie S2 half strip (2D, 0-200 s) BDF2 took 216 Newton
 #: iterations at these, 378 at Euler's (its larger steps run into the fast local events near
@@ -50,8 +51,11 @@ class StepSettings:
     #: start Newton from the quadratic extrapolation of the last three states (the error
     #: estimate still uses the linear one)
     quadratic_start: bool = True
-    #: "bdf2" (variable-step BDF2 once three levels are known) or "euler" (backward Euler)
-    scheme: str = "bdf2"
+    #: "euler" (backward Euler) or "bdf2" (variable-step BDF2 once three levels are known: 37-40 %
+    #: fewer Newton iterations on the 3D strips, but not the default: on the free-swelling
+    #: cylinder's long approach to equilibrium, tests/test_solve_axisymmetric.py, its Newton
+    #: stalls near 2,770 s where Euler's does not; docs/model.md, "Time stepping")
+    scheme: str = "euler"
 
     def __post_init__(self):
         if self.scheme not in SCHEMES:
