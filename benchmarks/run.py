@@ -215,8 +215,8 @@ def _export_case(path: Path, case: Case, design, mesh, result) -> None:
     bc_t = np.union1d(np.linspace(0.0, design.protocol.end_time, 20001), times)
     line = MeasureLine(result.problem, design.sheet.thickness, grooved_side(design))
     mat = design.material
-    orders = np.asarray(result.orders if result.orders is not None else np.ones(len(times)), dtype=int)
-    np.savez(path, points=m.points[:, :2], triangles=tris, exposed_edges=exposed, times=times, orders=orders,
+    np.savez(path, points=m.points[:, :2], triangles=tris, exposed_edges=exposed, times=times,
+             orders=np.asarray(result.orders, dtype=int),
              mu_b=np.array([bc(t) for t in times]), bc_t=bc_t, bc_mu=np.array([bc(t) for t in bc_t]),
              outline=line.vertices, side=grooved_side(design),
              G=mat.shear_modulus, K=mat.bulk_modulus, phi0=mat.phi0, chi=mat.chi,

@@ -23,7 +23,7 @@ class CurvatureLog:
 
     def append(self, t, k, kfit, state):
         self.rows.append([float(t), float(k), float(kfit), float(state.dt), int(state.newton_iterations),
-                          int(getattr(state, "order", 1))])
+                          int(state.order)])
 
     def arrays(self):
         a = np.array(self.rows, dtype=float).reshape(-1, len(self.columns))

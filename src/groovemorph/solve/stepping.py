@@ -109,6 +109,11 @@ def _local_error(problem, x_new, x_ref, weight, u_tol, js_tol) -> float:
     return max(eu, ejs)
 
 
+def _step_factor(err: float, order: int) -> float:
+    """The controller's step factor 0.9 err^(-1/(order+1)), at least 0.2."""
+    return max(0.2, 0.9 * max(err, 1e-12) ** (-1.0 / (order + 1)))
+
+
 def initial_state(problem, bc) -> State:
     x = problem.initial_vector()
     problem.set_boundary_potential(x, bc(0.0))
@@ -159,16 +164,18 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
         stabilized = False  # Newton failed on this step: retry with viscous stabilization
         while True:
             t_new = state.t + dt
-            x_pred = state.x.copy()
             if prev is not None and state.dt > 0:
                 x_pred = state.x + (dt / state.dt) * (state.x - prev.x)
+            else:
+                x_pred = state.x.copy()
             x_quad = None
             if prev is not None and prev2 is not None and prev.dt > 0 and state.dt > 0:
                 x_quad = _quadratic(prev2, prev, state, t_new)
             bdf2 = settings.scheme == "bdf2" and x_quad is not None
             x_start = x_quad if (x_quad is not None and (settings.quadratic_start or bdf2)) else x_pred
-            for xv in (x_pred, x_start) + ((x_quad,) if bdf2 else ()):
-                problem.set_boundary_potential(xv, bc(t_new))
+            for xv in (x_pred, x_quad):  # x_start is one of them
+                if xv is not None:
+                    problem.set_boundary_potential(xv, bc(t_new))
             if bdf2:
                 problem.set_levels(state.x, dt, prev.x, state.dt)
             else:
@@ -190,7 +197,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
             attempts += 1
             rejected += 1
             if rep.converged:
-                dt *= max(0.2, 0.9 * err ** (-1.0 / (order + 1)))
+                dt *= _step_factor(err, order)
             else:
                 dt *= 0.25
                 stabilized = True
@@ -200,8 +207,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
                     f"solver gave up at t = {state.t:.6g} s trying to reach {t_new:.6g} s "
                     f"(step {dt:.3g} s, {attempts} attempts): {reason}", time=state.t, reason=reason)
         # next step size from the error estimate (grow at most grow_max)
-        grow = settings.grow_max if err == 0.0 else min(
-            settings.grow_max, max(0.2, 0.9 * max(err, 1e-12) ** (-1.0 / (order + 1))))
+        grow = settings.grow_max if err == 0.0 else min(settings.grow_max, _step_factor(err, order))
         if rep.iterations > 6:
             grow = min(grow, 1.0)
         dt_next = dt * grow
