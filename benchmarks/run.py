@@ -42,7 +42,7 @@ class Case:
     end: float                 #: s
     size: float | None = None  #: bulk element size [mm]; None = mesher default
     min_size: float | None = None  #: 2D: element height at exposed edges [mm]
-    symmetry: str = "none"     #: 3D: "none" | "half" (x) | "quarter" (x and y)
+    symmetry: str = "none"     #: "none" | "half" (x; 2D: the plane x = L/2) | "quarter" (3D: x and y)
     peer: bool = False         #: also run the DOLFINx peer on this case's mesh and steps
     dofs: int | None = None    #: filled in before running (DOF count checked against the limits)
 
@@ -174,8 +174,8 @@ def _design(case: Case):
 
     d = load(example_path(DESIGN))
     d = dataclasses.replace(d, material=preset(case.material), name=f"{DESIGN}_{case.material}")
-    if case.dim == 3 and case.symmetry != "none":
-        d = dataclasses.replace(d, symmetry=Symmetry(x=True, y=case.symmetry == "quarter"))
+    if case.symmetry != "none":
+        d = dataclasses.replace(d, symmetry=Symmetry(x=True, y=case.dim == 3 and case.symmetry == "quarter"))
     return shorten(d, case.end)
 
 
@@ -243,6 +243,9 @@ def child(spec_path: str, out_path: str) -> int:
 
     disc = Discretization(threads=spec.get("ours_threads", 1), compile=spec.get("ours_compile", True))
     stepping = StepSettings(scheme=spec.get("time_scheme", "euler"))
+    if spec.get("tol_factor"):  # tighter (or looser) time-error tolerances, e.g. for a reference run
+        u_tol, js_tol = stepping.tolerances(design.sheet.thickness)
+        stepping = StepSettings(scheme=stepping.scheme, u_tol=u_tol * spec["tol_factor"], js_tol=js_tol * spec["tol_factor"])
     result = simulate(design, SolverSettings(dim=case.dim, size=case.size, min_size=case.min_size,
                                              discretization=disc, stepping=stepping), mesh=mesh)
     s = result.summary
@@ -313,8 +316,8 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
     work.mkdir(parents=True, exist_ok=True)
     spec = work / "spec.json"
     spec.write_text(json.dumps({"case": asdict(case), "work": str(work), "ours_threads": args.ours_threads,
-                                "time_scheme": args.time_scheme,
-                                "ours_compile": {"auto": "auto", "real": "real"}.get(args.ours_compile, True)}))
+                                "time_scheme": args.time_scheme, "tol_factor": getattr(args, "tol_factor", None),
+                                "ours_compile": {"true": True}.get(args.ours_compile, args.ours_compile)}))
     res_path = work / "ours.json"
     rc, rss, cpu = _spawn([sys.executable, str(Path(__file__).resolve()), "--child", str(spec), str(res_path)],
                         work / "ours.log", env)
@@ -449,9 +452,10 @@ def main(argv=None) -> int:
     ap.add_argument("--ours-threads", type=int, default=1,
                     help="NGSolve task-manager threads of our runs (default 1, like the single-process peer; "
                          "2 = ours on both cores of the issue's 2-core machine)")
-    ap.add_argument("--ours-compile", choices=("auto", "true", "real"), default="auto",
-                    help="our coefficient-function compilation: the package's default 'auto' (C++ for 3D meshes "
-                         "from 20k dofs when a compiler is found), NGSolve Compile ('true') or C++ ('real', ~5-30 s)")
+    ap.add_argument("--ours-compile", choices=("auto", "true", "real", "background"), default="auto",
+                    help="our coefficient-function compilation: the package's default 'auto' (C++ compiled in the "
+                         "background from 10k dofs when a compiler is found), NGSolve Compile ('true'), C++ "
+                         "before the run ('real', ~4-12 s) or C++ in the background ('background')")
     ap.add_argument("--time-scheme", choices=("euler", "bdf2"), default="euler",
                     help="our time scheme (default euler, the package's; the peer takes each step by the "
                          "scheme our run took it with)")

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from groovemorph.analysis.curvature import (bottom_outline, bottom_outline_indices, circle_fit_curvature,
+from groovemorph.analysis.curvature import (bottom_outline, bottom_outline_indices, circle_fit_curvature, mirrored_outline,
                                             end_tangent_curvature, end_tangent_measure, strip_curvatures)
 
 
@@ -194,3 +194,39 @@ def test_bottom_outline_in_3d_takes_a_face_line():
     assert np.allclose(mid[:, 1], 2.5)
     with pytest.raises(ValueError, match="outline node"):
         bottom_outline_indices(pts, line_y=1.0)
+
+
+def _bent_strip(n=403, length=25.5, straight=1.5, kappa=0.06):
+    """A symmetric outline like a grooved strip's: straight ends of length ``straight``, a
+    uniform arc of curvature ``kappa`` between them (arc-length parametrized, x from 0). n - 1
+    = 402 chords: the 5 % end windows' edges fall between points (20.1 chords), so round-off
+    cannot move a point in or out of a window."""
+    s = np.linspace(0.0, length, n)
+    k = np.where((s > straight) & (s < length - straight), kappa, 0.0)
+    theta = np.concatenate([[0.0], np.cumsum(0.5 * (k[1:] + k[:-1]) * np.diff(s))])
+    theta -= theta[n // 2]                      # horizontal at the middle: symmetric about x = L/2
+    x = np.concatenate([[0.0], np.cumsum(np.cos(0.5 * (theta[1:] + theta[:-1])) * np.diff(s))])
+    z = np.concatenate([[0.0], np.cumsum(np.sin(0.5 * (theta[1:] + theta[:-1])) * np.diff(s))])
+    return np.column_stack([x, z])
+
+
+def test_half_outline_mirrored_measures_the_whole_strip():
+    """Reference: the whole strip's outline (straight ends, an arc between). The half from a
+    free end to the symmetry plane, mirrored (mirrored_outline), gives the same end-tangent
+    and circle-fit curvatures to 1e-9 relative, from either end and in either order; the half
+    measured as it is (groovemorph before 0.3) reads the ends' straight part into its windows
+    and is more than 1 % off on this strip."""
+    full = _bent_strip()
+    mid = len(full) // 2
+    plane = full[mid, 0]
+    k_full = end_tangent_curvature(full)
+    fit_full = circle_fit_curvature(full)
+    left = full[:mid + 1]
+    right = full[mid:].copy()
+    right[:, 0] = 2 * plane - right[:, 0]   # the other half seen as a model on [0, L/2] too
+    for half in (left, left[::-1], right[::-1]):
+        whole = mirrored_outline(half, plane)
+        assert len(whole) == len(full)
+        assert abs(end_tangent_curvature(whole) - k_full) <= 1e-9 * abs(k_full)
+        assert abs(circle_fit_curvature(whole) - fit_full) <= 1e-9 * abs(fit_full)
+    assert abs(end_tangent_curvature(left) / k_full - 1) > 0.01

@@ -4,6 +4,7 @@ symbolic differentiation of the free energy: two independent computations of the
 residual and Jacobian. Reference: agreement to round-off (1e-12 relative) at a perturbed,
 swollen state, in plane strain and 3D, with both placements of the elastic coupling."""
 import shutil
+from pathlib import Path
 
 import numpy as np
 import ngsolve as ngs
@@ -108,15 +109,16 @@ def test_real_compiled_forms_equal_the_interpreted_ones():
 
 
 def test_compile_auto_resolution(monkeypatch):
-    """'auto' compiles to C++ only for 3D meshes from COMPILE_REAL_DOFS dofs and only when the
-    compiler wrapper is found; explicit values pass; anything else is refused."""
+    """'auto' compiles to C++ in the background from COMPILE_REAL_DOFS dofs (2D and 3D) and
+    only when the compiler wrapper is found; explicit values pass; anything else is refused."""
     import groovemorph.solve.problem as gp
 
     monkeypatch.setattr(shutil, "which", lambda name: f"/usr/bin/{name}")
-    assert gp.resolve_compile("auto", gp.COMPILE_REAL_DOFS, 3) == "real"
-    assert gp.resolve_compile("auto", gp.COMPILE_REAL_DOFS - 1, 3) is True
-    assert gp.resolve_compile("auto", 10 ** 6, 2) is True
+    for dim in (2, 3):
+        assert gp.resolve_compile("auto", gp.COMPILE_REAL_DOFS, dim) == "background"
+        assert gp.resolve_compile("auto", gp.COMPILE_REAL_DOFS - 1, dim) is True
     assert gp.resolve_compile(False, 10 ** 6, 3) is False and gp.resolve_compile("real", 10, 2) == "real"
+    assert gp.resolve_compile("background", 10, 2) == "background"
     monkeypatch.setattr(shutil, "which", lambda name: None)
     assert gp.resolve_compile("auto", 10 ** 6, 3) is True
     with pytest.raises(Exception, match="compile"):
@@ -124,14 +126,14 @@ def test_compile_auto_resolution(monkeypatch):
 
 
 def test_compile_auto_falls_back_when_the_compiler_fails(monkeypatch):
-    """'auto' chose C++ but compiling fails (a broken compiler): the problem is built with
-    NGSolve's Compile instead and says so; an explicit 'real' lets the error through."""
+    """'auto' chose C++ but setting it up fails: the problem is built with NGSolve's Compile
+    instead and says so; an explicit 'real' lets the error through."""
     import groovemorph.solve.problem as gp
 
     real_forms = gp.gel_forms
 
     def failing(*a, compile_cf=True, **k):
-        if compile_cf == "real":
+        if compile_cf in ("real", "background"):
             raise RuntimeError("compiler failed")
         return real_forms(*a, compile_cf=compile_cf, **k)
 
@@ -142,3 +144,47 @@ def test_compile_auto_falls_back_when_the_compiler_fails(monkeypatch):
     assert GelProblem(mesh, preset("pdms"), Discretization(compile="auto")).compile is True
     with pytest.raises(RuntimeError, match="compiler failed"):
         GelProblem(mesh, preset("pdms"), Discretization(compile="real"))
+
+
+def _compiled_libraries():
+    """C++ form libraries NGSolve has loaded into this process (its temporary build folders)."""
+    with open("/proc/self/maps") as fh:
+        return {ln.split()[-1] for ln in fh if "ngsolve_tmp" in ln and ln.rstrip().endswith(".so")}
+
+
+@pytest.mark.skipif(not (shutil.which("ngscxx") and shutil.which("c++") and Path("/proc/self/maps").exists()),
+                    reason="no C++ compiler for compile='background' (or no /proc to see its libraries)")
+def test_background_compilation_switches_to_the_cxx_forms():
+    """Reference: the forms with NGSolve's Compile (True). compile="background" builds at once
+    on them and loads the C++ code of the three pointer-free forms (mechanics, flux,
+    constitutive law) when it is ready (seen as three new libraries in the process's memory
+    map; waited for up to 120 s): residual and Jacobian equal to 1e-12 before and after."""
+    import time
+
+    mat = preset("pdms")
+    mesh = _mesh(2)
+    ref = GelProblem(mesh, mat, Discretization(compile=True))
+    before = _compiled_libraries()
+    bg = GelProblem(mesh, mat, Discretization(compile="background"))
+    assert bg.compile == "background"
+    x = _perturbed(ref, 5, 1e-2)
+    assert np.array_equal(_perturbed(bg, 5, 1e-2), x)
+
+    def evaluate(pb):
+        g = pb.gf.vec
+        g.FV().NumPy()[:] = x
+        r = g.CreateVector()
+        pb.form.Apply(g, r)
+        pb.form.AssembleLinearization(g)
+        return r.FV().NumPy().copy(), _csr(pb.form.mat)
+
+    r0, m0 = evaluate(ref)
+    results = [evaluate(bg)]
+    deadline = time.monotonic() + 120
+    while len(_compiled_libraries() - before) < 3 and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert len(_compiled_libraries() - before) >= 3, "the C++ forms were not loaded within 120 s"
+    results.append(evaluate(bg))
+    for r, m in results:
+        assert np.linalg.norm(r - r0) <= 1e-12 * np.linalg.norm(r0)
+        assert sp.linalg.norm(m - m0) <= 1e-12 * sp.linalg.norm(m0)

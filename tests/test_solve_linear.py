@@ -210,8 +210,8 @@ def test_cache_keys_ignore_roundoff_and_later_fields_at_their_old_value():
 
 def test_cache_keys_of_euler_runs_made_before_the_time_scheme_existed():
     """Reference: a groovemorph 0.1 solver block (backward Euler, no ``scheme``, js_tol 1e-2
-    written out) keys like today's default (Euler, js_tol None), so caches made before stay
-    valid, and unlike a BDF2 run (other numerics: a cached Euler strip law is not reused for a
+    written out; here with today's curvature measure) keys like today's default (Euler, js_tol
+    None), and unlike a BDF2 run (other numerics: a cached Euler strip law is not reused for a
     BDF2 request)."""
     from groovemorph.solve.simulate import key_settings_dict, settings_dict, without_roundoff
     from groovemorph.solve.stepping import StepSettings
@@ -222,3 +222,50 @@ def test_cache_keys_of_euler_runs_made_before_the_time_scheme_existed():
     assert without_roundoff(old) == key_settings_dict(SolverSettings())
     assert without_roundoff(old) == key_settings_dict(SolverSettings(stepping=StepSettings(scheme="euler")))
     assert without_roundoff(old) != key_settings_dict(SolverSettings(stepping=StepSettings(scheme="bdf2")))
+
+
+def test_simplified_newton_stop_leaves_converged_states(design, monkeypatch):
+    """Newton may stop when the simplified correction J(x_k)^-1 R(x_k+1) (one solve with the
+    factorization at hand) is below its tolerance (NewtonSettings.simplified_check). Reference:
+    the exact Newton increment at each state so accepted (a Jacobian assembled and factorized
+    there) is below the same tolerance, 1e-7 of the dofs' scales; and the run without the
+    simplified stop takes the same steps and more Newton iterations, with a curvature history
+    equal to 1e-7 relative (the two stop within Newton's tolerance of the same solutions)."""
+    from groovemorph.solve import stepping
+    from groovemorph.solve.newton import NewtonSettings
+    from groovemorph.solve.stepping import StepSettings
+
+    orig = stepping.newton
+    exact = []
+
+    def spy(problem, x, scales, settings):
+        x_new, rep = orig(problem, x, scales, settings)
+        if rep.simplified:
+            g = problem.gf.vec
+            g.FV().NumPy()[:] = x_new
+            res = g.CreateVector()
+            problem.form.Apply(g, res)
+            exact.append(np.max(np.abs(problem.newton_increment(x_new, res, scales)) / scales))
+        return x_new, rep
+
+    monkeypatch.setattr(stepping, "newton", spy)
+    fast = simulate(design, SETTINGS)
+    monkeypatch.undo()
+    full = simulate(design, dataclasses.replace(SETTINGS, stepping=StepSettings(newton=NewtonSettings(simplified_check=False))))
+    assert fast.ok and full.ok
+    assert len(exact) >= 5 and max(exact) < NewtonSettings().tol
+    s, f = fast.summary, full.summary
+    assert s["steps"] == f["steps"] and s["newton_iterations"] < f["newton_iterations"]
+    np.testing.assert_allclose(fast.curvature, full.curvature, rtol=1e-7, atol=1e-7 * np.abs(full.curvature).max())
+
+
+def test_cache_keys_of_runs_with_the_old_curvature_measure_do_not_match():
+    """Half and quarter models measure the whole strip's mirrored outline since 0.3
+    (solve/measure.py): a solver block written before (no ``curvature_measure``) must key
+    differently, so cached curvatures of the old measure are never reused."""
+    from groovemorph.solve.simulate import CURVATURE_MEASURE, key_settings_dict, settings_dict, without_roundoff
+
+    old = settings_dict(SolverSettings())
+    assert old["curvature_measure"] == CURVATURE_MEASURE == 2
+    del old["curvature_measure"]
+    assert without_roundoff(old) != key_settings_dict(SolverSettings())

@@ -8,13 +8,14 @@ import pytest
 
 from groovemorph.cli import main
 from groovemorph.design import load
-from groovemorph.design.model import Protocol, Stage
+from groovemorph.design.model import Protocol, Stage, Symmetry
 from groovemorph.examples import example_path
 from groovemorph.physics.protocol import boundary_potential
 from groovemorph.solve import newton as newton_mod
 from groovemorph.solve.simulate import SolverSettings, build_mesh, simulate
 from groovemorph.solve.problem import GelProblem
-from groovemorph.solve.stepping import run
+from groovemorph.solve.newton import NewtonSettings
+from groovemorph.solve.stepping import StepSettings, run
 
 # a uniform coarse section (min_size = size: no boundary layers), fast enough for CI
 COARSE = SolverSettings(dim=2, size=0.5, min_size=0.5)
@@ -71,7 +72,8 @@ def test_newton_converges_quadratically(monkeypatch):
     """Tangent consistency: the observed order p = log(r_{k+1}/r_k) / log(r_k/r_{k-1}) of the
     residual reduction over iteration triples inside the convergence basin (r < 1e-2 r_0) and above
     round-off (r > 1e-11 r_0) is about 2
-    (median >= 1.7); an inconsistent Jacobian gives p ~ 1."""
+    (median >= 1.7); an inconsistent Jacobian gives p ~ 1. (Without the simplified-correction
+    stop, which ends most steps before a third small residual exists.)"""
     design = strip("pdms", (("swell", 40.0),))
     problem = GelProblem(build_mesh(design, COARSE), design.material)
     bc = boundary_potential(design.material, design.protocol)
@@ -84,7 +86,8 @@ def test_newton_converges_quadratically(monkeypatch):
         return x, rep
 
     monkeypatch.setattr("groovemorph.solve.stepping.newton", spy)
-    for _ in run(problem, bc, 40.0, thickness=2.0):
+    full = StepSettings(newton=NewtonSettings(simplified_check=False))
+    for _ in run(problem, bc, 40.0, settings=full, thickness=2.0):
         pass
     rates = []
     for h in histories:
@@ -182,3 +185,21 @@ def test_demo_swells_then_reverses_on_drying(tmp_path, capsys):
     assert abs(k[-1]) < 0.8 * abs(k[dry].min())  # past the reversal peak, flattening
     for name in ("summary.json", "design.toml", "curvature.png", "snapshots.png", "fields.pvd", "checkpoint.npz"):
         assert (out / name).exists(), name
+
+
+def test_half_model_measures_the_whole_strip():
+    """Cross-check of the symmetry reduction and of the curvature measure. Reference: the
+    whole strip on the same mesh sizes (bulk 0.5 mm, 1/16 mm at the exposed faces; rounded
+    corners, the default), 0-60 s of swelling. The half model (symmetry plane x = L/2, its
+    outline mirrored before it is measured) follows the whole strip's end-tangent curvature
+    history within 1 % of its largest value (measured 0.35 %: the two meshes differ; the half
+    outline measured as it is, groovemorph before 0.3, was 1.8 % off)."""
+    d = load(example_path("movie_s2_strip"))
+    d = dataclasses.replace(d, protocol=Protocol((Stage("swell", 60.0),)))
+    settings = SolverSettings(dim=2, size=0.5, min_size=1 / 16, frames=0, checkpoint_every=0)
+    full = simulate(d, settings)
+    half = simulate(dataclasses.replace(d, symmetry=Symmetry(x=True)), settings)
+    assert full.ok and half.ok
+    assert half.summary["dofs"] < 0.6 * full.summary["dofs"]
+    on_half_times = np.interp(half.times, full.times, full.curvature)
+    assert np.max(np.abs(half.curvature - on_half_times)) <= 0.01 * np.max(np.abs(full.curvature))

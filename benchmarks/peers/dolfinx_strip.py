@@ -288,7 +288,7 @@ def main(argv=None) -> int:
         """One step t0 -> t1 with mu~ = mub1 on exposed facets: BDF2 when ``before`` (the level
         dt_prev before t0) is given, else backward Euler; halved recursively (by Euler) when
         Newton fails. Returns (iterations, substeps)."""
-        nonlocal prev
+        nonlocal prev, solver
         dt = t1 - t0
         state = gel.x.x.array.copy()
         gel.x_old.x.array[:] = state
@@ -314,6 +314,9 @@ def main(argv=None) -> int:
             raise RuntimeError(f"Newton failed from {t0:.6g} s to {t1:.6g} s after 6 halvings")
         gel.x.x.array[:] = state
         gel.x.x.scatter_forward()
+        # a failed solve (a NaN residual, a failed LU) leaves PETSc's KSP/PC in an error state that
+        # makes every later solve fail at once: a new Newton solver for the halves
+        solver = make_solver(gel, args, timers)
         tm = 0.5 * (t0 + t1)
         i1, s1 = step(t0, tm, float(np.interp(tm, bc_t, bc_mu)), depth + 1, dt_prev)
         i2, s2 = step(tm, t1, mub1, depth + 1, tm - t0)

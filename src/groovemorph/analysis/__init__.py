@@ -13,7 +13,7 @@ Importing this package loads numpy only; scipy/meshio/matplotlib are imported on
 """
 from .cone import ConeFit, FrustumMeasures, fit_cone, frustum_measures, sector_polar
 from .curvature import (EndTangentMeasure, bottom_outline, bottom_outline_indices, circle_fit_curvature,
-                        end_tangent_curvature, end_tangent_measure, strip_curvatures)
+                        end_tangent_curvature, end_tangent_measure, mirrored_outline, strip_curvatures)
 from .helix import HelixFit, fit_helix, strip_centreline
 from .regions import Box, nodal_measure, region_average, region_averages, strip_regions
 from .surface import MidSurface, SurfaceCurvature, curvature_stats, mid_surface, surface_curvatures
@@ -24,4 +24,4 @@ __all__ = ["Box", "ConeFit", "EndTangentMeasure", "FrustumMeasures", "HelixFit",
            "curvature_stats", "diffusion_time", "end_tangent_curvature", "end_tangent_measure", "fit_cone",
            "fit_helix", "frustum_measures", "mid_surface", "nodal_measure", "normalised_time",
            "paper_disk_time_scales", "radial_swelling_ratio", "region_average", "region_averages",
-           "sector_polar", "strip_centreline", "strip_curvatures", "strip_regions", "surface_curvatures"]
+           "mirrored_outline", "sector_polar", "strip_centreline", "strip_curvatures", "strip_regions", "surface_curvatures"]

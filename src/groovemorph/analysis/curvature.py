@@ -274,6 +274,21 @@ def circle_fit_curvature(points, side: int = +1, plane: str = "fit") -> float:
     return float(side * k / scale)
 
 
+def mirrored_outline(points, plane_x: float, tol: float = 1e-9) -> np.ndarray:
+    """The whole strip's outline from the outline of a model cut by the symmetry plane
+    x = ``plane_x`` (half and quarter models): the half ordered from its free end to the
+    plane, then its mirror image x -> 2 plane_x - x in reverse order, the point on the plane
+    (|x - plane_x| <= ``tol`` [mm]) once. The paper's measures are the whole strip's: measured
+    on the half outline, the end-tangent windows (5 % of the half length) sit half as far into
+    the ends and one sits at the plane (the Movie S2 strip read 1-2.6 % low). points: (N, 2)
+    or (N, 3), x first, ordered along the strip, one end near the plane."""
+    p = np.asarray(points, dtype=float)
+    half = p if abs(p[-1, 0] - plane_x) <= abs(p[0, 0] - plane_x) else p[::-1]
+    image = (half[-2::-1] if abs(half[-1, 0] - plane_x) <= tol else half[::-1]).copy()
+    image[:, 0] = 2.0 * plane_x - image[:, 0]
+    return np.concatenate([half, image])
+
+
 def strip_curvatures(points, side: int = +1, end_fraction: float = 0.05) -> tuple[float, float]:
     """(end-tangent curvature, circle-fit curvature) in 1/mm of one deformed outline: the two
     columns ``curvature_per_mm`` and ``curvature_fit_per_mm`` of curvature.csv."""

@@ -40,6 +40,8 @@ class DesignInfo:
     grooves: tuple = ()
     material: str | None = None
     diffusivity: float | None = None
+    #: the model is cut by the symmetry plane x = length / 2 (a half or quarter model)
+    symmetry_x: bool = False
 
     @property
     def side(self) -> int:
@@ -131,7 +133,8 @@ def _from_dict(d: dict) -> DesignInfo:
         outer_radius=_num(sheet.get("outer_radius"), "length", "sheet.outer_radius"),
         angle=_num(sheet.get("angle"), "angle", "sheet.angle"),
         polygon=tuple(tuple(_num(c, "length", "sheet.points") for c in p) for p in pts) if pts else None,
-        grooves=tuple(grooves), material=name, diffusivity=diff)
+        grooves=tuple(grooves), material=name, diffusivity=diff,
+        symmetry_x=bool((d.get("symmetry", {}) or {}).get("x", False)))
 
 
 def _from_design(ds) -> DesignInfo:
@@ -143,7 +146,8 @@ def _from_design(ds) -> DesignInfo:
                       length=getattr(o, "length", None), width=getattr(o, "width", None),
                       inner_radius=getattr(o, "inner_radius", None), outer_radius=getattr(o, "outer_radius", None),
                       angle=getattr(o, "angle", None), polygon=getattr(o, "points", None), grooves=grooves,
-                      material=ds.material.name, diffusivity=ds.material.diffusivity)
+                      material=ds.material.name, diffusivity=ds.material.diffusivity,
+                      symmetry_x=bool(ds.symmetry.x))
 
 
 def describe(design) -> DesignInfo:

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .cone import frustum_measures, sector_polar
-from .curvature import bottom_outline_indices, circle_fit_curvature, end_tangent_measure
+from .curvature import bottom_outline_indices, circle_fit_curvature, end_tangent_measure, mirrored_outline
 from .design_info import describe
 from .helix import fit_helix, strip_centreline
 from .screw import screw_helix
@@ -93,6 +93,8 @@ def _strip_series(res, frames, dim, info, notes):
         z = f0.points[:, 2]
         tol = 1e-6 * float(np.ptp(f0.points, axis=0).max())
         idx = np.flatnonzero(z <= z.min() + tol) if face == "bottom" else np.flatnonzero(z >= z.max() - tol)
+    # a half/quarter model: measure the whole strip's mirrored outline, as curvature.csv does
+    plane = info.length / 2.0 if info.symmetry_x and info.length else None
     times, k_end, k_fit, angle = [], [], [], []
     for fr in frames:
         if len(fr.points) != len(f0.points):
@@ -102,6 +104,8 @@ def _strip_series(res, frames, dim, info, notes):
             line = fr.points[idx, :2] + u[idx, :2]
         else:
             line = strip_centreline(fr.points[idx], u[idx])
+        if plane is not None:
+            line = mirrored_outline(line, plane, tol=1e-6 * plane)
         m = end_tangent_measure(line, side)
         times.append(fr.time)
         k_end.append(m.curvature)

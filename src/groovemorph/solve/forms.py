@@ -128,8 +128,17 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     mobility = material.diffusivity * (js - material.phi0) / material.rt_over_omega
     flux_term = mobility * ngs.InnerProduct(ngs.Inv(C) * ngs.Grad(mu), ngs.Grad(q))
 
-    def c(cf):
-        return cf.Compile(realcompile=compile_cf == "real", wait=True) if compile_cf else cf
+    def c(cf, real=True):
+        """``cf`` compiled as asked; ``real=False`` keeps NGSolve's Compile for terms that hold
+        Parameters or old levels: their C++ code embeds this process's pointers, so ccache could
+        never reuse it, while the pointer-free terms (mechanics, flux, constitutive law; the
+        material's numbers are literals) compile to the same code in every process and are
+        cache hits after the first run on a machine."""
+        if not compile_cf:
+            return cf
+        # wait=True would also wait for the C++ compilations started before this one
+        return cf.Compile(realcompile=compile_cf in ("real", "background") and real,
+                          wait=compile_cf != "background")
 
     a = ngs.BilinearForm(X)
     dxl = lumped(mesh)
@@ -143,7 +152,7 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     if history is not None:
         gf_old2, c0, c2 = history
         rate = c0 * rate - c2 * (js_old - swelling_ratio(material, gf_old2.components[2]))
-    a += c(rate / dt * q * lumped_weight) * dxl
+    a += c(rate / dt * q * lumped_weight, real=False) * dxl   # lumped: few points, cheap
     a += c(flux_term * weight) * dxg
     if lumped_coupling or axisymmetric:
         # (axisymmetric: the lumped and Gauss weights of a vertex differ when r varies, so the
@@ -153,7 +162,7 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
         a += c((mu - mu_mix) * r * lumped_weight) * dxl
         a += c(-mu_el * r * weight) * dxg
     if damping is not None:
-        a += c(damping / dt * ngs.InnerProduct(u - u_old, v) * weight) * dxg
+        a += c(damping / dt * ngs.InnerProduct(u - u_old, v) * weight, real=False) * dxg
     if mixed:  # p = K ln J^e, weakly (Gauss points)
         a += c(extra["pressure_equation"] * s * weight) * dxg
     return a

@@ -7,12 +7,17 @@ section; in 3D the edge of that face at y = min. Outlines without a straight edg
 mid-line y = mean instead: a side-view proxy that keeps ``curvature.csv`` defined; the shape
 measures of such sheets (cone heights, curvature maps) come from ``groovemorph analyze``.
 Vertices are ordered by reference x.
+
+A model cut by the symmetry plane x = const (``symmetry_x``: half and quarter models) measures
+the whole strip: its outline is mirrored about the plane before it is measured, so the end
+tangents are the two free ends' and the curvature is the whole strip's, as the paper measures
+it. (Until 0.3 the half outline was measured as it was: analysis.curvature.mirrored_outline.)
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..analysis.curvature import circle_fit_curvature, end_tangent_curvature
+from ..analysis.curvature import circle_fit_curvature, end_tangent_curvature, mirrored_outline
 
 
 class MeasureLine:
@@ -34,6 +39,20 @@ class MeasureLine:
         self.problem = problem
         if len(self.vertices) < 3:
             raise ValueError("the measurement line has fewer than 3 vertices")
+        #: x of the symmetry plane when the model is cut by one (the outline is mirrored there)
+        self.tol = tol
+        self.mirror_x = self._symmetry_plane(problem, self.reference, tol)
+
+    @staticmethod
+    def _symmetry_plane(problem, reference, tol):
+        """x of the plane ``symmetry_x`` if the model has one and the line ends on it, else None."""
+        if getattr(problem, "axisymmetric", False) or "symmetry_x" not in problem.mesh.GetBoundaries():
+            return None
+        xs = problem.vertex_points()[problem._boundary_vertices("symmetry_x"), 0]
+        x = float(np.mean(xs))
+        if np.ptp(xs) > tol or min(abs(reference[0, 0] - x), abs(reference[-1, 0] - x)) > tol:
+            return None
+        return x
 
     @staticmethod
     def _mid_line(pts, face, fraction=0.05):
@@ -47,11 +66,15 @@ class MeasureLine:
         return sel
 
     def deformed(self, x) -> np.ndarray:
+        """The deformed outline, ordered along the strip; mirrored about the symmetry plane
+        (module docstring) when the model has one: the whole strip's outline."""
         u, _, _ = self.problem.split(x)
         p = self.reference + u[self.vertices]
         if self.problem.dim == 3:
-            return p[:, [0, 2]]  # the side view: the (x, z) plane
-        return p
+            p = p[:, [0, 2]]  # the side view: the (x, z) plane
+        if self.mirror_x is None:
+            return p
+        return mirrored_outline(p, self.mirror_x, self.tol)  # u_x = 0 on the plane: its vertex stays there
 
     def curvatures(self, x) -> tuple[float, float]:
         """(end-tangent curvature, circle-fit curvature) [1/mm], positive = grooved face concave."""

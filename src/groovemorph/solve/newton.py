@@ -3,7 +3,14 @@
 Convergence is judged on a full (undamped) step whose largest scaled increment is below
 ``tol`` (dofs scaled by their typical magnitude: sheet thickness, R theta/Omega, 1), or whose
 residual dropped below ``rtol`` times the first one; with quadratic convergence the error
-left is then far below either. The update is damped by
+left is then far below either. It may also stop one iteration earlier, on the simplified
+Newton correction J(x_k)^-1 R(x_k+1) (Deuflhard 2004, Sec. 2.1), one triangular solve with
+the factorization the last increment was made with: when that is below ``tol`` it estimates
+the next increment, so x_k+1 minus it is accepted, and the last Jacobian assembly and
+factorization, which the increment test spends only to confirm convergence, are saved
+(``simplified_check``; docs/model.md, "Newton's stopping test"). The strip's steps near the
+dt cap took 3 iterations whose last increment was 1e-9..1e-10 of the dofs' scales: they now
+take 2. The update is damped by
 backtracking whenever the residual is not finite or grows by more than ``growth_allowed``.
 The residual the line search computed at the accepted iterate is the right-hand side of the
 next iteration (one residual evaluation per iteration instead of two).
@@ -50,6 +57,11 @@ class NewtonSettings:
     #: which rtol * r0 cannot accept: the step was cut to ~1e-6 s and the run gave up (Movie S2
     #: strip, K L = 200 MPa mm, at 62 s and 575 s). 1e-9 K L is ~1e-6 of a typical nodal force.
     atol: float = 1e-9
+    #: also accept an iterate whose simplified Newton correction J(x_k)^-1 R(x_k+1) (one solve
+    #: with the factorization at hand) is below ``tol``, and add that correction: this saves the
+    #: assembly and factorization of the last iteration, which the increment test spends only to
+    #: confirm convergence (module docstring)
+    simplified_check: bool = True
 
 
 @dataclass(frozen=True)
@@ -58,6 +70,8 @@ class NewtonReport:
     iterations: int
     residuals: tuple[float, ...] = field(default=())
     reason: str = ""
+    #: accepted on the simplified Newton correction (NewtonSettings.simplified_check)
+    simplified: bool = False
 
 
 class NewtonFailed(Exception):
@@ -93,6 +107,7 @@ def _newton(problem, x, scales, settings):
     res = gvec.CreateVector()
     free = problem.free_mask
     x = x.copy()
+    simplified = getattr(problem, "simplified_increment", None)
 
     def residual_norm(xv):
         """|R(xv)| over the free dofs; leaves R(xv) in ``res``."""
@@ -133,5 +148,9 @@ def _newton(problem, x, scales, settings):
         stagnated = r_new <= floor and r_new > 0.5 * history[-2]
         if alpha == 1.0 and (inc < settings.tol or r_new <= settings.rtol * r0 or stagnated):
             return x, NewtonReport(True, it, tuple(history))
+        if alpha == 1.0 and settings.simplified_check and simplified is not None:
+            dxs = simplified(res)  # ``res`` = R(x): the simplified correction, one solve
+            if dxs is not None and np.all(np.isfinite(dxs)) and np.max(np.abs(dxs) / scales) < settings.tol:
+                return x - dxs, NewtonReport(True, it, tuple(history), simplified=True)
     return x, NewtonReport(False, settings.max_iterations, tuple(history),
                            f"no convergence in {settings.max_iterations} iterations (residual {history[-1]:.3g}, started {r0:.3g})")

@@ -25,9 +25,12 @@ from .forms import bdf2_coefficients, gel_forms, vertex_masses
 class Discretization:
     order: int = 2              #: polynomial order of u (mu~, w are P1)
     #: compile coefficient functions: True = NGSolve Compile (free, ~2x faster assembly),
-    #: "real" = C++ compilation (~30 s once per process, ~5 s when ccache has the forms; another
-    #: 1.6x on the assembly: pays for long runs), False = none; "auto" = "real" for 3D meshes
-    #: from COMPILE_REAL_DOFS dofs when NGSolve's compiler wrapper is on PATH, else True
+    #: "real" = C++ compilation before the run starts (~12 s, ~4 s when ccache has the forms;
+    #: another 1.5-1.7x on the assembly), "background" = the same C++ compiled while the run
+    #: starts on NGSolve's Compile (each form switches when its code is ready: no wait, results
+    #: equal to round-off but not bit-for-bit from run to run), False = none; "auto" =
+    #: "background" from COMPILE_REAL_DOFS dofs when NGSolve's compiler wrapper and a C++
+    #: compiler are on PATH, else True
     compile: bool | str = "auto"
     #: sparse direct solver: "auto" = MKL Pardiso when MKL loads (a dependency on x86_64, ~1 GB),
     #: else UMFPACK; or name one ("umfpack", "pardiso"). With
@@ -130,23 +133,26 @@ def resolve_reuse(value, ndof: int, dim: int) -> bool:
     raise GroovemorphError(f"reuse_factorization = {value!r}: use true, false or 'auto'")
 
 
-#: ``compile="auto"`` compiles the forms to C++ for 3D meshes from this many dofs (measured:
-#: benchmarks/README.md, "Session 7")
-COMPILE_REAL_DOFS = 20_000
+#: ``compile="auto"`` compiles the forms to C++ in the background from this many dofs (2D and
+#: 3D; measured: benchmarks/README.md, "Session 10"; below it a run takes seconds, and the many
+#: small problems of a test suite or a sweep would start compilers for little)
+COMPILE_REAL_DOFS = 10_000
+COMPILE_MODES = (True, False, "real", "background")
 
 
 def resolve_compile(value, ndof: int, dim: int):
     """What Discretization.compile stands for on a ``dim``-dimensional mesh of ``ndof`` dofs:
-    True, False or "real" ("auto": "real" for large 3D meshes when ``ngscxx``, NGSolve's
-    compiler wrapper, is on PATH -- the CLI puts the interpreter's folder there)."""
+    one of COMPILE_MODES ("auto": "background" from COMPILE_REAL_DOFS dofs when ``ngscxx``,
+    NGSolve's compiler wrapper, and ``c++`` are on PATH -- the CLI puts the interpreter's
+    folder there -- else True)."""
     import shutil
 
     if value == "auto":
-        big = dim == 3 and ndof >= COMPILE_REAL_DOFS
-        return "real" if big and shutil.which("ngscxx") and shutil.which("c++") else True
-    if value in (True, False, "real"):
+        big = ndof >= COMPILE_REAL_DOFS
+        return "background" if big and shutil.which("ngscxx") and shutil.which("c++") else True
+    if value in COMPILE_MODES:
         return value
-    raise GroovemorphError(f"compile = {value!r}: use true, false, 'real' or 'auto'")
+    raise GroovemorphError(f"compile = {value!r}: use true, false, 'real', 'background' or 'auto'")
 
 
 @functools.cache
@@ -215,9 +221,11 @@ class GelProblem:
         try:
             self.form = forms(self.compile)
         except Exception:
-            if not (disc.compile == "auto" and self.compile == "real"):
+            if not (disc.compile == "auto" and self.compile == "background"):
                 raise
-            self.compile = True   # "auto" chose C++ but the compiler failed: NGSolve's Compile instead
+            # "auto" chose C++ but setting it up failed: NGSolve's Compile instead (a compiler
+            # that fails later, in the background, leaves NGSolve's Compile in place by itself)
+            self.compile = True
             self.form = forms(True)
         self.freedofs = self._freedofs(sym)
         self.free_mask = np.array(self.freedofs, dtype=bool)  #: freedofs as a numpy mask
@@ -230,6 +238,7 @@ class GelProblem:
         self.reuse = resolve_reuse(disc.reuse_factorization, self.X.ndof, self.dim)  #: lagged factorizations on?
         self.products = resolve_products(disc.jacobian_products)  #: how the lagged GMRES applies J
         self._stale = True  # the kept factorization must be refreshed before it is reused
+        self._exact = False  # the kept factorization is of the Jacobian at the last Newton iterate
         self.refresh = REUSE_REFRESH_LARGE if self.X.ndof >= REUSE_LARGE_DOFS else REUSE_REFRESH
         self.factorizations = 0     #: numeric factorizations so far
         self.krylov_iterations = 0  #: GMRES iterations so far (with reuse)
@@ -256,12 +265,25 @@ class GelProblem:
                 assembled = True
                 dx = self._lagged_gmres(rhs, self.form.mat)
             if dx is not None:
+                self._exact = False
                 return dx
         if not assembled:
             self._assemble()
+        self._exact = False
         inv = self.factorize()
-        self._stale = False
+        self._stale, self._exact = False, True
         return (inv * rhs).Evaluate().FV().NumPy().copy()
+
+    def simplified_increment(self, rhs) -> np.ndarray | None:
+        """J(x_k)^-1 rhs by the factorization the last Newton increment was made with, when
+        that was the Jacobian at that iterate x_k (a fresh factorization, not a lagged GMRES
+        preconditioner); else None. With rhs = R(x_k+1) this is the simplified Newton
+        correction (Deuflhard, Newton Methods for Nonlinear Problems, 2004, Sec. 2.1): one
+        triangular solve that estimates the next Newton increment without assembling and
+        factorizing the Jacobian at x_k+1."""
+        if not self._exact or self._inverse is None:
+            return None
+        return (self._inverse * rhs).Evaluate().FV().NumPy().copy()
 
     def _assemble(self):
         """The Jacobian at ``gf.vec`` into ``form.mat``."""

@@ -73,8 +73,15 @@ def build_mesh(design: Design, settings: SolverSettings):
     return meshing.mesh_3d(design, size=settings.size)
 
 
+#: version of the curvature measure (solve/measure.py) in settings dicts, so summaries and cache
+#: keys made with another measure do not match: 2 (0.3) measures half and quarter models on the
+#: whole strip's mirrored outline; runs without the field (1) measured the half outline as it was
+CURVATURE_MEASURE = 2
+
+
 def settings_dict(settings: SolverSettings) -> dict:
-    return json.loads(json.dumps(dataclasses.asdict(settings), default=str))
+    """The settings as plain JSON data, with the curvature measure's version."""
+    return {**json.loads(json.dumps(dataclasses.asdict(settings), default=str)), "curvature_measure": CURVATURE_MEASURE}
 
 
 #: Discretization fields that change results by round-off or linear-solver tolerance only
@@ -87,6 +94,11 @@ ROUNDOFF_ONLY = ("threads", "linear_solver", "reuse_factorization", "jacobian_pr
 #: reproduces the solver from before they existed: left out of keys at that value, so the
 #: cached strip laws and verified runs made before stay valid
 ADDED_LATER = {"quadrature_degree": None}
+
+
+#: NewtonSettings fields that change results within Newton's tolerance only (measured:
+#: docs/model.md, "Newton's stopping test")
+NEWTON_ROUNDOFF_ONLY = ("simplified_check",)
 
 
 def without_roundoff(d: dict) -> dict:
@@ -111,6 +123,8 @@ def _stepping_key(step: dict) -> dict:
 
     step = dict(step)
     scheme = step.pop("scheme", "euler")
+    if isinstance(step.get("newton"), dict):  # Newton's stopping test: within its tolerance only
+        step["newton"] = {k: v for k, v in step["newton"].items() if k not in NEWTON_ROUNDOFF_ONLY}
     if step.get("js_tol") is None:
         step["js_tol"] = DEFAULT_TOLERANCES[scheme][1]
     if scheme != "euler":

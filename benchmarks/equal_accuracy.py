@@ -1,0 +1,199 @@
+#!/usr/bin/env python
+"""groovemorph vs the DOLFINx peer at EQUAL ACCURACY (issue 7's 2D target): each code solves
+the Movie S2 strip its own way, and each run is judged by its peak bending curvature against
+the converged value (within 2 %).
+
+- **ours**: the half model (symmetry plane x = L/2, allowed by the issue) on the coarsest
+  graded mesh within 2 % (MESHES below), error-controlled variable-step BDF2 (docs/model.md,
+  "Time stepping");
+- **the peer, straightforward** (the issue's fair yardstick): the whole strip on a mesh graded
+  geometrically toward the exposed faces, smallest spacing 1/128 mm, growth 1.35 (MESHES),
+  backward Euler with equal steps, plain Newton with MUMPS. It has no error control, so it
+  runs a ladder of step counts; its cost at 2 % is the cheapest rung within 2 % of the
+  reference.
+- **reference**: the best estimate of the converged peak, from our finest run (REFERENCE
+  below, how it was made; ``--reference`` recomputes it in this invocation, ~2-10 min).
+
+Both codes run in this invocation on this machine (the ratio holds on a noisy machine).
+Run with the venv python:
+
+    /work/venv/bin/python benchmarks/equal_accuracy.py [--material pdms|pasta] [--steps 25,50,100]
+        [--ours-threads 1|2] [--reference] [--quick] [--out DIR]
+
+Columns: benchmarks/README.md, "Equal accuracy".
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+from types import SimpleNamespace
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import run as bench  # noqa: E402  (benchmarks/run.py: cases, child runs, the peer's spawner)
+
+#: end of the swell [s] (PDMS peaks at ~130 s, pasta at ~480 s) and the best estimate of the
+#: converged peak [1/mm] with how it was obtained: rounded groove corners (r = 0.1 mm, the
+#: default), half model measured on the whole strip's mirrored outline (groovemorph 0.3),
+#: bulk h, 1/128 mm at the exposed faces, BDF2 at reduced tolerances. The whole-strip measure
+#: converges slowly in the bulk size (PDMS peak at h = 0.5, 0.25, 0.125, 0.0625 mm: 0.06525,
+#: 0.06624, 0.06728, 0.06795: docs/convergence.md), so these are the finest runs, not limits.
+REFERENCE = {
+    "pdms": dict(end=200.0, peak=0.067948, mesh=(0.0625, 1 / 128), tol_factor=0.5,
+                 how="h 0.0625 / 1/128 mm half model, BDF2 at 1/2 of its tolerances, 0-200 s (2026-12-18)"),
+    "pasta": dict(end=600.0, peak=0.055848, mesh=(0.125, 1 / 128), tol_factor=0.25,
+                  how="h 0.125 / 1/128 mm half model, BDF2 at 1/4 of its tolerances, 39,820 DOFs, 0-600 s (2026-12-18)"),
+}
+#: (bulk size, size at the exposed faces) [mm] of our half model and of the peer's whole
+#: strip: per material the coarsest of docs/convergence.md's meshes within 2 % of REFERENCE
+#: (PDMS: h 0.125, -1.0 %; h 0.25 is -2.5 %; pasta: ours h 0.5 / 1/64, -1.4 %; the peer's
+#: backward Euler on the default mesh h 0.25 / 1/128 was -2.65 % at 50 equal steps, so h 0.125)
+MESHES = {"pdms": dict(ours=(0.125, 1 / 128), peer=(0.125, 1 / 128)),
+          "pasta": dict(ours=(0.5, 1 / 64), peer=(0.125, 1 / 128))}
+TOLERANCE = 0.02
+
+
+def _ours(material, end, work, env, threads, mesh, label, tol_factor=None):
+    case = bench.Case(f"{material}-2d-half-{label}-bdf2", material, 2, end, mesh[0], mesh[1], symmetry="half")
+    args = SimpleNamespace(ours_threads=threads, time_scheme="bdf2", ours_compile="auto", peer_predictor=False,
+                           tol_factor=tol_factor)
+    from groovemorph.mesh import dof_count
+
+    case.dofs = dof_count(bench._mesh(case, bench._design(case)))
+    return bench.run_case(case, work / case.name, env, False, args)[0]
+
+
+def _label(mesh):
+    return "default" if mesh[0] is None else f"h{mesh[0]:g}"
+
+
+def _peer_case(material, end, steps, work, mesh):
+    """The case file of a straightforward peer run: the whole strip on a graded mesh of ours
+    (bulk, exposed-face size), ``steps`` equal backward-Euler steps over 0-end."""
+    import numpy as np
+
+    from groovemorph.solve.problem import GelProblem
+
+    case = bench.Case(f"{material}-2d-{_label(mesh)}-euler-{steps}steps", material, 2, end, mesh[0], mesh[1], peer=True)
+    design = bench._design(case)
+    mesh = bench._mesh(case, design)
+    times = np.linspace(0.0, end, steps + 1)
+    fake = SimpleNamespace(times=times, orders=np.ones(len(times), dtype=int), curvature=np.zeros(len(times)),
+                           problem=GelProblem(mesh, design.material))
+    folder = work / case.name
+    folder.mkdir(parents=True, exist_ok=True)
+    bench._export_case(folder / "case.npz", case, design, mesh, fake)
+    return case, folder, fake.problem.X.ndof
+
+
+def _peer(material, end, steps, work, env, mesh):
+    case, folder, dofs = _peer_case(material, end, steps, work, mesh)
+    cmd = [bench.SYSTEM_PYTHON, str(bench.PEER), "--case", str(folder / "case.npz"), "--out", str(folder / "peer.npz")]
+    rc, rss, cpu = bench._spawn(cmd, folder / "peer.log", env)
+    label = f"dolfinx {case.name}"
+    lines = [ln for ln in (folder / "peer.log").read_text().splitlines() if ln.startswith("{")]
+    if rc != 0 or not lines:
+        tail = (folder / "peer.log").read_text().strip().splitlines()[-1:] or ["?"]
+        return bench._row(label, dofs=dofs, rss_mib=rss, note=f"FAILED (exit {rc}): {tail[0][:120]}")
+    p = json.loads(lines[-1])
+    k, _ = bench.peer_curvatures(folder / "peer.npz", folder / "case.npz")
+    note = [] if p["status"] == "ok" else [f"failed: {p['error'][:80]}"]
+    if p["steps"] != p["entries"]:
+        note.append(f"{p['steps'] - p['entries']} extra halved steps")
+    note.append(f"process CPU {cpu:.0f} s; per Newton it.: {bench._per_it_peer(p)}; setup {p['setup_s']:.1f} s")
+    return bench._row(label, dofs=p["dofs"], steps=p["steps"], newton=p["newton_iterations"], wall_s=p["wall_time_s"],
+                      linear_share=p["linear_s"] / p["wall_time_s"], rss_mib=rss,
+                      peak_curvature=max(k) if len(k) and p["status"] == "ok" else None, note="; ".join(note))
+
+
+def _judge(rows, reference):
+    """Error of each row's peak against the reference, in the note; True where within 2 %."""
+    ok = []
+    for r in rows:
+        good = r["peak_curvature"] is not None and abs(r["peak_curvature"] / reference - 1) <= TOLERANCE
+        if r["peak_curvature"] is not None:
+            r["note"] = (f"peak {100 * (r['peak_curvature'] / reference - 1):+.2f} % vs reference "
+                         f"({'within' if good else 'NOT within'} 2 %); " + r["note"])
+        ok.append(good)
+    return ok
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description="groovemorph vs DOLFINx at equal accuracy (2D Movie S2 strip)")
+    ap.add_argument("--material", choices=("pdms", "pasta"), default="pdms")
+    ap.add_argument("--steps", default="25,50,100", help="the peer's ladder of equal-step counts (default 25,50,100)")
+    ap.add_argument("--ours-threads", type=int, default=1, help="NGSolve threads of our run (default 1, like the peer)")
+    ap.add_argument("--threads", type=int, default=1, help="OMP/MKL threads per process (default 1)")
+    ap.add_argument("--reference", action="store_true", help="recompute the converged peak in this invocation")
+    ap.add_argument("--no-peer", action="store_true", help="ours (and the reference) only")
+    ap.add_argument("--quick", action="store_true",
+                    help="a smoke run: 0-30 s on coarse meshes, the reference recomputed, steps 5,10")
+    ap.add_argument("--out", help="folder for table.txt, table.md and the per-case files")
+    args = ap.parse_args(argv)
+    env = bench._env(args.threads)
+    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="groovemorph-equal-"))
+    out.mkdir(parents=True, exist_ok=True)
+    ref = dict(REFERENCE[args.material])
+    meshes = dict(MESHES[args.material])
+    if args.quick:
+        ref.update(end=30.0, peak=None, mesh=(0.25, 1 / 64), tol_factor=0.5)
+        meshes = dict(ours=(0.5, 1 / 16), peer=(0.5, 1 / 16))
+        args.steps = "5,10" if args.steps == ap.get_default("steps") else args.steps
+    machine = bench.machine_line(args.threads, args.ours_threads, "auto", "bdf2 (ours), euler (peer)")
+    print(f"machine: {machine}", flush=True)
+    peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else bench.peer_available(env)
+    print(f"peer: {peer_msg}" if peer_ok else f"peer skipped: {peer_msg}", flush=True)
+    rows = []
+    if args.reference or ref["peak"] is None:
+        print("run the reference ...", flush=True)
+        r = _ours(args.material, ref["end"], out, env, args.ours_threads, ref["mesh"], "reference",
+                  tol_factor=ref["tol_factor"])
+        if r["peak_curvature"] is None:
+            print(f"reference failed: {r['note']}")
+            return 1
+        ref.update(peak=r["peak_curvature"], how=f"this invocation: {r['problem']} ({r['dofs']:,} DOFs), "
+                                                 f"BDF2 at {ref['tol_factor']:g} x its tolerances")
+        r["problem"] += " (reference)"
+        rows.append(r)
+    print(f"reference peak {ref['peak']:.6f} /mm: {ref['how']}", flush=True)
+    t0 = time.perf_counter()
+    ours = _ours(args.material, ref["end"], out, env, args.ours_threads, meshes["ours"], _label(meshes["ours"]))
+    print(f"  ours done in {time.perf_counter() - t0:.0f} s: wall {bench._fmt(ours['wall_s'], 's')} s, "
+          f"kappa {bench._fmt(ours['peak_curvature'], 'k')}", flush=True)
+    peers = []
+    if peer_ok:
+        for n in sorted(int(s) for s in args.steps.split(",")):
+            t0 = time.perf_counter()
+            peers.append(_peer(args.material, ref["end"], n, out, env, meshes["peer"]))
+            print(f"  peer {n} steps done in {time.perf_counter() - t0:.0f} s: wall "
+                  f"{bench._fmt(peers[-1]['wall_s'], 's')} s, kappa {bench._fmt(peers[-1]['peak_curvature'], 'k')}",
+                  flush=True)
+    rows += [ours] + peers
+    ok = _judge([ours] + peers, ref["peak"])
+    peer_ok_rows = [p for p, good in zip(peers, ok[1:]) if good and p["wall_s"]]
+    summary = [f"reference peak {ref['peak']:.6f} /mm ({ref['how']}); 0-{ref['end']:g} s"]
+    if peer_ok_rows and ok[0]:
+        best = min(peer_ok_rows, key=lambda r: r["wall_s"])
+        ours["ratio_to_peer"] = ours["wall_s"] / best["wall_s"]
+        best["ratio_to_peer"] = 1.0
+        summary.append(f"at equal accuracy (both within 2 %): ours {ours['wall_s']:.1f} s / the peer's cheapest "
+                       f"rung {best['wall_s']:.1f} s ({best['problem']}) = {ours['ratio_to_peer']:.2f} "
+                       "(target <= 0.1, and <= 5 s)")
+    elif peers:
+        summary.append("no ratio: " + ("ours is not within 2 %" if not ok[0] else "no peer rung within 2 %"))
+    text = bench.table_text(rows) + "\n\n" + "\n".join(summary)
+    print()
+    print(text)
+    (out / "table.txt").write_text(f"machine: {machine}\n\n{text}\n")
+    (out / "table.md").write_text(bench.table_markdown(rows) + "\n\n" + "\n".join(summary) + "\n")
+    if not args.out:
+        print(f"\n(case files in {out})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
