@@ -93,21 +93,12 @@ def _peer_case(material, end, steps, work, mesh):
 def _peer(material, end, steps, work, env, mesh):
     case, folder, dofs = _peer_case(material, end, steps, work, mesh)
     cmd = [bench.SYSTEM_PYTHON, str(bench.PEER), "--case", str(folder / "case.npz"), "--out", str(folder / "peer.npz")]
-    rc, rss, cpu = bench._spawn(cmd, folder / "peer.log", env)
-    label = f"dolfinx {case.name}"
-    lines = [ln for ln in (folder / "peer.log").read_text().splitlines() if ln.startswith("{")]
-    if rc != 0 or not lines:
-        tail = (folder / "peer.log").read_text().strip().splitlines()[-1:] or ["?"]
-        return bench._row(label, dofs=dofs, rss_mib=rss, note=f"FAILED (exit {rc}): {tail[0][:120]}")
-    p = json.loads(lines[-1])
-    k, _ = bench.peer_curvatures(folder / "peer.npz", folder / "case.npz")
-    note = [] if p["status"] == "ok" else [f"failed: {p['error'][:80]}"]
-    if p["steps"] != p["entries"]:
-        note.append(f"{p['steps'] - p['entries']} extra halved steps")
-    note.append(f"process CPU {cpu:.0f} s; per Newton it.: {bench._per_it_peer(p)}; setup {p['setup_s']:.1f} s")
-    return bench._row(label, dofs=p["dofs"], steps=p["steps"], newton=p["newton_iterations"], wall_s=p["wall_time_s"],
-                      linear_share=p["linear_s"] / p["wall_time_s"], rss_mib=rss,
-                      peak_curvature=max(k) if len(k) and p["status"] == "ok" else None, note="; ".join(note))
+    row, p, _ = bench.run_peer(f"dolfinx {case.name}", folder, cmd, env)
+    if p is None:
+        row["dofs"] = dofs
+    elif p["status"] != "ok":
+        row["peak_curvature"] = None  # a run that stopped early has no peak to judge
+    return row
 
 
 def _judge(rows, reference):

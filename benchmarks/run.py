@@ -338,29 +338,38 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
                 "--out", str(work / "peer.npz")]
     if args.peer_predictor:
         peer_cmd.append("--predictor")
-    rc, rss_p, cpu_p = _spawn(peer_cmd, work / "peer.log", env)
-    plabel = f"dolfinx {case.name}"
-    lines = [ln for ln in (work / "peer.log").read_text().splitlines() if ln.startswith("{")]
-    if rc != 0 or not lines:
-        tail = (work / "peer.log").read_text().strip().splitlines()[-1:] or ["?"]
-        rows.append(_row(plabel, rss_mib=rss_p, note=f"FAILED (exit {rc}): {tail[0][:120]}"))
+    prow, p, dk = run_peer(f"dolfinx {case.name}", work, peer_cmd, env)
+    rows.append(prow)
+    if p is None:
         return rows
-    p = json.loads(lines[-1])
-    k_peer, dk = peer_curvatures(work / "peer.npz", work / "case.npz")
-    peak_peer = max(k_peer) if len(k_peer) else None
-    pnote = [] if p["status"] == "ok" else [f"failed: {p['error'][:80]}"]
-    if p["steps"] != p["entries"]:
-        pnote.append(f"{p['steps'] - p['entries']} extra halved steps")
-    if peak_peer is not None and ours["peak_curvature"]:
-        pnote.append(f"peak kappa {100 * (peak_peer / ours['peak_curvature'] - 1):+.2f} % vs ours, "
-                     f"max |dkappa| {dk:.2g} /mm")
-    pnote.append(f"process CPU {cpu_p:.0f} s; per Newton it.: {_per_it_peer(p)}; setup {p['setup_s']:.1f} s")
-    rows.append(_row(plabel, dofs=p["dofs"], steps=p["steps"], newton=p["newton_iterations"], wall_s=p["wall_time_s"],
-                     linear_share=p["linear_s"] / p["wall_time_s"], rss_mib=rss_p, peak_curvature=peak_peer,
-                     ratio_to_peer=1.0, note="; ".join(pnote)))
+    prow["ratio_to_peer"] = 1.0
+    if prow["peak_curvature"] is not None and ours["peak_curvature"]:
+        prow["note"] = (f"peak kappa {100 * (prow['peak_curvature'] / ours['peak_curvature'] - 1):+.2f} % vs ours, "
+                        f"max |dkappa| {dk:.2g} /mm; " + prow["note"])
     if ours["wall_s"] and p["status"] == "ok":
         ours["ratio_to_peer"] = ours["wall_s"] / p["wall_time_s"]
     return rows
+
+
+def run_peer(label: str, work: Path, cmd, env):
+    """Run the peer command ``cmd`` (its log and peer.npz in ``work``, next to case.npz): its
+    table row, its JSON summary (None if it crashed) and the largest |dkappa| against the
+    history stored in case.npz (ours, or zeros)."""
+    rc, rss, cpu = _spawn(cmd, work / "peer.log", env)
+    lines = [ln for ln in (work / "peer.log").read_text().splitlines() if ln.startswith("{")]
+    if rc != 0 or not lines:
+        tail = (work / "peer.log").read_text().strip().splitlines()[-1:] or ["?"]
+        return _row(label, rss_mib=rss, note=f"FAILED (exit {rc}): {tail[0][:120]}"), None, math.nan
+    p = json.loads(lines[-1])
+    k, dk = peer_curvatures(work / "peer.npz", work / "case.npz")
+    note = [] if p["status"] == "ok" else [f"failed: {p['error'][:80]}"]
+    if p["steps"] != p["entries"]:
+        note.append(f"{p['steps'] - p['entries']} extra halved steps")
+    note.append(f"process CPU {cpu:.0f} s; per Newton it.: {_per_it_peer(p)}; setup {p['setup_s']:.1f} s")
+    row = _row(label, dofs=p["dofs"], steps=p["steps"], newton=p["newton_iterations"], wall_s=p["wall_time_s"],
+               linear_share=p["linear_s"] / p["wall_time_s"], rss_mib=rss,
+               peak_curvature=max(k) if len(k) else None, note="; ".join(note))
+    return row, p, dk
 
 
 def _per_it(o) -> str:

@@ -171,7 +171,8 @@ def test_demo_swells_then_reverses_on_drying(tmp_path, capsys):
     grooved face, drying in air bends it the other way by a sizeable fraction of the swelling
     peak (measured 0.31 of it), then it flattens again; the results folder is complete.
     Reference for the peak: the default-settings run of the same 0.2 mm-corner strip,
-    0.0527 /mm (docs/convergence.md), within 3 %."""
+    0.0527 /mm (docs/convergence.md; measured on the half outline, before 0.3: the demo on the
+    whole strip's mirrored outline gave 0.0530), within 3 %."""
     out = tmp_path / "demo"
     assert main(["demo", "--out", str(out), "--quiet", "--json"]) == 0
     s = json.loads(capsys.readouterr().out)
