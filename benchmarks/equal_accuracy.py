@@ -40,8 +40,9 @@ import run as bench  # noqa: E402  (benchmarks/run.py: cases, child runs, the pe
 #: converged peak [1/mm] with how it was obtained: rounded groove corners (r = 0.1 mm, the
 #: default), half model measured on the whole strip's mirrored outline (groovemorph 0.3),
 #: bulk h, 1/128 mm at the exposed faces, BDF2 at reduced tolerances. The whole-strip measure
-#: converges slowly in the bulk size (PDMS peak at h = 0.5, 0.25, 0.125, 0.0625 mm: 0.06525,
-#: 0.06624, 0.06728, 0.06795: docs/convergence.md), so these are the finest runs, not limits.
+#: on the vertex polyline converges slowly in the bulk size (PDMS peak at h = 0.5, 0.25, 0.125,
+#: 0.0625 mm: 0.06525, 0.06624, 0.06728, 0.06795: docs/convergence.md, "Session 10", where the
+#: densely sampled P2 field converges), so these are the finest runs, not limits.
 REFERENCE = {
     "pdms": dict(end=200.0, peak=0.067948, mesh=(0.0625, 1 / 128), tol_factor=0.5,
                  how="h 0.0625 / 1/128 mm half model, BDF2 at 1/2 of its tolerances, 0-200 s (2026-12-18)"),
