@@ -62,9 +62,6 @@ def _ours(material, end, work, env, threads, mesh, label, tol_factor=None):
     case = bench.Case(f"{material}-2d-half-{label}-bdf2", material, 2, end, mesh[0], mesh[1], symmetry="half")
     args = SimpleNamespace(ours_threads=threads, time_scheme="bdf2", ours_compile="auto", peer_predictor=False,
                            tol_factor=tol_factor)
-    from groovemorph.mesh import dof_count
-
-    case.dofs = dof_count(bench._mesh(case, bench._design(case)))
     return bench.run_case(case, work / case.name, env, False, args)[0]
 
 

@@ -280,7 +280,7 @@ def mirrored_outline(points, plane_x: float, tol: float = 1e-9) -> np.ndarray:
     plane, then its mirror image x -> 2 plane_x - x in reverse order, the point on the plane
     (|x - plane_x| <= ``tol`` [mm]) once. The paper's measures are the whole strip's: measured
     on the half outline, the end-tangent windows (5 % of the half length) sit half as far into
-    the ends and one sits at the plane (the Movie S2 strip read 1-2.6 % low). points: (N, 2)
+    the ends and one sits at the plane (the Movie S2 strip read 1.8-2 % low). points: (N, 2)
     or (N, 3), x first, ordered along the strip, one end near the plane."""
     p = np.asarray(points, dtype=float)
     half = p if abs(p[-1, 0] - plane_x) <= abs(p[0, 0] - plane_x) else p[::-1]
