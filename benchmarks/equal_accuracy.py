@@ -18,7 +18,8 @@ Both codes run in this invocation on this machine (the ratio holds on a noisy ma
 Run with the venv python:
 
     /work/venv/bin/python benchmarks/equal_accuracy.py [--material pdms|pasta] [--steps 25,50,100]
-        [--ours-threads 1|2] [--reference] [--quick] [--out DIR]
+        [--ours-threads 1|2] [--ours-mesh 0.5:1/64] [--peer-meshes 0.5:1/128,0.125:1/128]
+        [--reference] [--quick] [--out DIR]
 
 Columns: benchmarks/README.md, "Equal accuracy".
 """
@@ -38,23 +39,24 @@ import run as bench  # noqa: E402  (benchmarks/run.py: cases, child runs, the pe
 
 #: end of the swell [s] (PDMS peaks at ~130 s, pasta at ~480 s) and the best estimate of the
 #: converged peak [1/mm] with how it was obtained: rounded groove corners (r = 0.1 mm, the
-#: default), half model measured on the whole strip's mirrored outline (groovemorph 0.3),
-#: bulk h, 1/128 mm at the exposed faces, BDF2 at reduced tolerances. The whole-strip measure
-#: on the vertex polyline converges slowly in the bulk size (PDMS peak at h = 0.5, 0.25, 0.125,
-#: 0.0625 mm: 0.06525, 0.06624, 0.06728, 0.06795: docs/convergence.md, "Session 10", where the
-#: densely sampled P2 field converges), so these are the finest runs, not limits.
+#: default), half model, the P2 field sampled densely along the face (groovemorph 0.4), the
+#: finest of docs/convergence.md's "Session 11" meshes, BDF2 at reduced tolerances. PDMS: the
+#: layer and bulk series put the limit within about 0.3 % of it (0.0673-0.0675); pasta's
+#: peaks scatter by +-0.6 % around it on the finer meshes.
 REFERENCE = {
-    "pdms": dict(end=200.0, peak=0.067948, mesh=(0.0625, 1 / 128), tol_factor=0.5,
-                 how="h 0.0625 / 1/128 mm half model, BDF2 at 1/2 of its tolerances, 0-200 s (2026-12-18)"),
-    "pasta": dict(end=600.0, peak=0.055848, mesh=(0.125, 1 / 128), tol_factor=0.25,
-                  how="h 0.125 / 1/128 mm half model, BDF2 at 1/4 of its tolerances, 39,820 DOFs, 0-600 s (2026-12-18)"),
+    "pdms": dict(end=200.0, peak=0.067452, mesh=(0.0625, 1 / 512), tol_factor=0.5,
+                 how="h 0.0625 / 1/512 mm half model, BDF2 at 1/2 of its tolerances, 112,644 DOFs, 0-200 s "
+                     "(2026-12-18)"),
+    "pasta": dict(end=600.0, peak=0.056494, mesh=(0.0625, 1 / 512), tol_factor=0.5,
+                  how="h 0.0625 / 1/512 mm half model, BDF2 at 1/2 of its tolerances, 112,644 DOFs, 0-600 s "
+                      "(2026-12-18)"),
 }
 #: (bulk size, size at the exposed faces) [mm] of our half model and of the peer's whole
-#: strip: per material the coarsest of docs/convergence.md's meshes within 2 % of REFERENCE
-#: (PDMS: h 0.125, -1.0 %; h 0.25 is -2.5 %; pasta: ours h 0.5 / 1/64, -1.4 %; the peer's
-#: backward Euler on the default mesh h 0.25 / 1/128 was -2.65 % at 50 equal steps, so h 0.125)
-MESHES = {"pdms": dict(ours=(0.125, 1 / 128), peer=(0.125, 1 / 128)),
-          "pasta": dict(ours=(0.5, 1 / 64), peer=(0.125, 1 / 128))}
+#: strip(s): ours the demo's coarse mesh (16,224 DOFs; PDMS -1.1 %, pasta -0.1 % of
+#: REFERENCE, docs/convergence.md "Session 11"); the peer's the issue's yardstick (graded to
+#: 1/128 mm, growth 1.35: bulk 0.125 mm, 79k DOFs) and two coarser ones (``--peer-meshes``)
+MESHES = {"pdms": dict(ours=(0.5, 1 / 64), peer=[(0.5, 1 / 64), (0.5, 1 / 128), (0.125, 1 / 128)]),
+          "pasta": dict(ours=(0.5, 1 / 64), peer=[(0.5, 1 / 64), (0.5, 1 / 128), (0.125, 1 / 128)])}
 TOLERANCE = 0.02
 
 
@@ -66,7 +68,10 @@ def _ours(material, end, work, env, threads, mesh, label, tol_factor=None):
 
 
 def _label(mesh):
-    return "default" if mesh[0] is None else f"h{mesh[0]:g}"
+    """'h0.5-f64': bulk 0.5 mm, 1/64 mm at the exposed faces ('default': the mesher's)."""
+    if mesh[0] is None:
+        return "default"
+    return f"h{mesh[0]:g}" + (f"-f{1 / mesh[1]:.3g}" if mesh[1] else "")
 
 
 def _peer_case(material, end, steps, work, mesh):
@@ -99,6 +104,17 @@ def _peer(material, end, steps, work, env, mesh):
     return row
 
 
+def _mesh_arg(text):
+    """'BULK:FACE' [mm] -> (bulk, face), e.g. '0.5:1/64' -> (0.5, 0.015625)."""
+    from fractions import Fraction
+
+    try:
+        bulk, face = (float(Fraction(v)) for v in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"mesh {text!r}: expected BULK:FACE in mm, e.g. 0.5:1/64") from None
+    return bulk, face
+
+
 def _judge(rows, reference):
     """Error of each row's peak against the reference, in the note; True where within 2 %."""
     ok = []
@@ -119,6 +135,11 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=1, help="OMP/MKL threads per process (default 1)")
     ap.add_argument("--reference", action="store_true", help="recompute the converged peak in this invocation")
     ap.add_argument("--no-peer", action="store_true", help="ours (and the reference) only")
+    ap.add_argument("--ours-mesh", type=_mesh_arg, help="our half model's mesh 'BULK:FACE' in mm, e.g. 0.5:1/64 "
+                    "(default: MESHES)")
+    ap.add_argument("--peer-meshes", type=lambda v: [_mesh_arg(m) for m in v.split(",")],
+                    help="the peer's meshes, comma-separated 'BULK:FACE' in mm, each run with every step count "
+                         "(default: MESHES)")
     ap.add_argument("--quick", action="store_true",
                     help="a smoke run: 0-30 s on coarse meshes, the reference recomputed, steps 5,10")
     ap.add_argument("--out", help="folder for table.txt, table.md and the per-case files")
@@ -130,8 +151,10 @@ def main(argv=None) -> int:
     meshes = dict(MESHES[args.material])
     if args.quick:
         ref.update(end=30.0, peak=None, mesh=(0.25, 1 / 64), tol_factor=0.5)
-        meshes = dict(ours=(0.5, 1 / 16), peer=(0.5, 1 / 16))
+        meshes = dict(ours=(0.5, 1 / 16), peer=[(0.5, 1 / 16)])
         args.steps = "5,10" if args.steps == ap.get_default("steps") else args.steps
+    meshes["ours"] = args.ours_mesh or meshes["ours"]
+    meshes["peer"] = args.peer_meshes or meshes["peer"]
     machine = bench.machine_line(args.threads, args.ours_threads, "auto", "bdf2 (ours), euler (peer)")
     print(f"machine: {machine}", flush=True)
     peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else bench.peer_available(env)
@@ -155,9 +178,9 @@ def main(argv=None) -> int:
           f"kappa {bench._fmt(ours['peak_curvature'], 'k')}", flush=True)
     peers = []
     if peer_ok:
-        for n in sorted(int(s) for s in args.steps.split(",")):
+        for mesh, n in ((m, n) for m in meshes["peer"] for n in sorted(int(s) for s in args.steps.split(","))):
             t0 = time.perf_counter()
-            peers.append(_peer(args.material, ref["end"], n, out, env, meshes["peer"]))
+            peers.append(_peer(args.material, ref["end"], n, out, env, mesh))
             print(f"  peer {n} steps done in {time.perf_counter() - t0:.0f} s: wall "
                   f"{bench._fmt(peers[-1]['wall_s'], 's')} s, kappa {bench._fmt(peers[-1]['peak_curvature'], 'k')}",
                   flush=True)

@@ -214,11 +214,15 @@ def _export_case(path: Path, case: Case, design, mesh, result) -> None:
     times = np.asarray(result.times, dtype=float)
     bc_t = np.union1d(np.linspace(0.0, design.protocol.end_time, 20001), times)
     line = MeasureLine(result.problem, design.sheet.thickness, grooved_side(design))
+    nodes = line.reference[:, :2]
+    if line.dense:  # the P2 nodes of the measured outline: vertex, edge midpoint, vertex, ...
+        nodes = np.empty((2 * len(line.vertices) - 1, 2))
+        nodes[0::2], nodes[1::2] = line.reference[:, :2], line.midpoints.points[line.edges]
     mat = design.material
     np.savez(path, points=m.points[:, :2], triangles=tris, exposed_edges=exposed, times=times,
              orders=np.asarray(result.orders, dtype=int),
              mu_b=np.array([bc(t) for t in times]), bc_t=bc_t, bc_mu=np.array([bc(t) for t in bc_t]),
-             outline=line.vertices, side=grooved_side(design),
+             outline=line.vertices, outline_points=nodes, dense=line.dense, side=grooved_side(design),
              G=mat.shear_modulus, K=mat.bulk_modulus, phi0=mat.phi0, chi=mat.chi,
              rt_over_omega=mat.rt_over_omega, D=mat.diffusivity, mu0=as_made_potential(mat),
              ours_curvature=np.asarray(result.curvature, dtype=float))
@@ -389,15 +393,19 @@ def _per_it_peer(p) -> str:
 
 def peer_curvatures(peer_npz: Path, case_npz: Path):
     """End-tangent curvature of the peer's deformed outline at each of its times, measured by
-    groovemorph.analysis.curvature (the same measure as ours), and the largest difference to
-    our history at the same times [1/mm]."""
+    groovemorph.analysis (the same measure as ours: its P2 displacement at the outline's
+    vertices and edge midpoints, sampled densely), and the largest difference to our history
+    at the same times [1/mm]. The peer runs whole strips: nothing to mirror."""
     import numpy as np
 
     from groovemorph.analysis.curvature import end_tangent_curvature
+    from groovemorph.analysis.outline import measured_outline
 
     pr, cs = np.load(peer_npz), np.load(case_npz)
     side = int(cs["side"])
-    k = np.array([end_tangent_curvature(p, side=side) for p in pr["outline_xz"]])
+    dense = "dense" in cs.files and bool(cs["dense"])
+    ref = cs["outline_points"] if dense else None
+    k = np.array([end_tangent_curvature(measured_outline(ref, p) if dense else p, side=side) for p in pr["outline_xz"]])
     ours = cs["ours_curvature"][:len(k)]
     return k, float(np.max(np.abs(k - ours))) if len(k) else math.nan
 

@@ -260,12 +260,14 @@ def test_simplified_newton_stop_leaves_converged_states(design, monkeypatch):
 
 
 def test_cache_keys_of_runs_with_the_old_curvature_measure_do_not_match():
-    """Half and quarter models measure the whole strip's mirrored outline since 0.3
-    (solve/measure.py): a solver block written before (no ``curvature_measure``) must key
-    differently, so cached curvatures of the old measure are never reused."""
+    """Half and quarter models measure the whole strip's mirrored outline since 0.3, the P2
+    field sampled densely since 0.4 (solve/measure.py): a solver block written before (no
+    ``curvature_measure``, or 2) must key differently, so cached curvatures of an old measure
+    are never reused."""
     from groovemorph.solve.simulate import CURVATURE_MEASURE, key_settings_dict, settings_dict, without_roundoff
 
     old = settings_dict(SolverSettings())
-    assert old["curvature_measure"] == CURVATURE_MEASURE == 2
+    assert old["curvature_measure"] == CURVATURE_MEASURE == 3
+    assert without_roundoff({**old, "curvature_measure": 2}) != key_settings_dict(SolverSettings())
     del old["curvature_measure"]
     assert without_roundoff(old) != key_settings_dict(SolverSettings())

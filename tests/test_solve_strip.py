@@ -148,6 +148,27 @@ def test_cli_simulate_writes_results_folder(tmp_path, capsys):
     assert header.startswith("time_s,curvature_per_mm,curvature_fit_per_mm")
     assert (out / "fields.pvd").exists() and (out / "curvature.png").exists()
     assert load(out / "design.toml").sheet == load(example_path("movie_s2_strip")).sheet
+    _assert_analyze_reproduces_curvature_csv(out, capsys)
+
+
+def _assert_analyze_reproduces_curvature_csv(out, capsys):
+    """Cross-check: ``analyze`` measures the outline from the quadratic VTU frames (vertices
+    and edge midpoints, the P2 field sampled densely), the solver from its own state: the two
+    curvature histories agree to 1e-9 /mm at the frame times."""
+    capsys.readouterr()
+    assert main(["analyze", str(out), "--json", "--no-plots"]) == 0
+    sc = json.loads(capsys.readouterr().out)["measures"]["strip_curvature"]
+    assert len(sc["time_s"]) >= 2 and max(abs(k) for k in sc["curvature_per_mm"]) > 1e-4
+    assert sc["max_abs_diff_vs_curvature_csv_per_mm"] < 1e-9
+
+
+def test_half_model_results_analyze_like_the_solver(tmp_path, capsys):
+    """The same cross-check on a half model (frames mirrored about x = L/2 by ``analyze``,
+    the outline by the solver)."""
+    d = dataclasses.replace(strip("pdms", (("swell", 20.0),)), symmetry=Symmetry(x=True))
+    r = simulate(d, dataclasses.replace(COARSE, frames=4), out=tmp_path / "half")
+    assert r.ok
+    _assert_analyze_reproduces_curvature_csv(tmp_path / "half", capsys)
 
 
 def test_cli_equilibrium_json(capsys):
@@ -170,14 +191,14 @@ def test_demo_swells_then_reverses_on_drying(tmp_path, capsys):
     rounded corners on its graded half-model section. Fig. 1A/1D: swelling bends it toward the
     grooved face, drying in air bends it the other way by a sizeable fraction of the swelling
     peak (measured 0.31 of it), then it flattens again; the results folder is complete.
-    Reference for the peak: the default-settings run of the same 0.2 mm-corner strip,
-    0.0527 /mm (docs/convergence.md; measured on the half outline, before 0.3: the demo on the
-    whole strip's mirrored outline gave 0.0530), within 3 %."""
+    Reference for the peak: the default-settings run of the same 0.2 mm-corner strip (half
+    model, default mesh and stepping), 0.0545 /mm with the P2 field sampled densely (0.4;
+    measured 2026-12-18, the demo 0.0542: -0.6 %), within 3 %."""
     out = tmp_path / "demo"
     assert main(["demo", "--out", str(out), "--quiet", "--json"]) == 0
     s = json.loads(capsys.readouterr().out)
     assert s["status"] == "ok" and s["reached_time_s"] == pytest.approx(600.0)
-    assert s["peak_curvature_per_mm"] == pytest.approx(0.0527, rel=0.03)
+    assert s["peak_curvature_per_mm"] == pytest.approx(0.0545, rel=0.03)
     assert 100 < s["time_of_peak_s"] < 170
     data = np.loadtxt(out / "curvature.csv", delimiter=",", skiprows=1)
     t, k = data[:, 0], data[:, 1]

@@ -27,7 +27,9 @@ took it (``orders`` in the case file: 1 backward Euler, 2 BDF2; halved steps: Eu
 Input (--case CASE.npz): points (n, 2), triangles (m, 3), exposed_edges (k, 2) [vertex ids
 into points], times (s+1,) [s, times[0] = 0], mu_b (s+1,) [MPa] and a dense table bc_t, bc_mu
 of Eq. 6 containing every time exactly, outline (p,) [vertex ids of the measured outline,
-ordered], material params G, K, phi0, chi, rt_over_omega, D, mu0. --times CURVATURE.csv takes
+ordered] or outline_points (p, 2) [reference points of the P2 displacement to report: the
+outline's vertices and edge midpoints, alternating, as groovemorph 0.4 measures], material
+params G, K, phi0, chi, rt_over_omega, D, mu0. --times CURVATURE.csv takes
 the step times from the time_s column of our run instead (run.py passes it).
 Output (--out RESULT.npz): times, outline_xz (s+1, p, 2) deformed outline coordinates,
 newton (s,) iterations per entry, substeps, and a JSON line on stdout with dofs, steps,
@@ -177,8 +179,9 @@ class Gel:
         self.x.x.scatter_forward()
         self.x_old.x.array[:] = self.x.x.array
 
-    def outline_dofs(self, points, outline):
-        """W dofs of (u_x, u_z) at the outline vertices (in the given order)."""
+    def outline_dofs(self, xy):
+        """W dofs of (u_x, u_z) at the P2 nodes at the points ``xy`` (vertices or edge
+        midpoints; in the given order)."""
         out = []
         for k in range(2):
             Vk, dofs = self.W.sub(0).sub(k).collapse()
@@ -186,7 +189,10 @@ class Gel:
             lookup = {}
             for i, p in enumerate(np.round(xyz, 10)):
                 lookup[tuple(p)] = dofs[i]
-            out.append([lookup[tuple(p)] for p in np.round(points[outline], 10)])
+            try:
+                out.append([lookup[tuple(p)] for p in np.round(xy, 10)])
+            except KeyError as exc:
+                raise RuntimeError(f"no P2 displacement node at {exc.args[0]}") from None
         return np.array(out).T  # (p, 2)
 
 
@@ -258,14 +264,13 @@ def main(argv=None) -> int:
         times = np.atleast_1d(np.genfromtxt(args.times, delimiter=",", names=True)["time_s"]).astype(float)
         mu_b = np.interp(times, bc_t, bc_mu)
     prm = {k: float(case[k]) for k in ("G", "K", "phi0", "chi", "rt_over_omega", "D", "mu0")}
-    outline = case["outline"]
+    ref = case["outline_points"] if "outline_points" in case.files else points[case["outline"]]
     msh, v2i = build_mesh(points, triangles)
     gel = Gel(msh, v2i, case["exposed_edges"], prm, points)
     timers = {"assemble_residual": 0.0, "assemble_jacobian": 0.0}
     solver = make_solver(gel, args, timers)
     gel.initial(prm["mu0"])
-    odofs = gel.outline_dofs(points, outline)
-    ref = points[outline]
+    odofs = gel.outline_dofs(ref)
     ndofs = gel.W.dofmap.index_map.size_global * gel.W.dofmap.index_map_bs
     setup = time.perf_counter() - wall0
 
@@ -273,7 +278,7 @@ def main(argv=None) -> int:
     t_loop = time.perf_counter()
     xs = gel.x.x.array
     prev = None  # previous state, for the predictor
-    outline_xz = np.empty((len(times), len(outline), 2))
+    outline_xz = np.empty((len(times), len(ref), 2))
     outline_xz[0] = ref + xs[odofs]
     newton_its = np.zeros(len(times) - 1, dtype=int)
     substeps = np.zeros(len(times) - 1, dtype=int)

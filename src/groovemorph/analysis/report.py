@@ -11,6 +11,7 @@ from .cone import frustum_measures, sector_polar
 from .curvature import bottom_outline_indices, circle_fit_curvature, end_tangent_measure, mirrored_outline
 from .design_info import describe
 from .helix import fit_helix, strip_centreline
+from .outline import measured_outline
 from .screw import screw_helix
 from .regions import region_averages, strip_regions
 from .results import Results, ResultsError, read_curvature_csv
@@ -80,15 +81,31 @@ def _peak(times, values):
     return float(v[i]), float(times[i])
 
 
+def _section_outline(frame, idx):
+    """(outline node ids, dense?) of a 2D section: with quadratic cells (frames since 0.4) the
+    face's vertices and edge midpoints alternate along it and the P2 field is sampled densely
+    there (analysis/outline.py); otherwise (older frames) the vertex polyline."""
+    corners = np.zeros(len(frame.points), dtype=bool)
+    corners[np.unique(frame.cells["triangle"])] = True
+    if "triangle6" in frame.cells:
+        pattern = corners[idx]
+        if len(idx) % 2 == 1 and len(idx) >= 3 and pattern[0::2].all() and not pattern[1::2].any():
+            return idx, True
+    return idx[corners[idx]], False
+
+
 def _strip_series(res, frames, dim, info, notes):
-    """Bending curvature of every frame: 2D from the flat-face outline, 3D from the x-binned
-    centre line of the flat face (projected on its best plane)."""
+    """Bending curvature of every frame: 2D from the flat-face outline (the P2 field sampled
+    densely, as the solver measures it), 3D from the x-binned centre line of the flat face
+    (projected on its best plane)."""
     side = info.side
     face = "bottom" if side == 1 else "top"
     f0 = frames[0]
     pts = f0.points if dim == 3 else f0.points[:, :2]
+    dense = False
     if dim == 2:
         idx = bottom_outline_indices(pts, face=face)
+        idx, dense = _section_outline(f0, idx)
     else:
         z = f0.points[:, 2]
         tol = 1e-6 * float(np.ptp(f0.points, axis=0).max())
@@ -100,12 +117,13 @@ def _strip_series(res, frames, dim, info, notes):
         if len(fr.points) != len(f0.points):
             raise ResultsError(f"{fr.path.name}: the mesh changes between frames")
         u = fr.displacement
-        if dim == 2:
-            line = fr.points[idx, :2] + u[idx, :2]
+        if dense:   # the P2 field along the face, as curvature.csv measures it
+            ref = fr.points[idx, :2]
+            line = measured_outline(ref, ref + u[idx, :2], plane, tol=1e-6 * (plane or 1.0))
         else:
-            line = strip_centreline(fr.points[idx], u[idx])
-        if plane is not None:
-            line = mirrored_outline(line, plane, tol=1e-6 * plane)
+            line = fr.points[idx, :2] + u[idx, :2] if dim == 2 else strip_centreline(fr.points[idx], u[idx])
+            if plane is not None:
+                line = mirrored_outline(line, plane, tol=1e-6 * plane)
         m = end_tangent_measure(line, side)
         times.append(fr.time)
         k_end.append(m.curvature)

@@ -24,7 +24,9 @@ class ResultsError(GroovemorphError):
 @dataclass(frozen=True)
 class Frame:
     """One time of a result: reference ``points`` (N, 3) [mm] (2D: (x, z, 0)), ``cells``
-    {"triangle"|"tetra": (M, k) int}, ``point_data`` {name: (N,) or (N, 3)}, time [s]."""
+    {"triangle"|"tetra": (M, k) int}, ``point_data`` {name: (N,) or (N, 3)}, time [s].
+    Frames with quadratic cells (since 0.4) also hold "triangle6"|"tetra10" (corners, then
+    edge midpoints, io/frames.py), and "triangle"|"tetra" are their corners."""
 
     time: float
     points: np.ndarray
@@ -107,6 +109,9 @@ def load_frame(vtu_path, time: float = math.nan) -> Frame:
     cells = {}
     for block in m.cells:
         cells[block.type] = np.concatenate([cells[block.type], block.data]) if block.type in cells else block.data
+    for quadratic, linear, k in (("triangle6", "triangle", 3), ("tetra10", "tetra", 4)):
+        if quadratic in cells and linear not in cells:  # frames since 0.4: the corners as linear cells too
+            cells[linear] = cells[quadratic][:, :k]
     pts = np.asarray(m.points, dtype=float)
     if pts.shape[1] == 2:
         pts = np.column_stack([pts, np.zeros(len(pts))])

@@ -190,7 +190,7 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
         raise GroovemorphError(f"{frames[index][1]}: no 'displacement' point data")
     flat = np.asarray(first.points, float)
     morphed = np.asarray(chosen.points, float) + np.asarray(chosen.point_data["displacement"], float)[:, :3]
-    dim = summary.get("dim") or (2 if "triangle" in chosen.cells_dict and "tetra" not in chosen.cells_dict else 3)
+    dim = summary.get("dim") or (2 if not {"tetra", "tetra10"} & set(chosen.cells_dict) else 3)
     length, sheet_width, (sym_x, sym_y) = _sheet_size(results_dir, summary)
     if dim == 2:
         width = width if width is not None else sheet_width

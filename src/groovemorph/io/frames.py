@@ -2,8 +2,15 @@
 
 Observers are called as ``observer(t, state)`` by whoever iterates the time-stepping
 generator; they never drive the solver. Points are the reference (as-made) coordinates in
-mm, always with 3 components (2D section: (x, z, 0)); point data at vertices:
-displacement (mm), chemical_potential ((mu - mu0)/Omega, MPa), polymer_fraction, swelling_ratio.
+mm, always with 3 components (2D section: (x, z, 0)); point data: displacement (mm),
+chemical_potential ((mu - mu0)/Omega, MPa), polymer_fraction, swelling_ratio.
+
+Since 0.4 the cells are quadratic (``triangle6`` / ``tetra10``) on simplex meshes (other
+meshes keep linear cells at the vertices): the points are the vertices (numbered as the
+mesh's) followed by the edge midpoints (:mod:`groovemorph.solve.nodes`), where the
+displacement is the P2 field's own value and mu~, w (P1) are the mean of the edge's two
+vertices. ParaView draws the deformed edges curved; ``analyze`` measures the strip's outline
+from them as the solver does.
 """
 from __future__ import annotations
 
@@ -25,26 +32,41 @@ def mesh_cells(mesh):
     return [(k, np.array(v, dtype=np.int64)) for k, v in blocks.items()]
 
 
-def point_fields(problem, x) -> dict:
+def point_fields(problem, x, midpoints=None) -> dict:
+    """Point data at the vertices, and at the edge midpoints after them when ``midpoints``
+    (an :class:`groovemorph.solve.nodes.EdgeMidpoints`) is given."""
     u, mu, w = problem.split(x)
+    if midpoints is not None and midpoints.count:
+        e = midpoints.edges
+        u = np.vstack([u, midpoints.displacement(x)])
+        mu = np.concatenate([mu, 0.5 * (mu[e[:, 0]] + mu[e[:, 1]])])
+        w = np.concatenate([w, 0.5 * (w[e[:, 0]] + w[e[:, 1]])])
     js = problem.material.phi0 + np.exp(w)
-    u3 = np.zeros((problem.nv, 3))
+    u3 = np.zeros((len(u), 3))
     u3[:, :problem.dim] = u
-    return {"displacement": u3, "chemical_potential": mu.copy(),
+    return {"displacement": u3, "chemical_potential": np.array(mu),
             "polymer_fraction": problem.material.phi0 / js, "swelling_ratio": js}
 
 
 class FrameWriter:
     """Write a VTU frame whenever the time has advanced by ``every`` s (and the first/last)."""
 
-    def __init__(self, out_dir, problem, every: float, start_index: int = 0, frames=None):
+    def __init__(self, out_dir, problem, every: float, start_index: int = 0, frames=None, midpoints=None):
+        from ..solve.nodes import CELL_TYPES, EdgeMidpoints
+
         self.out = Path(out_dir)
         self.problem = problem
         self.every = every
+        mid = midpoints if midpoints is not None else EdgeMidpoints(problem)
+        self.midpoints = mid if mid.cells is not None else None   # quadratic cells: simplex meshes
         pts = problem.vertex_points()
+        if self.midpoints is not None:
+            pts = np.vstack([pts, mid.points])
+            self.cells = [(CELL_TYPES[problem.dim][1], mid.cells)]
+        else:
+            self.cells = mesh_cells(problem.mesh)
         self.points = np.zeros((len(pts), 3))
         self.points[:, :pts.shape[1]] = pts
-        self.cells = mesh_cells(problem.mesh)
         self.frames = list(frames or [])  # (time, filename)
         self.next_time = (self.frames[-1][0] + every) if self.frames else 0.0
 
@@ -54,7 +76,7 @@ class FrameWriter:
         if self.frames and abs(self.frames[-1][0] - t) < 1e-12:
             return
         name = f"fields_{len(self.frames):05d}.vtu"
-        meshio.write(self.out / name, meshio.Mesh(self.points, self.cells, point_data=point_fields(self.problem, state.x)))
+        meshio.write(self.out / name, meshio.Mesh(self.points, self.cells, point_data=point_fields(self.problem, state.x, self.midpoints)))
         self.frames.append((float(t), name))
         self.next_time = t + self.every
         self.write_pvd()

@@ -8,6 +8,11 @@ mid-line y = mean instead: a side-view proxy that keeps ``curvature.csv`` define
 measures of such sheets (cone heights, curvature maps) come from ``groovemorph analyze``.
 Vertices are ordered by reference x.
 
+The outline is the P2 displacement along the face's edges sampled densely (vertices and edge
+midpoints determine it exactly; :func:`groovemorph.analysis.outline.measured_outline`), not
+the polyline of the vertices (until 0.4: read 1-2 % low on coarse meshes). The mid-line proxy
+above is not a chain of edges and keeps the vertex polyline.
+
 A model cut by the symmetry plane x = const (``symmetry_x``: half and quarter models) measures
 the whole strip: its outline is mirrored about the plane before it is measured, so the end
 tangents are the two free ends' and the curvature is the whole strip's, as the paper measures
@@ -18,10 +23,12 @@ from __future__ import annotations
 import numpy as np
 
 from ..analysis.curvature import circle_fit_curvature, end_tangent_curvature, mirrored_outline
+from ..analysis.outline import measured_outline
+from .nodes import EdgeMidpoints
 
 
 class MeasureLine:
-    def __init__(self, problem, thickness: float, grooved_side: int = +1):
+    def __init__(self, problem, thickness: float, grooved_side: int = +1, midpoints: EdgeMidpoints | None = None):
         pts = problem.vertex_points()
         d = problem.dim
         tol = 1e-7 * max(1.0, float(np.ptp(pts[:, 0])))
@@ -42,6 +49,21 @@ class MeasureLine:
         #: x of the symmetry plane when the model is cut by one (the outline is mirrored there)
         self.tol = tol
         self.mirror_x = self._symmetry_plane(problem, self.reference, tol)
+        self.midpoints = midpoints if midpoints is not None else EdgeMidpoints(problem)
+        #: edge index of each consecutive vertex pair (None: the vertex polyline is measured)
+        self.edges = self._line_edges(self.midpoints, self.vertices)
+
+    @staticmethod
+    def _line_edges(mid, vertices):
+        if not mid.available:
+            return None
+        edges = [mid.edge(int(a), int(b)) for a, b in zip(vertices[:-1], vertices[1:])]
+        return None if any(e is None for e in edges) else np.array(edges, dtype=np.int64)
+
+    @property
+    def dense(self) -> bool:
+        """True when the P2 field is sampled along the edges (module docstring)."""
+        return self.edges is not None
 
     @staticmethod
     def _symmetry_plane(problem, reference, tol):
@@ -70,6 +92,14 @@ class MeasureLine:
         (module docstring) when the model has one: the whole strip's outline."""
         u, _, _ = self.problem.split(x)
         p = self.reference + u[self.vertices]
+        if self.dense:
+            ref = np.empty((2 * len(p) - 1, p.shape[1]))
+            cur = np.empty_like(ref)
+            ref[0::2], cur[0::2] = self.reference, p
+            ref[1::2] = self.midpoints.points[self.edges]
+            cur[1::2] = ref[1::2] + self.midpoints.displacement(x)[self.edges]
+            side = [0, 2] if self.problem.dim == 3 else [0, 1]  # the side view: the (x, z) plane
+            return measured_outline(ref[:, side], cur[:, side], self.mirror_x, self.tol)
         if self.problem.dim == 3:
             p = p[:, [0, 2]]  # the side view: the (x, z) plane
         if self.mirror_x is None:

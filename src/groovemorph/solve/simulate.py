@@ -23,6 +23,7 @@ from ..design.model import Design
 from ..errors import ConvergenceError, DesignError, GroovemorphError
 from ..physics.protocol import boundary_potential
 from .measure import MeasureLine
+from .nodes import EdgeMidpoints
 from .problem import Discretization, GelProblem
 from .stepping import StepSettings, run
 
@@ -74,9 +75,10 @@ def build_mesh(design: Design, settings: SolverSettings):
 
 
 #: version of the curvature measure (solve/measure.py) in settings dicts, so summaries and cache
-#: keys made with another measure do not match: 2 (0.3) measures half and quarter models on the
-#: whole strip's mirrored outline; runs without the field (1) measured the half outline as it was
-CURVATURE_MEASURE = 2
+#: keys made with another measure do not match: 3 (0.4) samples the P2 field densely along the
+#: face (analysis/outline.py); 2 (0.3) measured half and quarter models on the whole strip's
+#: mirrored vertex outline; runs without the field (1) measured the half outline as it was
+CURVATURE_MEASURE = 3
 
 
 def settings_dict(settings: SolverSettings) -> dict:
@@ -158,7 +160,8 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     bc = boundary_potential(design.material, design.protocol)
     end = design.protocol.end_time
     stops = bc.stage_starts()[1:]
-    line = MeasureLine(problem, design.sheet.thickness, grooved_side(design))
+    midpoints = EdgeMidpoints(problem)   # the P2 nodes shared by the measure and the frames
+    line = MeasureLine(problem, design.sheet.thickness, grooved_side(design), midpoints=midpoints)
 
     history, recent, frames = [], [], []
     if resume and out is not None:
@@ -167,7 +170,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             recent, history, ndof, frames = loaded
             if ndof != problem.ndof:
                 raise GroovemorphError(f"cannot resume from {out}: checkpoint has {ndof} dofs, the mesh now has {problem.ndof}")
-    writer = FrameWriter(out, problem, every=end / max(settings.frames, 1), frames=frames) if out is not None else None
+    writer = FrameWriter(out, problem, every=end / max(settings.frames, 1), frames=frames, midpoints=midpoints) if out is not None else None
     log = CurvatureLog(history)
     bar = None
     if not quiet and sys.stderr.isatty():

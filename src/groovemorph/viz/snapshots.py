@@ -18,10 +18,16 @@ from matplotlib.tri import Triangulation  # noqa: E402
 from ..io.frames import read_pvd  # noqa: E402
 
 
+#: a quadratic triangle (corners 0-2, midpoints 3: 01, 4: 12, 5: 20) drawn as 4 flat ones
+_SPLIT6 = np.array([[0, 3, 5], [3, 1, 4], [5, 4, 2], [3, 4, 5]])
+
+
 def _frame(out, name):
+    """The frame and its triangles to draw (quadratic ones split in 4, so curved edges show)."""
     m = meshio.read(Path(out) / name)
-    tri = np.vstack([c.data for c in m.cells if c.type == "triangle"]) if any(c.type == "triangle" for c in m.cells) else None
-    return m, tri
+    tris = [c.data for c in m.cells if c.type == "triangle"]
+    tris += [c.data[:, _SPLIT6].reshape(-1, 3) for c in m.cells if c.type == "triangle6"]
+    return m, (np.vstack(tris) if tris else None)
 
 
 def pick_frames(frames, times):
