@@ -85,12 +85,13 @@ def _section_outline(frame, idx):
     """(outline node ids, dense?) of a 2D section: with quadratic cells (frames since 0.4) the
     face's vertices and edge midpoints alternate along it and the P2 field is sampled densely
     there (analysis/outline.py); otherwise (older frames) the vertex polyline."""
+    if "triangle6" not in frame.cells:
+        return idx, False
     corners = np.zeros(len(frame.points), dtype=bool)
-    corners[np.unique(frame.cells["triangle"])] = True
-    if "triangle6" in frame.cells:
-        pattern = corners[idx]
-        if len(idx) % 2 == 1 and len(idx) >= 3 and pattern[0::2].all() and not pattern[1::2].any():
-            return idx, True
+    corners[np.unique(frame.cells["triangle6"][:, :3])] = True
+    pattern = corners[idx]
+    if len(idx) % 2 == 1 and len(idx) >= 3 and pattern[0::2].all() and not pattern[1::2].any():
+        return idx, True
     return idx[corners[idx]], False
 
 
