@@ -3,16 +3,18 @@
 the Movie S2 strip its own way, and each run is judged by its peak bending curvature against
 the converged value (within 2 %).
 
-- **ours**: the half model (symmetry plane x = L/2, allowed by the issue) on the coarsest
-  graded mesh within 2 % (MESHES below), error-controlled variable-step BDF2 (docs/model.md,
-  "Time stepping");
-- **the peer, straightforward** (the issue's fair yardstick): the whole strip on a mesh graded
-  geometrically toward the exposed faces, smallest spacing 1/128 mm, growth 1.35 (MESHES),
-  backward Euler with equal steps, plain Newton with MUMPS. It has no error control, so it
-  runs a ladder of step counts; its cost at 2 % is the cheapest rung within 2 % of the
-  reference.
+- **ours**: the half model (symmetry plane x = L/2, allowed by the issue) on the demo's
+  coarse graded mesh (MESHES below; within 2 % for both materials), error-controlled
+  variable-step BDF2 at its default tolerances (docs/model.md, "Time stepping");
+- **the peer, straightforward**: the whole strip on meshes graded geometrically toward the
+  exposed faces, growth 1.35 (MESHES: two coarse ones and the issue's yardstick, 1/128 mm
+  and bulk 0.125 mm), backward Euler with equal steps, plain Newton with MUMPS. It has no
+  error control, so it runs a ladder of step counts on every mesh; its cost at 2 % is its
+  cheapest run within 2 % of the reference (hindsight in its favour).
 - **reference**: the best estimate of the converged peak, from our finest run (REFERENCE
-  below, how it was made; ``--reference`` recomputes it in this invocation, ~2-10 min).
+  below, how it was made; ``--reference`` recomputes it in this invocation, ~5 min).
+
+Both codes measure the P2 displacement sampled densely along the face (groovemorph 0.4).
 
 Both codes run in this invocation on this machine (the ratio holds on a noisy machine).
 Run with the venv python:
