@@ -214,15 +214,11 @@ def _export_case(path: Path, case: Case, design, mesh, result) -> None:
     times = np.asarray(result.times, dtype=float)
     bc_t = np.union1d(np.linspace(0.0, design.protocol.end_time, 20001), times)
     line = MeasureLine(result.problem, design.sheet.thickness, grooved_side(design))
-    nodes = line.reference[:, :2]
-    if line.dense:  # the P2 nodes of the measured outline: vertex, edge midpoint, vertex, ...
-        nodes = np.empty((2 * len(line.vertices) - 1, 2))
-        nodes[0::2], nodes[1::2] = line.reference[:, :2], line.midpoints.points[line.edges]
     mat = design.material
     np.savez(path, points=m.points[:, :2], triangles=tris, exposed_edges=exposed, times=times,
              orders=np.asarray(result.orders, dtype=int),
              mu_b=np.array([bc(t) for t in times]), bc_t=bc_t, bc_mu=np.array([bc(t) for t in bc_t]),
-             outline=line.vertices, outline_points=nodes, dense=line.dense, side=grooved_side(design),
+             outline=line.vertices, outline_points=line.nodes[:, :2], dense=line.dense, side=grooved_side(design),
              G=mat.shear_modulus, K=mat.bulk_modulus, phi0=mat.phi0, chi=mat.chi,
              rt_over_omega=mat.rt_over_omega, D=mat.diffusivity, mu0=as_made_potential(mat),
              ours_curvature=np.asarray(result.curvature, dtype=float))

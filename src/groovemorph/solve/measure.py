@@ -52,6 +52,12 @@ class MeasureLine:
         self.midpoints = midpoints if midpoints is not None else EdgeMidpoints(problem)
         #: edge index of each consecutive vertex pair (None: the vertex polyline is measured)
         self.edges = self._line_edges(self.midpoints, self.vertices)
+        #: reference nodes of the measured outline: vertex, edge midpoint, vertex, ... when
+        #: dense, else the vertices
+        self.nodes = self.reference
+        if self.dense:
+            self.nodes = np.empty((2 * len(self.vertices) - 1, d))
+            self.nodes[0::2], self.nodes[1::2] = self.reference, self.midpoints.points[self.edges]
 
     @staticmethod
     def _line_edges(mid, vertices):
@@ -93,13 +99,11 @@ class MeasureLine:
         u, _, _ = self.problem.split(x)
         p = self.reference + u[self.vertices]
         if self.dense:
-            ref = np.empty((2 * len(p) - 1, p.shape[1]))
-            cur = np.empty_like(ref)
-            ref[0::2], cur[0::2] = self.reference, p
-            ref[1::2] = self.midpoints.points[self.edges]
-            cur[1::2] = ref[1::2] + self.midpoints.displacement(x)[self.edges]
-            side = [0, 2] if self.problem.dim == 3 else [0, 1]  # the side view: the (x, z) plane
-            return measured_outline(ref[:, side], cur[:, side], self.mirror_x, self.tol)
+            cur = np.empty_like(self.nodes)
+            cur[0::2] = p
+            cur[1::2] = self.nodes[1::2] + self.midpoints.displacement(x, self.edges)
+            cols = [0, 2] if self.problem.dim == 3 else [0, 1]  # the side view: the (x, z) plane
+            return measured_outline(self.nodes[:, cols], cur[:, cols], self.mirror_x, self.tol)
         if self.problem.dim == 3:
             p = p[:, [0, 2]]  # the side view: the (x, z) plane
         if self.mirror_x is None:

@@ -55,13 +55,14 @@ class EdgeMidpoints:
             pairs = np.sort(verts[:, np.array(_PAIRS[d])], axis=2).reshape(-1, 2)   # (ne * k, 2)
             self.edges, self._first, inverse = np.unique(pairs, axis=0, return_index=True, return_inverse=True)
             self.points = xyz[self._first]              #: reference midpoints [mm] (count, dim)
+            #: self._first: the row of self._mp (element, local edge) that evaluates each edge
             self.cells = np.concatenate([verts, self.nv + inverse.reshape(len(els), -1)], axis=1)
         else:
             self.edges = np.sort(np.array([[v.nr for v in e.vertices] for e in mesh.edges], dtype=np.int64), axis=1)
             pts = np.array([v.point for v in mesh.vertices])
             self.points = 0.5 * (pts[self.edges[:, 0]] + pts[self.edges[:, 1]])
             self._mp = mesh(*self.points.T)
-            self._first = slice(None)
+            self._first = np.arange(len(self.edges))
             found = np.asarray(coords(self._mp)).reshape(-1, d)
             if np.abs(found - self.points).max() > 1e-9 * max(1.0, float(np.ptp(pts))):
                 self.available = False    # a midpoint outside the mesh (curved non-simplex elements)
@@ -75,10 +76,12 @@ class EdgeMidpoints:
         """Index of the edge between vertices a and b (None: they share no edge)."""
         return self._index.get((min(a, b), max(a, b)))
 
-    def displacement(self, x) -> np.ndarray:
-        """u at every edge midpoint (count, dim) [mm] of the full vector ``x``."""
+    def displacement(self, x, edges=None) -> np.ndarray:
+        """u at the edge midpoints (count, dim) [mm] of the full vector ``x``; only at the
+        edge indices ``edges`` when given (evaluated there alone: the measure's few edges)."""
         if not self.available:
             return np.zeros((0, self.dim))
         r = self.problem.range_u
         self._gu.vec.FV().NumPy()[:] = x[r.start:r.stop]
-        return np.asarray(self._gu(self._mp)).reshape(-1, self.dim)[self._first]
+        at = self._first if edges is None else self._first[edges]   # one mesh point per edge
+        return np.asarray(self._gu(self._mp[at])).reshape(-1, self.dim)
