@@ -188,3 +188,43 @@ def test_background_compilation_switches_to_the_cxx_forms():
     for r, m in results:
         assert np.linalg.norm(r - r0) <= 1e-12 * np.linalg.norm(r0)
         assert sp.linalg.norm(m - m0) <= 1e-12 * sp.linalg.norm(m0)
+
+
+def test_stabilization_adds_exactly_the_damping_force():
+    """The viscous stabilization lives in a second form (ordinary steps assemble no damping
+    term). Reference: the damped residual minus the plain one is damping/dt * M (u - u_n),
+    M the mass matrix of u's space assembled on its own, to 1e-10 of it (the damping raised
+    to 100 MPa s/mm^2 so that the force is not lost in the round-off of the residual);
+    switching back gives the plain residual bit for bit, and the kept factorization is
+    dropped at each switch."""
+    mat = preset("pdms")
+    pb = GelProblem(_mesh(2), mat, Discretization(compile=True))
+    assert pb.damping_value > 0
+    pb.damping.Set(100.0)
+    x = _perturbed(pb, 5, 1e-2)
+    g = pb.gf.vec
+
+    def residual():
+        g.FV().NumPy()[:] = x
+        r = g.CreateVector()
+        pb.form.Apply(g, r)
+        return r.FV().NumPy().copy()
+
+    plain = residual()
+    pb.form.AssembleLinearization(g)
+    pb.factorize()
+    assert pb._inverse is not None
+    assert pb.stabilize(True) and pb._inverse is None
+    damped = residual()
+    assert not pb.stabilize(False)
+    again = residual()
+    (u, _, _), (v, _, _) = pb.X.TnT()
+    mass = ngs.BilinearForm(pb.X)
+    mass += ngs.InnerProduct(u, v) * ngs.dx
+    mass.Assemble()
+    du = g.CreateVector()
+    du.FV().NumPy()[:] = x - pb.gf_old.vec.FV().NumPy()
+    expected = 100.0 / 3.0 * (mass.mat * du).Evaluate().FV().NumPy()
+    assert np.linalg.norm(expected) > 1e-3 * np.linalg.norm(plain)
+    assert np.linalg.norm(damped - plain - expected) <= 1e-10 * np.linalg.norm(expected)
+    assert np.array_equal(again, plain)

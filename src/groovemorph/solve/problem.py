@@ -209,15 +209,16 @@ class GelProblem:
         self.gf_old2 = ngs.GridFunction(self.X)   #: the level before gf_old (BDF2)
         self.dt = ngs.Parameter(1.0)
         self.rate_c0, self.rate_c2 = ngs.Parameter(1.0), ngs.Parameter(0.0)  #: forms.bdf2_coefficients
-        self.damping = ngs.Parameter(0.0)  #: set to damping_value on stabilized retries
         self.damping_value = self._damping(disc.stabilization)
+        self.damping = ngs.Parameter(self.damping_value)  #: the damped form's coefficient
         self.compile = resolve_compile(disc.compile, self.X.ndof, self.dim)  #: what compile resolved to
 
-        def forms(compile_cf):
+        def forms(compile_cf, damping=None):
             return gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=compile_cf,
                              axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling,
-                             mixed=disc.mixed, damping=self.damping, quadrature_degree=disc.quadrature_degree,
+                             mixed=disc.mixed, damping=damping, quadrature_degree=disc.quadrature_degree,
                              history=(self.gf_old2, self.rate_c0, self.rate_c2))
+        self._forms = forms
         try:
             self.form = forms(self.compile)
         except Exception:
@@ -227,6 +228,11 @@ class GelProblem:
             # that fails later, in the background, leaves NGSolve's Compile in place by itself)
             self.compile = True
             self.form = forms(True)
+        #: the step equations without and with the viscous stabilization (``stabilize``): two
+        #: forms, so that ordinary steps do not assemble a damping term multiplied by zero (it
+        #: cost 5 of 43 ms of a Jacobian and 8 of 14.5 ms of a residual on the 16k-dof half
+        #: strip: benchmarks/README.md, "Session 12"); the damped one is built on first use
+        self._plain_form, self._damped_form = self.form, None
         self.freedofs = self._freedofs(sym)
         self.free_mask = np.array(self.freedofs, dtype=bool)  #: freedofs as a numpy mask
         self.masses = vertex_masses(self.X, axisymmetric)
@@ -348,9 +354,17 @@ class GelProblem:
         self.rate_c2.Set(c2)
 
     def stabilize(self, on: bool) -> bool:
-        """Switch the viscous stabilization of the mechanics on or off; True if it is on."""
-        self.damping.Set(self.damping_value if on else 0.0)
-        return on and self.damping_value > 0
+        """Switch the viscous stabilization of the mechanics on or off; True if it is on.
+        Switching changes ``form`` (and drops the kept factorization, which was of the other
+        form's Jacobian)."""
+        on = on and self.damping_value > 0
+        if on and self._damped_form is None:
+            self._damped_form = self._forms(self.compile, self.damping)
+        form = self._damped_form if on else self._plain_form
+        if form is not self.form:
+            self.form = form
+            self._inverse, self._stale, self._exact = None, True, False
+        return on
 
     def _damping(self, fraction: float) -> float:
         """[MPa s / mm^2] from the stabilization fraction (see Discretization)."""
