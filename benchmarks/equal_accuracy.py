@@ -3,8 +3,8 @@
 the Movie S2 strip its own way, and each run is judged by its peak bending curvature against
 the converged value (within 2 %).
 
-- **ours**: the half model (symmetry plane x = L/2, allowed by the issue) on the demo's
-  coarse graded mesh (MESHES below; within 2 % for both materials), error-controlled
+- **ours**: the half model (symmetry plane x = L/2, allowed by the issue) on a coarse graded
+  mesh (MESHES below: the demo's layers, a coarser bulk; within 1 % for both materials), error-controlled
   variable-step BDF2 at its default tolerances (docs/model.md, "Time stepping");
 - **the peer, straightforward**: the whole strip on meshes graded geometrically toward the
   exposed faces, growth 1.35 (MESHES: two coarse ones and the issue's yardstick, 1/128 mm
@@ -54,11 +54,14 @@ REFERENCE = {
                       "(2026-12-18)"),
 }
 #: (bulk size, size at the exposed faces) [mm] of our half model and of the peer's whole
-#: strip(s): ours the demo's coarse mesh (16,224 DOFs; PDMS -1.1 %, pasta -0.1 % of
-#: REFERENCE, docs/convergence.md "Session 11"); the peer's the issue's yardstick (graded to
-#: 1/128 mm, growth 1.35: bulk 0.125 mm, 79k DOFs) and two coarser ones (``--peer-meshes``)
-MESHES = {"pdms": dict(ours=(0.5, 1 / 64), peer=[(0.5, 1 / 64), (0.5, 1 / 128), (0.125, 1 / 128)]),
-          "pasta": dict(ours=(0.5, 1 / 64), peer=[(0.5, 1 / 64), (0.5, 1 / 128), (0.125, 1 / 128)])}
+#: strip(s): ours bulk 0.75 mm with the demo's 1/64 mm layers (15,794 DOFs; PDMS -0.4 %, pasta
+#: +0.6 % of REFERENCE; cheaper than the demo's 0.5 mm bulk, 16,224 DOFs, because Newton meets
+#: fewer local events there: pasta 169 instead of 290 iterations, docs/convergence.md
+#: "Session 12"); the peer's the same mesh (whole strip), two others and the issue's yardstick
+#: (graded to 1/128 mm, growth 1.35: bulk 0.125 mm, 79k DOFs; ``--peer-meshes``)
+PEER_MESHES = [(0.75, 1 / 64), (0.5, 1 / 64), (0.5, 1 / 128), (0.125, 1 / 128)]
+MESHES = {"pdms": dict(ours=(0.75, 1 / 64), peer=PEER_MESHES),
+          "pasta": dict(ours=(0.75, 1 / 64), peer=PEER_MESHES)}
 TOLERANCE = 0.02
 
 

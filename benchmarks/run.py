@@ -256,7 +256,7 @@ def child(spec_path: str, out_path: str) -> int:
             w.writerow([f"{v:.12g}" for v in row])
     if case.dim == 2 and case.peer:
         _export_case(work / "case.npz", case, design, mesh, result)
-    out = {k: s.get(k) for k in ("status", "error", "dofs", "steps", "newton_iterations", "rejected_steps",
+    out = {k: s.get(k) for k in ("status", "error", "dofs", "steps", "newton_iterations", "chord_iterations", "rejected_steps",
                                  "wall_time_s", "peak_curvature_per_mm", "time_of_peak_s", "reached_time_s",
                                  "vertices", "elements")}
     out.update(mesh_s=mesh_s, linear_s=timer.factor_s + timer.solve_s, factor_s=timer.factor_s,
@@ -327,7 +327,8 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
         return [_row(label, rss_mib=rss, note=f"FAILED (exit {rc}): {tail[0][:120]}")]
     o = json.loads(res_path.read_text())
     note = [] if o["status"] == "ok" else [f"failed at {o['reached_time_s']:.1f} s: {o['error'][:80]}"]
-    note.append(f"{o['rejected_steps']} rejected; process CPU {cpu:.0f} s; per Newton it.: {_per_it(o)}; mesh {o['mesh_s']:.1f} s")
+    note.append(f"{o['rejected_steps']} rejected; {o.get('chord_iterations') or 0} chord steps; process CPU {cpu:.0f} s; "
+                f"per Newton it.: {_per_it(o)}; mesh {o['mesh_s']:.1f} s")
     ours = _row(label, dofs=o["dofs"], steps=o["steps"], newton=o["newton_iterations"], wall_s=o["wall_time_s"],
                 linear_share=o["linear_s"] / o["wall_time_s"] if o["wall_time_s"] else None, rss_mib=rss,
                 peak_curvature=o["peak_curvature_per_mm"], note="; ".join(note))

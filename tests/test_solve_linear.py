@@ -259,6 +259,45 @@ def test_simplified_newton_stop_leaves_converged_states(design, monkeypatch):
     np.testing.assert_allclose(fast.curvature, full.curvature, rtol=1e-7, atol=1e-7 * np.abs(full.curvature).max())
 
 
+def test_chord_steps_leave_converged_states(design, monkeypatch):
+    """After a full Newton step whose simplified correction contracts fast, Newton goes on with
+    chord steps on the factorization at hand (NewtonSettings.chord_contraction). Reference: at
+    every state accepted after chord steps the exact Newton increment (a Jacobian assembled
+    and factorized there) is below Newton's tolerance, 1e-7 of the dofs' scales; the run
+    without chord steps takes the same steps and more exact iterations, with a curvature
+    history equal to 1e-7 relative; cache keys ignore the setting."""
+    from groovemorph.solve import stepping
+    from groovemorph.solve.newton import NewtonSettings
+    from groovemorph.solve.simulate import key_settings_dict
+    from groovemorph.solve.stepping import StepSettings
+
+    orig = stepping.newton
+    exact = []
+
+    def spy(problem, x, scales, settings):
+        x_new, rep = orig(problem, x, scales, settings)
+        if rep.converged and rep.chord_iterations:
+            g = problem.gf.vec
+            g.FV().NumPy()[:] = x_new
+            res = g.CreateVector()
+            problem.form.Apply(g, res)
+            exact.append(np.max(np.abs(problem.newton_increment(x_new, res, scales)) / scales))
+        return x_new, rep
+
+    monkeypatch.setattr(stepping, "newton", spy)
+    chord = simulate(design, SETTINGS)
+    monkeypatch.undo()
+    plain_settings = dataclasses.replace(SETTINGS, stepping=StepSettings(newton=NewtonSettings(chord_contraction=0.0)))
+    plain = simulate(design, plain_settings)
+    assert chord.ok and plain.ok
+    assert len(exact) >= 3 and max(exact) < NewtonSettings().tol
+    c, p = chord.summary, plain.summary
+    assert c["chord_iterations"] > 0 and p["chord_iterations"] == 0
+    assert c["steps"] == p["steps"] and c["newton_iterations"] < p["newton_iterations"]
+    np.testing.assert_allclose(chord.curvature, plain.curvature, rtol=1e-7, atol=1e-7 * np.abs(plain.curvature).max())
+    assert key_settings_dict(plain_settings) == key_settings_dict(SETTINGS)
+
+
 def test_cache_keys_of_runs_with_the_old_curvature_measure_do_not_match():
     """Half and quarter models measure the whole strip's mirrored outline since 0.3, the P2
     field sampled densely since 0.4 (solve/measure.py): a solver block written before (no

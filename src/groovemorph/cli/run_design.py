@@ -50,7 +50,7 @@ def report(result, as_json=False) -> int:
             f"mesh              {s['dim']}D, {s['elements']} elements, {s['dofs']} dofs",
             f"time              {s['reached_time_s']:.1f} of {s['end_time_s']:.1f} s in {s['steps']} steps, "
             f"{s['newton_iterations']} Newton iterations ({s['rejected_steps']} rejected, {s['factorizations']} "
-            f"factorizations), wall {s['wall_time_s']:.1f} s "
+            f"factorizations, {s.get('chord_iterations', 0)} chord steps), wall {s['wall_time_s']:.1f} s "
             f"({s['solver']['linear_solver_used']}, {s['solver']['discretization']['threads']} thread(s))",
             f"peak curvature    {s['peak_curvature_per_mm']:.5f} /mm at t = {s['time_of_peak_s']:.1f} s "
             f"(circle fit {s['peak_curvature_fit_per_mm']:.5f} /mm)",

@@ -10,7 +10,11 @@ the next increment, so x_k+1 minus it is accepted, and the last Jacobian assembl
 factorization, which the increment test spends only to confirm convergence, are saved
 (``simplified_check``; docs/model.md, "Newton's stopping test"). The strip's steps near the
 dt cap took 3 iterations whose last increment was 1e-9..1e-10 of the dofs' scales: they now
-take 2. The update is damped by
+take 2. After a full step whose simplified correction is not yet below ``tol`` but has shrunk
+to below ``chord_contraction`` of the step's increment, Newton goes on with chord steps on the
+same factorization (Deuflhard's simplified Newton method, Sec. 2.1.4: a residual and a
+triangular solve each) while the corrections keep contracting that fast: 20-22 % fewer
+exact iterations on the 2D strip (docs/model.md, "Newton's stopping test"). The update is damped by
 backtracking whenever the residual is not finite or grows by more than ``growth_allowed``.
 The residual the line search computed at the accepted iterate is the right-hand side of the
 next iteration (one residual evaluation per iteration instead of two).
@@ -22,7 +26,10 @@ problems GMRES preconditioned with a kept (lagged) factorization
 exact up to the GMRES tolerance, so Newton's iterations barely change (19 = 19 at 252k dofs;
 125 vs 123 on the demo's first 60 s).
 
-Measured and not adopted (docs/convergence.md, "The demo"): reusing factorized Jacobians
+Measured and not adopted: Deuflhard's natural-monotonicity damping (NLEQ-ERR) instead of
+the residual test: 702 instead of 195 iterations on the 2D half strip, full steps that fail
+the test still converge here (benchmarks/README.md, "Session 12"); a chord start on the last
+step's factorization: 6 of 108 contracted. (docs/convergence.md, "The demo"): reusing factorized Jacobians
 in place of the Jacobian (modified Newton): 590 instead of 835 factorizations but 1827
 instead of 835 iterations on the demo, 238 s instead of 221 s (3D, 73k dofs: 52 instead of 29
 iterations, 167 instead of 152 s). Also stopping on the
@@ -62,6 +69,16 @@ class NewtonSettings:
     #: assembly and factorization of the last iteration, which the increment test spends only to
     #: confirm convergence (module docstring)
     simplified_check: bool = True
+    #: after a full step whose simplified correction is not yet below ``tol`` but below this
+    #: fraction of the step's increment, go on with chord (simplified Newton) steps x - J(x_k)^-1
+    #: R(x) on the factorization at hand -- a residual and a triangular solve each, ~10 ms
+    #: against ~85 ms for an assembly and factorization on the 16k-dof half strip -- while each
+    #: correction stays below this fraction of the one before, at most MAX_CHORD_STEPS; accepted
+    #: like the simplified check (a correction below ``tol``), else the next exact iteration
+    #: starts where the chord steps got. 0 = off. Measured (benchmarks/README.md, "Session 12"):
+    #: 0.3 saved 20-22 % of the exact iterations (1 triangular solve and residual per chord
+    #: step: ~11 % of the time) with peaks equal to 6 digits; 0.1 saved 12-17 %
+    chord_contraction: float = 0.3
 
 
 @dataclass(frozen=True)
@@ -72,6 +89,13 @@ class NewtonReport:
     reason: str = ""
     #: accepted on the simplified Newton correction (NewtonSettings.simplified_check)
     simplified: bool = False
+    #: chord steps taken on kept factorizations (NewtonSettings.chord_contraction), not counted
+    #: in ``iterations`` (which count Jacobians assembled and factorized or GMRES-solved)
+    chord_iterations: int = 0
+
+
+#: chord steps at most after one exact iteration (NewtonSettings.chord_contraction)
+MAX_CHORD_STEPS = 6
 
 
 class NewtonFailed(Exception):
@@ -122,13 +146,18 @@ def _newton(problem, x, scales, settings):
     if not np.isfinite(r0):
         return x, NewtonReport(False, 0, (r0,), "residual of the initial guess is not finite")
     history = [r0]
+    chords = 0
+
+    def report(converged, it, reason="", simplified=False):
+        return NewtonReport(converged, it, tuple(history), reason, simplified, chords)
+
     for it in range(1, settings.max_iterations + 1):
         try:
             dx = problem.newton_increment(x, res, scales)
         except Exception as exc:  # factorization breakdown
-            return x, NewtonReport(False, it, tuple(history), f"linear solver failed: {exc}")
+            return x, report(False, it, f"linear solver failed: {exc}")
         if not np.all(np.isfinite(dx)):
-            return x, NewtonReport(False, it, tuple(history), "Newton increment is not finite (singular Jacobian)")
+            return x, report(False, it, "Newton increment is not finite (singular Jacobian)")
         alpha, r_new, exhausted = 1.0, np.inf, False
         for _ in range(settings.max_backtracks + 1):
             r_new = residual_norm(x - alpha * dx)
@@ -139,7 +168,7 @@ def _newton(problem, x, scales, settings):
         else:
             exhausted = True  # backtracking ran out: the last residual was evaluated at 2 alpha
         if not np.isfinite(r_new):
-            return x, NewtonReport(False, it, tuple(history), "line search found no finite residual")
+            return x, report(False, it, "line search found no finite residual")
         x = x - alpha * dx
         if exhausted:
             residual_norm(x)  # ``res`` must hold R(x), the right-hand side of the next iteration
@@ -147,10 +176,29 @@ def _newton(problem, x, scales, settings):
         inc = alpha * np.max(np.abs(dx) / scales)
         stagnated = r_new <= floor and r_new > 0.5 * history[-2]
         if alpha == 1.0 and (inc < settings.tol or r_new <= settings.rtol * r0 or stagnated):
-            return x, NewtonReport(True, it, tuple(history))
+            return x, report(True, it)
         if alpha == 1.0 and settings.simplified_check and simplified is not None:
             dxs = simplified(res)  # ``res`` = R(x): the simplified correction, one solve
-            if dxs is not None and np.all(np.isfinite(dxs)) and np.max(np.abs(dxs) / scales) < settings.tol:
-                return x - dxs, NewtonReport(True, it, tuple(history), simplified=True)
-    return x, NewtonReport(False, settings.max_iterations, tuple(history),
-                           f"no convergence in {settings.max_iterations} iterations (residual {history[-1]:.3g}, started {r0:.3g})")
+            if dxs is None or not np.all(np.isfinite(dxs)):
+                continue
+            size = np.max(np.abs(dxs) / scales)
+            if size < settings.tol:
+                return x - dxs, report(True, it, simplified=True)
+            # chord steps on this factorization while the corrections contract fast enough
+            last, steps = inc, 0
+            while size < settings.chord_contraction * last and steps < MAX_CHORD_STEPS:
+                r_chord = residual_norm(x - dxs)
+                chords, steps = chords + 1, steps + 1
+                if not np.isfinite(r_chord):
+                    residual_norm(x)  # back to R(x) in ``res``
+                    break
+                x = x - dxs
+                history.append(r_chord)
+                dxs, last = simplified(res), size
+                if dxs is None or not np.all(np.isfinite(dxs)):
+                    break
+                size = np.max(np.abs(dxs) / scales)
+                if size < settings.tol:
+                    return x - dxs, report(True, it, simplified=True)
+    return x, report(False, settings.max_iterations,
+                     f"no convergence in {settings.max_iterations} iterations (residual {history[-1]:.3g}, started {r0:.3g})")

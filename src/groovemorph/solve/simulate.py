@@ -100,7 +100,7 @@ ADDED_LATER = {"quadrature_degree": None}
 
 #: NewtonSettings fields that change results within Newton's tolerance only (measured:
 #: docs/model.md, "Newton's stopping test")
-NEWTON_ROUNDOFF_ONLY = ("simplified_check",)
+NEWTON_ROUNDOFF_ONLY = ("simplified_check", "chord_contraction")
 
 
 def without_roundoff(d: dict) -> dict:
@@ -214,6 +214,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "corner_radius_mm": _corner_radius(design, problem.dim),
         "steps": state.step if state else 0,
         "newton_iterations": state.total_newton_iterations if state else 0,
+        "chord_iterations": state.total_chord_iterations if state else 0,
         "rejected_steps": state.rejected if state else 0,
         "factorizations": problem.factorizations, "krylov_iterations": problem.krylov_iterations,
         "jacobian_assemblies": problem.assemblies,

@@ -83,6 +83,8 @@ class State:
     dt_next: float = 0.0             #: the step the controller will try next [s]
     history: bool = True             #: the next step extrapolates from this and the previous state
     order: int = 1                   #: 1: the step was backward Euler; 2: BDF2 (from the two levels before)
+    chord_iterations: int = 0        #: chord steps of the accepted step (NewtonSettings.chord_contraction)
+    total_chord_iterations: int = 0  #: all chord steps so far, rejected steps included
 
 
 def _quadratic(s0: State, s1: State, s2: State, t: float) -> np.ndarray:
@@ -154,6 +156,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
         state, prev = start, (previous if start.history else None)
         dt = start.dt_next or start.dt or dt
     total_its, rejected = state.total_newton_iterations, state.rejected
+    total_chords = state.total_chord_iterations
     prev2: State | None = previous2 if (start is not None and prev is not None and previous.history) else None
     while state.t < end_time * (1 - 1e-12):
         next_stop = min(s for s in stops if s > state.t * (1 + 1e-12) + 1e-12)
@@ -185,6 +188,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
                 stabilize(stabilized)
             x_new, rep = newton(problem, x_start, scales, settings.newton)
             total_its += rep.iterations
+            total_chords += rep.chord_iterations
             err, order = 0.0, 2 if bdf2 else 1
             if rep.converged and bdf2:
                 b = bdf2_error_constant(dt, state.dt)
@@ -216,6 +220,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
             dt_next = settings.dt_initial or first_t_d / 50.0  # a stage switch: restart small
             prev = prev2 = None
         state = State(t_new, dt, state.step + 1, x_new, rep.iterations, total_its, rejected, err, dt_next,
-                      history=prev is not None, order=order)
+                      history=prev is not None, order=order, chord_iterations=rep.chord_iterations,
+                      total_chord_iterations=total_chords)
         yield state.t, state
         dt = dt_next
