@@ -29,7 +29,7 @@ exact up to the GMRES tolerance, so Newton's iterations barely change (19 = 19 a
 Measured and not adopted: Deuflhard's natural-monotonicity damping (NLEQ-ERR) instead of
 the residual test: 702 instead of 195 iterations on the 2D half strip, full steps that fail
 the test still converge here (benchmarks/README.md, "Session 12"); a chord start on the last
-step's factorization: 6 of 108 contracted. (docs/convergence.md, "The demo"): reusing factorized Jacobians
+step's factorization: 6 of 108 contracted. Also (docs/convergence.md, "The demo"): reusing factorized Jacobians
 in place of the Jacobian (modified Newton): 590 instead of 835 factorizations but 1827
 instead of 835 iterations on the demo, 238 s instead of 221 s (3D, 73k dofs: 52 instead of 29
 iterations, 167 instead of 152 s). Also stopping on the
