@@ -12,7 +12,7 @@ factorization, which the increment test spends only to confirm convergence, are 
 dt cap took 3 iterations whose last increment was 1e-9..1e-10 of the dofs' scales: they now
 take 2. After a full step whose simplified correction is not yet below ``tol`` but has shrunk
 to below ``chord_contraction`` of the step's increment, Newton goes on with chord steps on the
-same factorization (Deuflhard's simplified Newton method, Sec. 2.1.4: a residual and a
+same factorization (Deuflhard's simplified Newton method, Sec. 2.1: a residual and a
 triangular solve each) while the corrections keep contracting that fast: 20-22 % fewer
 exact iterations on the 2D strip (docs/model.md, "Newton's stopping test"). The update is damped by
 backtracking whenever the residual is not finite or grows by more than ``growth_allowed``.
