@@ -7,8 +7,8 @@ the converged value (within 2 %).
   mesh (MESHES below: the demo's layers, a coarser bulk; within 1 % for both materials), error-controlled
   variable-step BDF2 at its default tolerances (docs/model.md, "Time stepping");
 - **the peer, straightforward**: the whole strip on meshes graded geometrically toward the
-  exposed faces, growth 1.35 (MESHES: two coarse ones and the issue's yardstick, 1/128 mm
-  and bulk 0.125 mm), backward Euler with equal steps, plain Newton with MUMPS. It has no
+  exposed faces, growth 1.35 (MESHES: ours, two other coarse ones and the issue's yardstick,
+  1/128 mm and bulk 0.125 mm), backward Euler with equal steps, plain Newton with MUMPS. It has no
   error control, so it runs a ladder of step counts on every mesh; its cost at 2 % is its
   cheapest run within 2 % of the reference (hindsight in its favour).
 - **reference**: the best estimate of the converged peak, from our finest run (REFERENCE

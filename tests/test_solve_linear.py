@@ -224,23 +224,18 @@ def test_cache_keys_of_euler_runs_made_before_the_time_scheme_existed():
     assert without_roundoff(old) != key_settings_dict(SolverSettings(stepping=StepSettings(scheme="bdf2")))
 
 
-def test_simplified_newton_stop_leaves_converged_states(design, monkeypatch):
-    """Newton may stop when the simplified correction J(x_k)^-1 R(x_k+1) (one solve with the
-    factorization at hand) is below its tolerance (NewtonSettings.simplified_check). Reference:
-    the exact Newton increment at each state so accepted (a Jacobian assembled and factorized
-    there) is below the same tolerance, 1e-7 of the dofs' scales; and the run without the
-    simplified stop takes the same steps and more Newton iterations, with a curvature history
-    equal to 1e-7 relative (the two stop within Newton's tolerance of the same solutions)."""
+def _run_with_exact_increments(design, monkeypatch, which):
+    """simulate(design, SETTINGS), and the exact Newton increment (a Jacobian assembled and
+    factorized there; max over the dofs, in their scales) at every accepted Newton state whose
+    report satisfies ``which``."""
     from groovemorph.solve import stepping
-    from groovemorph.solve.newton import NewtonSettings
-    from groovemorph.solve.stepping import StepSettings
 
     orig = stepping.newton
     exact = []
 
     def spy(problem, x, scales, settings):
         x_new, rep = orig(problem, x, scales, settings)
-        if rep.simplified:
+        if which(rep):
             g = problem.gf.vec
             g.FV().NumPy()[:] = x_new
             res = g.CreateVector()
@@ -249,8 +244,22 @@ def test_simplified_newton_stop_leaves_converged_states(design, monkeypatch):
         return x_new, rep
 
     monkeypatch.setattr(stepping, "newton", spy)
-    fast = simulate(design, SETTINGS)
+    result = simulate(design, SETTINGS)
     monkeypatch.undo()
+    return result, exact
+
+
+def test_simplified_newton_stop_leaves_converged_states(design, monkeypatch):
+    """Newton may stop when the simplified correction J(x_k)^-1 R(x_k+1) (one solve with the
+    factorization at hand) is below its tolerance (NewtonSettings.simplified_check). Reference:
+    the exact Newton increment at each state so accepted (a Jacobian assembled and factorized
+    there) is below the same tolerance, 1e-7 of the dofs' scales; and the run without the
+    simplified stop takes the same steps and more Newton iterations, with a curvature history
+    equal to 1e-7 relative (the two stop within Newton's tolerance of the same solutions)."""
+    from groovemorph.solve.newton import NewtonSettings
+    from groovemorph.solve.stepping import StepSettings
+
+    fast, exact = _run_with_exact_increments(design, monkeypatch, lambda rep: rep.simplified)
     full = simulate(design, dataclasses.replace(SETTINGS, stepping=StepSettings(newton=NewtonSettings(simplified_check=False))))
     assert fast.ok and full.ok
     assert len(exact) >= 5 and max(exact) < NewtonSettings().tol
@@ -266,27 +275,11 @@ def test_chord_steps_leave_converged_states(design, monkeypatch):
     and factorized there) is below Newton's tolerance, 1e-7 of the dofs' scales; the run
     without chord steps takes the same steps and more exact iterations, with a curvature
     history equal to 1e-7 relative; cache keys ignore the setting."""
-    from groovemorph.solve import stepping
     from groovemorph.solve.newton import NewtonSettings
     from groovemorph.solve.simulate import key_settings_dict
     from groovemorph.solve.stepping import StepSettings
 
-    orig = stepping.newton
-    exact = []
-
-    def spy(problem, x, scales, settings):
-        x_new, rep = orig(problem, x, scales, settings)
-        if rep.converged and rep.chord_iterations:
-            g = problem.gf.vec
-            g.FV().NumPy()[:] = x_new
-            res = g.CreateVector()
-            problem.form.Apply(g, res)
-            exact.append(np.max(np.abs(problem.newton_increment(x_new, res, scales)) / scales))
-        return x_new, rep
-
-    monkeypatch.setattr(stepping, "newton", spy)
-    chord = simulate(design, SETTINGS)
-    monkeypatch.undo()
+    chord, exact = _run_with_exact_increments(design, monkeypatch, lambda rep: rep.converged and rep.chord_iterations)
     plain_settings = dataclasses.replace(SETTINGS, stepping=StepSettings(newton=NewtonSettings(chord_contraction=0.0)))
     plain = simulate(design, plain_settings)
     assert chord.ok and plain.ok

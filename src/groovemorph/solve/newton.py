@@ -179,14 +179,15 @@ def _newton(problem, x, scales, settings):
             return x, report(True, it)
         if alpha == 1.0 and settings.simplified_check and simplified is not None:
             dxs = simplified(res)  # ``res`` = R(x): the simplified correction, one solve
-            if dxs is None or not np.all(np.isfinite(dxs)):
-                continue
-            size = np.max(np.abs(dxs) / scales)
-            if size < settings.tol:
-                return x - dxs, report(True, it, simplified=True)
-            # chord steps on this factorization while the corrections contract fast enough
+            # accept on a correction below tol; else take it as a chord step on this
+            # factorization while the corrections contract fast enough
             last, steps = inc, 0
-            while size < settings.chord_contraction * last and steps < MAX_CHORD_STEPS:
+            while dxs is not None and np.all(np.isfinite(dxs)):
+                size = np.max(np.abs(dxs) / scales)
+                if size < settings.tol:
+                    return x - dxs, report(True, it, simplified=True)
+                if not (size < settings.chord_contraction * last and steps < MAX_CHORD_STEPS):
+                    break
                 r_chord = residual_norm(x - dxs)
                 chords, steps = chords + 1, steps + 1
                 if not np.isfinite(r_chord):
@@ -195,10 +196,5 @@ def _newton(problem, x, scales, settings):
                 x = x - dxs
                 history.append(r_chord)
                 dxs, last = simplified(res), size
-                if dxs is None or not np.all(np.isfinite(dxs)):
-                    break
-                size = np.max(np.abs(dxs) / scales)
-                if size < settings.tol:
-                    return x - dxs, report(True, it, simplified=True)
     return x, report(False, settings.max_iterations,
                      f"no convergence in {settings.max_iterations} iterations (residual {history[-1]:.3g}, started {r0:.3g})")
