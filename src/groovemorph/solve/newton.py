@@ -10,11 +10,11 @@ the next increment, so x_k+1 minus it is accepted, and the last Jacobian assembl
 factorization, which the increment test spends only to confirm convergence, are saved
 (``simplified_check``; docs/model.md, "Newton's stopping test"). The strip's steps near the
 dt cap took 3 iterations whose last increment was 1e-9..1e-10 of the dofs' scales: they now
-take 2. After a full step whose simplified correction is not yet below ``tol`` but has shrunk
-to below ``chord_contraction`` of the step's increment, Newton goes on with chord steps on the
-same factorization (Deuflhard's simplified Newton method, Sec. 2.1: a residual and a
-triangular solve each) while the corrections keep contracting that fast: 20-22 % fewer
-exact iterations on the 2D strip (docs/model.md, "Newton's stopping test"). The update is damped by
+take 2. After a full step, Newton goes on with quasi-Newton steps on the same factorization
+(Deuflhard's QNERR, Sec. 2.1.4: chord steps with Broyden's secant updates, a residual and a
+triangular solve each) while they contract (``chord_contraction``): 17 % (PDMS) and 10 %
+(pasta) fewer exact iterations on the 2D strip than session 12's plain chord steps, which had
+saved 20-22 % (docs/model.md, "Newton's stopping test"). The update is damped by
 backtracking whenever the residual is not finite or grows by more than ``growth_allowed``.
 The residual the line search computed at the accepted iterate is the right-hand side of the
 next iteration (one residual evaluation per iteration instead of two).
@@ -69,16 +69,22 @@ class NewtonSettings:
     #: assembly and factorization of the last iteration, which the increment test spends only to
     #: confirm convergence (module docstring)
     simplified_check: bool = True
-    #: after a full step whose simplified correction is not yet below ``tol`` but below this
-    #: fraction of the step's increment, go on with chord (simplified Newton) steps x - J(x_k)^-1
-    #: R(x) on the factorization at hand -- a residual and a triangular solve each, ~10 ms
-    #: against ~85 ms for an assembly and factorization on the 16k-dof half strip -- while each
-    #: correction stays below this fraction of the one before, at most MAX_CHORD_STEPS; accepted
-    #: like the simplified check (a correction below ``tol``), else the next exact iteration
-    #: starts where the chord steps got. 0 = off. Measured (benchmarks/README.md, "Session 12"):
-    #: 0.3 saved 20-22 % of the exact iterations (1 triangular solve and residual per chord
-    #: step: ~11 % of the time) with peaks equal to 6 digits; 0.1 saved 12-17 %
-    chord_contraction: float = 0.3
+    #: after a full step, go on with quasi-Newton steps on the factorization at hand while they
+    #: contract: each a residual and a triangular solve (~15 ms against ~120 ms for an assembly
+    #: and factorization on the 16k-dof half strip), the step J_k^-1 R(x) with J_k the
+    #: factorized Jacobian plus Broyden's rank-one secant updates (``broyden``), at most
+    #: MAX_CHORD_STEPS; continued while the contraction theta = |v| / |dx_k-1| (scaled 2-norm, v
+    #: the step before its Broyden division) stays below this bound, accepted like the
+    #: simplified check (a step below ``tol``), else the next exact iteration starts where they
+    #: got. 0 = off. Measured (docs/model.md, "Newton's stopping test"): 0.8 with Broyden saved
+    #: 17 % (PDMS) and 10 % (pasta) of the exact iterations against session 12's plain chord
+    #: steps at 0.3, with peaks equal to 8 digits
+    chord_contraction: float = 0.8
+    #: Broyden's update of the chord steps (Deuflhard's QNERR, 2004, Sec. 2.1.4: the "good"
+    #: Broyden update in the scaled, error-oriented inner product, applied as a product of
+    #: rank-one factors on the kept factorization); False = plain chord steps x - J(x_k)^-1 R(x)
+    #: (session 12)
+    broyden: bool = True
 
 
 @dataclass(frozen=True)
@@ -94,8 +100,9 @@ class NewtonReport:
     chord_iterations: int = 0
 
 
-#: chord steps at most after one exact iteration (NewtonSettings.chord_contraction)
-MAX_CHORD_STEPS = 6
+#: quasi-Newton (chord) steps at most after one exact iteration (NewtonSettings.chord_contraction);
+#: the half-strip runs of session 13 took at most 8
+MAX_CHORD_STEPS = 10
 
 
 class NewtonFailed(Exception):
@@ -178,23 +185,58 @@ def _newton(problem, x, scales, settings):
         if alpha == 1.0 and (inc < settings.tol or r_new <= settings.rtol * r0 or stagnated):
             return x, report(True, it)
         if alpha == 1.0 and settings.simplified_check and simplified is not None:
-            dxs = simplified(res)  # ``res`` = R(x): the simplified correction, one solve
-            # accept on a correction below tol; else take it as a chord step on this
-            # factorization while the corrections contract fast enough
-            last, steps = inc, 0
-            while dxs is not None and np.all(np.isfinite(dxs)):
-                size = np.max(np.abs(dxs) / scales)
-                if size < settings.tol:
-                    return x - dxs, report(True, it, simplified=True)
-                if not (size < settings.chord_contraction * last and steps < MAX_CHORD_STEPS):
-                    break
-                r_chord = residual_norm(x - dxs)
-                chords, steps = chords + 1, steps + 1
-                if not np.isfinite(r_chord):
-                    residual_norm(x)  # back to R(x) in ``res``
-                    break
-                x = x - dxs
-                history.append(r_chord)
-                dxs, last = simplified(res), size
+            x, steps, done = _chord_steps(x, dx, res, scales, free, settings, simplified, residual_norm, history)
+            chords += steps
+            if done:
+                return x, report(True, it, simplified=True)
     return x, report(False, settings.max_iterations,
                      f"no convergence in {settings.max_iterations} iterations (residual {history[-1]:.3g}, started {r0:.3g})")
+
+
+def _chord_steps(x, dx, res, scales, free, settings, simplified, residual_norm, history):
+    """Quasi-Newton steps after the full Newton step x = x_k - dx, on the factorization of
+    J(x_k) (``simplified``: R -> J(x_k)^-1 R, one triangular solve; ``res`` holds R(x)).
+
+    QNERR (Deuflhard 2004, Sec. 2.1.4): with the applied steps d_0 = -dx, d_1, ... and the
+    scaled inner product <a, b> = sum a b / scales^2 over free dofs, the Broyden ("good")
+    secant updates of J(x_k) give the next step from one solve,
+        v = -J(x_k)^-1 R(x_j+1);  v += d_i <d_i-1, v> / <d_i-1, d_i-1>  (i = 1..j)
+        d_j+1 = v / (1 - <d_j, v> / <d_j, d_j>),
+    and theta_j = |v| / |d_j| estimates the contraction. Without ``settings.broyden`` the step
+    is v (plain chord steps). The first v is the simplified Newton correction: a step below
+    ``tol`` (1 - theta) there or later is added and accepted (``done``: the error left is about
+    |d| / (1 - theta), as for a contraction with rate theta); the steps stop when theta reaches
+    ``chord_contraction`` or after MAX_CHORD_STEPS. Returns (x, steps taken, done); ``res``
+    holds R(x) on return."""
+    weight = free / (scales * scales)
+
+    def dot(a, b):
+        return float(np.dot(a * weight, b))
+
+    steps, norms = [-dx], [dot(dx, dx)]
+    taken = 0
+    while True:
+        v = simplified(res)
+        if v is None or not np.all(np.isfinite(v)) or norms[-1] <= 0.0:
+            return x, taken, False
+        v = -v
+        d = v
+        if settings.broyden:
+            for prev, step, norm in zip(steps, steps[1:], norms):
+                v += step * (dot(prev, v) / norm)
+            a = dot(steps[-1], v) / norms[-1]
+            d = v / (1.0 - a) if abs(a) < 1.0 else v  # |a| <= theta: the steps stop at |a| >= 1
+        theta = np.sqrt(dot(v, v) / norms[-1])
+        if np.max(np.abs(d) / scales) < settings.tol * (1.0 - theta):  # the error left ~ |d| / (1 - theta)
+            return x + d, taken, True
+        if not (theta < settings.chord_contraction and taken < MAX_CHORD_STEPS):
+            return x, taken, False
+        r_new = residual_norm(x + d)
+        taken += 1
+        if not np.isfinite(r_new):
+            residual_norm(x)  # back to R(x) in ``res``
+            return x, taken, False
+        x = x + d
+        history.append(r_new)
+        steps.append(d)
+        norms.append(dot(d, d))

@@ -100,7 +100,7 @@ ADDED_LATER = {"quadrature_degree": None}
 
 #: NewtonSettings fields that change results within Newton's tolerance only (measured:
 #: docs/model.md, "Newton's stopping test")
-NEWTON_ROUNDOFF_ONLY = ("simplified_check", "chord_contraction")
+NEWTON_ROUNDOFF_ONLY = ("simplified_check", "chord_contraction", "broyden")
 
 
 def without_roundoff(d: dict) -> dict:
