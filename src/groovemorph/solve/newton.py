@@ -74,9 +74,9 @@ class NewtonSettings:
     #: and factorization on the 16k-dof half strip), the step J_k^-1 R(x) with J_k the
     #: factorized Jacobian plus Broyden's rank-one secant updates (``broyden``), at most
     #: MAX_CHORD_STEPS; continued while the contraction theta = |v| / |dx_k-1| (scaled 2-norm, v
-    #: the step before its Broyden division) stays below this bound, accepted like the
-    #: simplified check (a step below ``tol``), else the next exact iteration starts where they
-    #: got. 0 = off. Measured (docs/model.md, "Newton's stopping test"): 0.8 with Broyden saved
+    #: the step before its Broyden division) stays below this bound, accepted on a step below
+    #: ``tol`` (1 - theta) (the simplified check is the first of them), else the next exact
+    #: iteration starts where they got. 0 = off. Measured (docs/model.md, "Newton's stopping test"): 0.8 with Broyden saved
     #: 17 % (PDMS) and 10 % (pasta) of the exact iterations against session 12's plain chord
     #: steps at 0.3, with peaks equal to 8 digits
     chord_contraction: float = 0.8
@@ -220,12 +220,13 @@ def _chord_steps(x, dx, res, scales, free, settings, simplified, residual_norm, 
         if v is None or not np.all(np.isfinite(v)) or norms[-1] <= 0.0:
             return x, taken, False
         v = -v
-        d = v
         if settings.broyden:
             for prev, step, norm in zip(steps, steps[1:], norms):
                 v += step * (dot(prev, v) / norm)
             a = dot(steps[-1], v) / norms[-1]
             d = v / (1.0 - a) if abs(a) < 1.0 else v  # |a| <= theta: the steps stop at |a| >= 1
+        else:
+            d = v
         theta = np.sqrt(dot(v, v) / norms[-1])
         if np.max(np.abs(d) / scales) < settings.tol * (1.0 - theta):  # the error left ~ |d| / (1 - theta)
             return x + d, taken, True
