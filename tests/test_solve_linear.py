@@ -115,7 +115,7 @@ def test_reused_factorizations_reproduce_fresh_ones(design):
     preconditioned residual; measured 125 vs 123), the curvature history agrees to 1e-7
     relative, and it factorizes less often than it iterates. Both runs without the simplified
     stop and its chord steps (which need a fresh factorization of the iterate's Jacobian, so
-    they would count for the fresh run only: 26 against 57 iterations here)."""
+    they would count for the fresh run only: about 26 against 57 iterations here)."""
     from groovemorph.solve.newton import NewtonSettings
     from groovemorph.solve.stepping import StepSettings
 
@@ -298,6 +298,8 @@ def test_chord_steps_leave_converged_states(design, monkeypatch):
     assert c["steps"] == p["steps"] and c["newton_iterations"] < p["newton_iterations"]
     np.testing.assert_allclose(chord.curvature, plain.curvature, rtol=1e-7, atol=1e-7 * np.abs(plain.curvature).max())
     assert key_settings_dict(plain_settings) == key_settings_dict(SETTINGS)
+    no_broyden = dataclasses.replace(SETTINGS, stepping=StepSettings(newton=NewtonSettings(broyden=False)))
+    assert key_settings_dict(no_broyden) == key_settings_dict(SETTINGS)
 
 
 def test_cache_keys_of_runs_with_the_old_curvature_measure_do_not_match():
