@@ -12,7 +12,7 @@ factorization, which the increment test spends only to confirm convergence, are 
 dt cap took 3 iterations whose last increment was 1e-9..1e-10 of the dofs' scales: they now
 take 2. After a full step, Newton goes on with quasi-Newton steps on the same factorization
 (Deuflhard's QNERR, Sec. 2.1.4: chord steps with Broyden's secant updates, a residual and a
-triangular solve each) while they contract (``chord_contraction``): 17 % (PDMS) and 10 %
+triangular solve each) while they contract (``chord_contraction``): 17 % (PDMS) and 9 %
 (pasta) fewer exact iterations on the 2D strip than session 12's plain chord steps, which had
 saved 20-22 % (docs/model.md, "Newton's stopping test"). The update is damped by
 backtracking whenever the residual is not finite or grows by more than ``growth_allowed``.
@@ -77,7 +77,7 @@ class NewtonSettings:
     #: the step before its Broyden division) stays below this bound, accepted on a step below
     #: ``tol`` (1 - theta) (the simplified check is the first of them), else the next exact
     #: iteration starts where they got. 0 = off. Measured (docs/model.md, "Newton's stopping test"): 0.8 with Broyden saved
-    #: 17 % (PDMS) and 10 % (pasta) of the exact iterations against session 12's plain chord
+    #: 17 % (PDMS) and 9 % (pasta) of the exact iterations against session 12's plain chord
     #: steps at 0.3, with peaks equal to 8 digits
     chord_contraction: float = 0.8
     #: Broyden's update of the chord steps (Deuflhard's QNERR, 2004, Sec. 2.1.4: the "good"
