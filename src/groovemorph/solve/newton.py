@@ -73,17 +73,18 @@ class NewtonSettings:
     #: contract: each a residual and a triangular solve (~15 ms against ~120 ms for an assembly
     #: and factorization on the 16k-dof half strip), the step J_k^-1 R(x) with J_k the
     #: factorized Jacobian plus Broyden's rank-one secant updates (``broyden``), at most
-    #: MAX_CHORD_STEPS; continued while the contraction theta = |v| / |dx_k-1| (scaled 2-norm, v
-    #: the step before its Broyden division) stays below this bound, accepted on a step below
-    #: ``tol`` (1 - theta) (the simplified check is the first of them), else the next exact
-    #: iteration starts where they got. 0 = off. Measured (docs/model.md, "Newton's stopping test"): 0.8 with Broyden saved
-    #: 17 % (PDMS) and 9 % (pasta) of the exact iterations against session 12's plain chord
-    #: steps at 0.3, with peaks equal to 8 digits
+    #: MAX_CHORD_STEPS; continued while the contraction estimate theta = |v| / |d| (scaled
+    #: 2-norm; d the step before, v the next one before its Broyden division; _chord_steps)
+    #: stays below this bound, accepted on a step below ``tol`` (1 - theta) (the simplified
+    #: check is the first of them), else the next exact iteration starts where they got.
+    #: 0 = off. Measured (docs/model.md, "Newton's stopping test"): 0.8 with Broyden saved 17 %
+    #: (PDMS) and 9 % (pasta) of the exact iterations against session 12's plain chord steps at
+    #: 0.3, with peaks equal to 8 digits
     chord_contraction: float = 0.8
     #: Broyden's update of the chord steps (Deuflhard's QNERR, 2004, Sec. 2.1.4: the "good"
     #: Broyden update in the scaled, error-oriented inner product, applied as a product of
     #: rank-one factors on the kept factorization); False = plain chord steps x - J(x_k)^-1 R(x)
-    #: (session 12)
+    #: (session 12's, judged by theta instead of its ratio of maximum norms)
     broyden: bool = True
 
 
