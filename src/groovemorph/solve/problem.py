@@ -101,10 +101,12 @@ REUSE_AUTO_DOFS = {2: 150_000, 3: 0}
 #: of them, so a triangular solve cost 9.4 instead of 2.7 ms, 284 instead of 31 ms and 1.45
 #: instead of 0.34 s.
 PARDISO_FLAGS = {"refinement": 0}
-#: fill-reducing ordering by dimension: METIS in 3D (252k dofs: refactorization 32.5 -> 26.0 s,
-#: factors 506M -> 410M nonzeros; 45k: 0.87 -> 0.77 s), NGSolve's minimum degree in 2D
-#: (METIS no better there: 34 vs 38 ms on 16k dofs)
-PARDISO_ORDERING = {2: "minimum_degree", 3: "metis"}
+#: fill-reducing ordering: METIS. 3D (session 7): 252k dofs refactorization 32.5 -> 26.0 s,
+#: factors 506M -> 410M nonzeros; 45k: 0.87 -> 0.77 s. 2D since session 13 (NGSolve's
+#: minimum degree before; Jacobians of the Movie S2 strip, NGSolve's Update timed in one
+#: process, alternating): 48k dofs 169-181 instead of 200-235 ms, factors 8.7M instead of 9.0M
+#: nonzeros; 16k 44-45 instead of 47-51 ms (benchmarks/README.md, "Session 13")
+PARDISO_ORDERING = "metis"
 
 
 #: relative size of the forward-difference step of Jacobian products, in Newton's dof scales.
@@ -328,7 +330,7 @@ class GelProblem:
         if self._inverse is None:
             flags = None
             if self.linear_solver == "pardiso":
-                flags = Flags({**PARDISO_FLAGS, "ordering": PARDISO_ORDERING.get(self.dim, "minimum_degree")})
+                flags = Flags({**PARDISO_FLAGS, "ordering": PARDISO_ORDERING})
             self._inverse = self.form.mat.Inverse(self.freedofs, inverse=self.linear_solver, flags=flags)
             return self._inverse
         try:
