@@ -104,8 +104,8 @@ PARDISO_FLAGS = {"refinement": 0}
 #: fill-reducing ordering: METIS. 3D (session 7): 252k dofs refactorization 32.5 -> 26.0 s,
 #: factors 506M -> 410M nonzeros; 45k: 0.87 -> 0.77 s. 2D since session 13 (NGSolve's
 #: minimum degree before; Jacobians of the Movie S2 strip, NGSolve's Update timed in one
-#: process, alternating): 48k dofs 169-181 instead of 200-235 ms, factors 8.7M instead of 9.0M
-#: nonzeros; 16k 44-45 instead of 47-51 ms (benchmarks/README.md, "Session 13")
+#: process, alternating): 48k dofs 169-185 instead of 200-241 ms, factors 8.7M instead of 9.0M
+#: nonzeros; 16k 44-48 instead of 47-51 ms (benchmarks/README.md, "Session 13")
 PARDISO_ORDERING = "metis"
 
 
