@@ -14,10 +14,27 @@ def test_cylinder_reaches_free_swelling_equilibrium(name, end):
     """Reference: analytic free swelling; R/R0 -> lambda to 1e-6 (the exact field u = (lambda-1) X
     is in the P2 space, hoop term included)."""
     mat = PRESETS[name]
-    # (a 6-triangle mesh finds a spurious non-uniform state: the (ln J^e)^2 energy is not convex)
-    r = disk_swelling(mat, radius=1.0, thickness=1.0, end=end, size=0.2, edge_size=0.2,
+    # 0.1 mm: on coarser meshes the corner where the axis meets the exposed top face goes
+    # near-singular on the way (test below; a 6-triangle mesh even finds a spurious
+    # non-uniform state: the (ln J^e)^2 energy is not convex)
+    r = disk_swelling(mat, radius=1.0, thickness=1.0, end=end, size=0.1, edge_size=0.1,
                       stepping=StepSettings(dt_max=end / 10))
     assert r.radius_ratio[-1] == pytest.approx(free_swelling(mat).stretch, rel=1e-6)
+
+
+def test_a_failed_solve_says_where():
+    """On a 0.2 mm mesh of the same PDMS cylinder the Jacobian has a mode at the vertex where
+    the axis meets the exposed top face whose singular value falls from 4e-4 to 5e-5 on the
+    way to equilibrium (Euler's path, near 3,000 s) and through zero on BDF2's (2,765 s;
+    docs/model.md, "Time stepping"; on a 0.1 mm mesh it stays at the corner's scale). Reference:
+    that analysis -- the run stops with a ConvergenceError that names the time, the field and
+    the place: the solvent content w at the vertex (0, 1) mm."""
+    from groovemorph.errors import ConvergenceError
+
+    with pytest.raises(ConvergenceError, match=r"w \(solvent content\) at the vertex \(0, 1\) mm") as err:
+        disk_swelling(PRESETS["pdms"], radius=1.0, thickness=1.0, end=2e5, size=0.2, edge_size=0.2,
+                      stepping=StepSettings(dt_max=2e4, scheme="bdf2"))
+    assert 2000.0 < err.value.time < 4000.0
 
 
 def test_pdms_disk_swelling_curve_fig2a():

@@ -15,9 +15,10 @@ def add_args(p):
     p.add_argument("--min-size", type=quantity("length", "--min-size"), help="element size at exposed faces (2D)")
     p.add_argument("--end", type=quantity("time", "--end"), help="stop at this time (shortens the protocol)")
     p.add_argument("--resume", action="store_true", help="continue from the folder's last checkpoint")
-    p.add_argument("--time-scheme", choices=("euler", "bdf2"), default="euler",
-                   help="time integration of the fluid balance (default euler: backward Euler; bdf2: second order, "
-                        "variable steps, ~40 %% fewer Newton iterations on 3D strips; docs/model.md)")
+    # (the package default, StepSettings.scheme, spelled out: the parser does not import the solver)
+    p.add_argument("--time-scheme", choices=("bdf2", "euler"), default="bdf2",
+                   help="time integration of the fluid balance (default bdf2: second order, variable steps, "
+                        "~40 %% fewer Newton iterations than euler on 3D strips; euler: backward Euler; docs/model.md)")
     add_run_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print summary.json")

@@ -99,6 +99,9 @@ class NewtonReport:
     #: chord steps taken on kept factorizations (NewtonSettings.chord_contraction), not counted
     #: in ``iterations`` (which count Jacobians assembled and factorized or GMRES-solved)
     chord_iterations: int = 0
+    #: the free dof with the largest scaled increment of the last full Newton step (-1: none):
+    #: where a failed Newton did not settle (GelProblem.describe_dof names it)
+    worst_dof: int = -1
 
 
 #: quasi-Newton (chord) steps at most after one exact iteration (NewtonSettings.chord_contraction);
@@ -155,9 +158,10 @@ def _newton(problem, x, scales, settings):
         return x, NewtonReport(False, 0, (r0,), "residual of the initial guess is not finite")
     history = [r0]
     chords = 0
+    worst = -1
 
     def report(converged, it, reason="", simplified=False):
-        return NewtonReport(converged, it, tuple(history), reason, simplified, chords)
+        return NewtonReport(converged, it, tuple(history), reason, simplified, chords, worst)
 
     for it in range(1, settings.max_iterations + 1):
         try:
@@ -166,6 +170,7 @@ def _newton(problem, x, scales, settings):
             return x, report(False, it, f"linear solver failed: {exc}")
         if not np.all(np.isfinite(dx)):
             return x, report(False, it, "Newton increment is not finite (singular Jacobian)")
+        worst = int(np.argmax(np.abs(dx) / scales * free))
         alpha, r_new, exhausted = 1.0, np.inf, False
         for _ in range(settings.max_backtracks + 1):
             r_new = residual_norm(x - alpha * dx)

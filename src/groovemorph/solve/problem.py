@@ -480,6 +480,27 @@ class GelProblem:
     def vertex_points(self) -> np.ndarray:
         return np.array([v.point for v in self.mesh.vertices])
 
+    def describe_dof(self, dof: int) -> str:
+        """The field and place of a dof, for messages ("w (solvent content) at the vertex (0, 1) mm")."""
+        ranges = [("u", self.range_u), ("mu~ (chemical potential)", self.range_mu),
+                  ("w (solvent content)", self.range_w)]
+        if self.range_p is not None:
+            ranges.append(("p (pressure)", self.range_p))
+        name = next((n for n, r in ranges if r.start <= dof < r.stop), None)
+        if name is None:
+            return f"dof {dof}"
+        if name == "u":
+            per_comp = (self.range_u.stop - self.range_u.start) // self.dim
+            axes = ("r", "z") if self.axisymmetric else ("x", "y", "z")
+            name = f"u_{axes[(dof - self.range_u.start) // per_comp]} (displacement)"
+        pts = self.vertex_points()
+        for kind, nodes in (("vertex", self.mesh.vertices), ("edge midpoint", self.mesh.edges)):
+            for node in nodes:
+                if dof in self.X.GetDofNrs(node):
+                    where = pts[[v.nr for v in node.vertices]].mean(axis=0) if kind != "vertex" else pts[node.nr]
+                    return f"{name} at the {kind} ({', '.join(f'{c:.4g}' for c in where)}) mm"
+        return name
+
 
 class _DifferencedJacobian(ngs.BaseMatrix):
     """J(x) v ~ (R(x + h v) - R(x)) / h on the free dofs (zero rows elsewhere), h =

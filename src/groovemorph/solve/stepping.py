@@ -3,10 +3,9 @@
 Each step starts Newton from the extrapolation of the last states (the predictor) and
 estimates the local error from the predictor-corrector difference (Milne's device):
 
-- backward Euler (``scheme="euler"``, the default, and the first two steps of every stage
-  under BDF2):
+- backward Euler (``scheme="euler"``, and the first two steps of every stage under BDF2):
   e ~ dt / (dt + dt_1) (x - x_lin), x_lin the linear extrapolation of the last two levels;
-- BDF2 (``scheme="bdf2"``, an option, once three levels are known): the rate of the fluid
+- BDF2 (``scheme="bdf2"``, the default since 0.5, once three levels are known): the rate of the fluid
   balance is the derivative of the quadratic through the last three levels (forms.py) and
   e ~ B / (B + P) (x - x_quad), x_quad the quadratic extrapolation through the last three,
   P = dt (dt + dt_1) (dt + dt_1 + dt_2) / 6 its error constant and B the scheme's
@@ -51,11 +50,10 @@ class StepSettings:
     #: start Newton from the quadratic extrapolation of the last three states (the error
     #: estimate still uses the linear one)
     quadratic_start: bool = True
-    #: "euler" (backward Euler) or "bdf2" (variable-step BDF2 once three levels are known: 37-40 %
-    #: fewer Newton iterations on the 3D strips, but not the default: on the free-swelling
-    #: cylinder's long approach to equilibrium, tests/test_solve_axisymmetric.py, its Newton
-    #: stalls near 2,770 s where Euler's does not; docs/model.md, "Time stepping")
-    scheme: str = "euler"
+    #: "bdf2" (variable-step BDF2 once three levels are known; the default since 0.5: 37-40 %
+    #: fewer Newton iterations on the 3D strips and a time-converged peak where Euler's default
+    #: is 0.45 % low) or "euler" (backward Euler); docs/model.md, "Time stepping"
+    scheme: str = "bdf2"
 
     def __post_init__(self):
         if self.scheme not in SCHEMES:
@@ -207,6 +205,9 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
                 stabilized = True
             if dt < settings.dt_min or attempts > settings.max_rejections:
                 reason = rep.reason if not rep.converged else f"local error {err:.3g} x tolerance"
+                describe = getattr(problem, "describe_dof", None)
+                if not rep.converged and rep.worst_dof >= 0 and describe is not None:
+                    reason += f"; the last Newton increment was largest in {describe(rep.worst_dof)}"
                 raise ConvergenceError(
                     f"solver gave up at t = {state.t:.6g} s trying to reach {t_new:.6g} s "
                     f"(step {dt:.3g} s, {attempts} attempts): {reason}", time=state.t, reason=reason)
