@@ -242,7 +242,7 @@ def child(spec_path: str, out_path: str) -> int:
     from groovemorph.solve.stepping import StepSettings
 
     disc = Discretization(threads=spec.get("ours_threads", 1), compile=spec.get("ours_compile", True))
-    stepping = StepSettings(scheme=spec.get("time_scheme", StepSettings().scheme))
+    stepping = StepSettings(scheme=spec.get("time_scheme", StepSettings().scheme)).resolved(case.dim)
     if spec.get("tol_factor"):  # tighter (or looser) time-error tolerances, e.g. for a reference run
         u_tol, js_tol = stepping.tolerances(design.sheet.thickness)
         stepping = StepSettings(scheme=stepping.scheme, u_tol=u_tol * spec["tol_factor"], js_tol=js_tol * spec["tol_factor"])
@@ -439,7 +439,7 @@ def table_markdown(rows) -> str:
     return "\n".join(out)
 
 
-def machine_line(threads, ours_threads=1, ours_compile="auto", time_scheme="bdf2") -> str:
+def machine_line(threads, ours_threads=1, ours_compile="auto", time_scheme="auto") -> str:
     import ngsolve
 
     return (f"{platform.node()} {platform.machine()}, {os.cpu_count()} cores (shared), "
@@ -470,10 +470,10 @@ def main(argv=None) -> int:
                     help="our coefficient-function compilation: the package's default 'auto' (C++ compiled in the "
                          "background from 10k dofs when a compiler is found), NGSolve Compile ('true'), C++ "
                          "before the run ('real', ~4-12 s) or C++ in the background ('background')")
-    ap.add_argument("--time-scheme", choices=("bdf2", "euler"), default="bdf2",
-                    help="our time scheme (default bdf2, the package's since 0.5; euler before, and in the "
-                         "figures of sessions 1-13 unless they say otherwise; the peer takes each step by the "
-                         "scheme our run took it with)")
+    ap.add_argument("--time-scheme", choices=("auto", "bdf2", "euler"), default="auto",
+                    help="our time scheme (default auto, the package's since 0.5: euler in 2D, bdf2 in 3D; "
+                         "euler everywhere in the figures of sessions 1-13 unless they say otherwise; the peer "
+                         "takes each step by the scheme our run took it with)")
     ap.add_argument("--peer-predictor", action="store_true",
                     help="the peer starts Newton from the linear extrapolation, as ours (default: last state)")
     ap.add_argument("--out", help="folder for table.csv, table.md, table.txt and the per-case files")

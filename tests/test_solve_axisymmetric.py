@@ -9,16 +9,17 @@ from groovemorph.solve.disk import disk_swelling
 from groovemorph.solve.stepping import StepSettings
 
 
+@pytest.mark.parametrize("scheme", ["euler", "bdf2"])
 @pytest.mark.parametrize("name,end", [("pdms", 2e5), ("pasta", 2e6)])
-def test_cylinder_reaches_free_swelling_equilibrium(name, end):
+def test_cylinder_reaches_free_swelling_equilibrium(name, end, scheme):
     """Reference: analytic free swelling; R/R0 -> lambda to 1e-6 (the exact field u = (lambda-1) X
-    is in the P2 space, hoop term included)."""
+    is in the P2 space, hoop term included), by either time scheme."""
     mat = PRESETS[name]
     # 0.1 mm: on coarser meshes the corner where the axis meets the exposed top face goes
     # near-singular on the way (test below; a 6-triangle mesh even finds a spurious
     # non-uniform state: the (ln J^e)^2 energy is not convex)
     r = disk_swelling(mat, radius=1.0, thickness=1.0, end=end, size=0.1, edge_size=0.1,
-                      stepping=StepSettings(dt_max=end / 10))
+                      stepping=StepSettings(dt_max=end / 10, scheme=scheme))
     assert r.radius_ratio[-1] == pytest.approx(free_swelling(mat).stretch, rel=1e-6)
 
 

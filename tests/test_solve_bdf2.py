@@ -54,6 +54,20 @@ def test_unknown_scheme_is_refused():
         StepSettings(scheme="rk4")
 
 
+def test_auto_scheme_is_bdf2_in_3d_and_euler_in_2d():
+    """The default scheme "auto" stands for BDF2 on 3D meshes and backward Euler on 2D ones
+    (stepping.AUTO_SCHEME, measured: docs/model.md, "Time stepping"); explicit ones stay, and
+    tolerances need a resolved scheme (each scheme has its own defaults)."""
+    auto = StepSettings()
+    assert auto.scheme == "auto"
+    assert auto.resolved(3).scheme == "bdf2" and auto.resolved(2).scheme == "euler"
+    assert StepSettings(scheme="bdf2").resolved(2).scheme == "bdf2"
+    assert auto.resolved(3).tolerances(2.0) == pytest.approx((2e-3, 5e-3))
+    assert auto.resolved(2).tolerances(2.0) == pytest.approx((4e-3, 1e-2))
+    with pytest.raises(ValueError, match="resolve"):
+        auto.tolerances(2.0)
+
+
 @pytest.fixture(scope="module")
 def block():
     box = Box(Pnt(0, 0, 0), Pnt(1, 1, 1))

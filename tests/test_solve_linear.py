@@ -216,19 +216,22 @@ def test_cache_keys_ignore_roundoff_and_later_fields_at_their_old_value():
 
 def test_cache_keys_of_euler_runs_made_before_the_time_scheme_existed():
     """Reference: a groovemorph 0.1 solver block (backward Euler, no ``scheme``, js_tol 1e-2
-    written out; here with today's curvature measure) keys like an explicit Euler run (js_tol
-    None), and unlike a BDF2 run -- today's default since 0.5 -- (other numerics: a cached
-    Euler strip law is not reused for a BDF2 request)."""
+    written out; here with today's curvature measure) keys like today's 2D default (scheme
+    "auto" = Euler in 2D, js_tol None) and an explicit Euler run, and unlike a BDF2 run (other
+    numerics: a cached Euler strip law is not reused for a BDF2 request); the 3D default keys
+    as BDF2, and summaries record "auto" as the scheme it ran."""
     from groovemorph.solve.simulate import key_settings_dict, settings_dict, without_roundoff
     from groovemorph.solve.stepping import StepSettings
 
-    euler = SolverSettings(stepping=StepSettings(scheme="euler"))
-    old = settings_dict(euler)
+    old = settings_dict(SolverSettings())
+    assert old["stepping"]["scheme"] == "euler"
     del old["stepping"]["scheme"]
     old["stepping"]["js_tol"] = 1e-2
-    assert without_roundoff(old) == key_settings_dict(euler)
+    assert without_roundoff(old) == key_settings_dict(SolverSettings())
+    assert without_roundoff(old) == key_settings_dict(SolverSettings(stepping=StepSettings(scheme="euler")))
     assert without_roundoff(old) != key_settings_dict(SolverSettings(stepping=StepSettings(scheme="bdf2")))
-    assert key_settings_dict(SolverSettings()) == key_settings_dict(SolverSettings(stepping=StepSettings(scheme="bdf2")))
+    assert key_settings_dict(SolverSettings(dim=3)) == key_settings_dict(SolverSettings(dim=3, stepping=StepSettings(scheme="bdf2")))
+    assert settings_dict(SolverSettings(dim=3))["stepping"]["scheme"] == "bdf2"
 
 
 def _run_with_exact_increments(design, monkeypatch, which):
@@ -264,9 +267,7 @@ def test_simplified_newton_stop_leaves_converged_states(design, monkeypatch):
     J(x_k), the check with J(x_k+1): since 0.4.2's trajectory one of 37 states reads 1.56e-7,
     the others below 6e-8); and the run without the
     simplified stop takes the same steps and more Newton iterations, with a curvature history
-    equal to 3e-7 of its peak (the two stop within Newton's tolerance of the same solutions;
-    BDF2's rate carries each level's difference into the next two steps: measured 1.5e-7,
-    below 1e-7 under backward Euler)."""
+    equal to 1e-7 relative (the two stop within Newton's tolerance of the same solutions)."""
     from groovemorph.solve.newton import NewtonSettings
     from groovemorph.solve.stepping import StepSettings
 
@@ -276,7 +277,7 @@ def test_simplified_newton_stop_leaves_converged_states(design, monkeypatch):
     assert len(exact) >= 5 and max(exact) < 2 * NewtonSettings().tol
     s, f = fast.summary, full.summary
     assert s["steps"] == f["steps"] and s["newton_iterations"] < f["newton_iterations"]
-    np.testing.assert_allclose(fast.curvature, full.curvature, rtol=1e-7, atol=3e-7 * np.abs(full.curvature).max())
+    np.testing.assert_allclose(fast.curvature, full.curvature, rtol=1e-7, atol=1e-7 * np.abs(full.curvature).max())
 
 
 def test_chord_steps_leave_converged_states(design, monkeypatch):
@@ -286,7 +287,7 @@ def test_chord_steps_leave_converged_states(design, monkeypatch):
     Jacobian assembled and factorized there) is below twice Newton's tolerance, 2e-7 of the
     dofs' scales (as for the simplified stop, above: the same state reads 1.56e-7); the run
     without chord steps takes the same steps and more exact iterations, with a curvature
-    history equal to 3e-7 of its peak (as above); cache keys ignore the setting."""
+    history equal to 1e-7 relative; cache keys ignore the setting."""
     from groovemorph.solve.newton import NewtonSettings
     from groovemorph.solve.simulate import key_settings_dict
     from groovemorph.solve.stepping import StepSettings
@@ -299,7 +300,7 @@ def test_chord_steps_leave_converged_states(design, monkeypatch):
     c, p = chord.summary, plain.summary
     assert c["chord_iterations"] > 0 and p["chord_iterations"] == 0
     assert c["steps"] == p["steps"] and c["newton_iterations"] < p["newton_iterations"]
-    np.testing.assert_allclose(chord.curvature, plain.curvature, rtol=1e-7, atol=3e-7 * np.abs(plain.curvature).max())
+    np.testing.assert_allclose(chord.curvature, plain.curvature, rtol=1e-7, atol=1e-7 * np.abs(plain.curvature).max())
     assert key_settings_dict(plain_settings) == key_settings_dict(SETTINGS)
     no_broyden = dataclasses.replace(SETTINGS, stepping=StepSettings(newton=NewtonSettings(broyden=False)))
     assert key_settings_dict(no_broyden) == key_settings_dict(SETTINGS)

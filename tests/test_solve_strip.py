@@ -131,7 +131,8 @@ def test_resume_after_kill_matches_uninterrupted_run(tmp_path, monkeypatch):
 def test_cli_simulate_writes_results_folder(tmp_path, capsys):
     """simulate writes summary.json with the documented keys, curvature.csv, frames and plot;
     --reuse-factorization on is stored and factorizes less often than Newton iterates; the
-    CLI's time scheme is the package's default (StepSettings.scheme)."""
+    CLI's time scheme is the package's default (StepSettings.scheme "auto": Euler in 2D),
+    recorded as the scheme it ran."""
     out = tmp_path / "run"
     rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
                "--end", "30s", "--quiet", "--json", "--reuse-factorization", "on"])
@@ -143,7 +144,7 @@ def test_cli_simulate_writes_results_folder(tmp_path, capsys):
                 "material", "solver", "version"):
         assert key in s
     assert s["solver"]["discretization"]["reuse_factorization"] is True
-    assert s["solver"]["stepping"]["scheme"] == StepSettings().scheme == "bdf2"
+    assert StepSettings().scheme == "auto" and s["solver"]["stepping"]["scheme"] == "euler"
     assert 0 < s["factorizations"] < s["newton_iterations"]
     assert s["reached_time_s"] == pytest.approx(30.0)
     header = (out / "curvature.csv").read_text().splitlines()[0]

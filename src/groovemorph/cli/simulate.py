@@ -16,9 +16,10 @@ def add_args(p):
     p.add_argument("--end", type=quantity("time", "--end"), help="stop at this time (shortens the protocol)")
     p.add_argument("--resume", action="store_true", help="continue from the folder's last checkpoint")
     # (the package default, StepSettings.scheme, spelled out: the parser does not import the solver)
-    p.add_argument("--time-scheme", choices=("bdf2", "euler"), default="bdf2",
-                   help="time integration of the fluid balance (default bdf2: second order, variable steps, "
-                        "~40 %% fewer Newton iterations than euler on 3D strips; euler: backward Euler; docs/model.md)")
+    p.add_argument("--time-scheme", choices=("auto", "bdf2", "euler"), default="auto",
+                   help="time integration of the fluid balance: bdf2 (second order, variable steps), euler "
+                        "(backward Euler) or auto (default: bdf2 in 3D, where it takes half the steps, euler in "
+                        "2D, where it is 2-26 %% cheaper; docs/model.md)")
     add_run_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print summary.json")

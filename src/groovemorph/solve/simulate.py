@@ -82,7 +82,9 @@ CURVATURE_MEASURE = 3
 
 
 def settings_dict(settings: SolverSettings) -> dict:
-    """The settings as plain JSON data, with the curvature measure's version."""
+    """The settings as plain JSON data, with the curvature measure's version and the time
+    scheme resolved (StepSettings.resolved: "auto" is recorded as the scheme it ran)."""
+    settings = dataclasses.replace(settings, stepping=settings.stepping.resolved(settings.dim))
     return {**json.loads(json.dumps(dataclasses.asdict(settings), default=str)), "curvature_measure": CURVATURE_MEASURE}
 
 

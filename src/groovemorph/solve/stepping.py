@@ -3,9 +3,10 @@
 Each step starts Newton from the extrapolation of the last states (the predictor) and
 estimates the local error from the predictor-corrector difference (Milne's device):
 
-- backward Euler (``scheme="euler"``, and the first two steps of every stage under BDF2):
+- backward Euler (``scheme="euler"``, the default ``"auto"``'s on 2D meshes, and the first two
+  steps of every stage under BDF2):
   e ~ dt / (dt + dt_1) (x - x_lin), x_lin the linear extrapolation of the last two levels;
-- BDF2 (``scheme="bdf2"``, the default since 0.5, once three levels are known): the rate of the fluid
+- BDF2 (``scheme="bdf2"``, the default ``"auto"``'s on 3D meshes, once three levels are known): the rate of the fluid
   balance is the derivative of the quadratic through the last three levels (forms.py) and
   e ~ B / (B + P) (x - x_quad), x_quad the quadratic extrapolation through the last three,
   P = dt (dt + dt_1) (dt + dt_1 + dt_2) / 6 its error constant and B the scheme's
@@ -29,6 +30,13 @@ from .forms import bdf2_coefficients
 from .newton import NewtonSettings, newton
 
 SCHEMES = ("euler", "bdf2")
+#: the scheme StepSettings.scheme = "auto" (the default since 0.5) stands for, by mesh
+#: dimension. Measured with 0.4.2's Newton, one thread, default tolerances (docs/model.md,
+#: "Time stepping"): in 3D BDF2 takes half the steps and 27-45 % less time (quarter strip 6k
+#: dofs 37.9 vs 69.3 s, 24k 164.3 vs 225.2 s); in 2D its larger steps meet the strip's local
+#: events and are rejected more often, so it costs 2-26 % more than Euler (Movie S2 strip, 4
+#: runs) for a peak 0.2-0.45 % closer to the time-converged one
+AUTO_SCHEME = {2: "euler", 3: "bdf2"}
 #: default local-error tolerances per scheme: (u as a fraction of the thickness, J^s). BDF2's
 #: are half of backward Euler's: on the Movie S2 half strip (2D, 0-200 s) BDF2 took 216 Newton
 #: iterations at these, 378 at Euler's (its larger steps run into the fast local events near
@@ -50,17 +58,23 @@ class StepSettings:
     #: start Newton from the quadratic extrapolation of the last three states (the error
     #: estimate still uses the linear one)
     quadratic_start: bool = True
-    #: "bdf2" (variable-step BDF2 once three levels are known; the default since 0.5: 37-40 %
-    #: fewer Newton iterations on the 3D strips and a time-converged peak where Euler's default
-    #: is 0.45 % low) or "euler" (backward Euler); docs/model.md, "Time stepping"
-    scheme: str = "bdf2"
+    #: "euler" (backward Euler), "bdf2" (variable-step BDF2 once three levels are known) or
+    #: "auto" (the default since 0.5; before: "euler"): AUTO_SCHEME by the mesh dimension, BDF2
+    #: in 3D, Euler in 2D; docs/model.md, "Time stepping"
+    scheme: str = "auto"
 
     def __post_init__(self):
-        if self.scheme not in SCHEMES:
-            raise ValueError(f"unknown time scheme {self.scheme!r}: use one of {', '.join(SCHEMES)}")
+        if self.scheme not in SCHEMES + ("auto",):
+            raise ValueError(f"unknown time scheme {self.scheme!r}: use one of {', '.join(SCHEMES)} or auto")
+
+    def resolved(self, dim: int) -> "StepSettings":
+        """These settings with scheme "auto" replaced by AUTO_SCHEME[dim]."""
+        return replace(self, scheme=AUTO_SCHEME[dim]) if self.scheme == "auto" else self
 
     def tolerances(self, thickness: float) -> tuple[float, float]:
-        """(u_tol [mm], js_tol) with the scheme's defaults filled in."""
+        """(u_tol [mm], js_tol) with the scheme's defaults filled in (resolved settings only)."""
+        if self.scheme == "auto":
+            raise ValueError("StepSettings.tolerances: resolve scheme 'auto' first (StepSettings.resolved)")
         u, js = DEFAULT_TOLERANCES[self.scheme]
         return (self.u_tol if self.u_tol is not None else u * thickness,
                 self.js_tol if self.js_tol is not None else js)
@@ -140,6 +154,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
     the break.
     Raises ConvergenceError (with .time and .reason) if it gives up; every state yielded
     before stays valid."""
+    settings = settings.resolved(problem.dim)
     u_tol, js_tol = settings.tolerances(thickness)
     dt_max = settings.dt_max or end_time / 40.0
     first_t_d = bc.laws[0].t_d
