@@ -13,6 +13,7 @@ from groovemorph.examples import example_path
 from groovemorph.mesh import mesh_2d
 from groovemorph.mesh.extrude import extrude_section
 from groovemorph.solve.simulate import SolverSettings, simulate
+from groovemorph.solve.stepping import StepSettings
 
 
 @pytest.mark.slow
@@ -25,8 +26,11 @@ def test_plane_strain_section_equals_constrained_prism_slab():
     d = dataclasses.replace(d, mesh=dataclasses.replace(d.mesh, corner_radius=0.0))
     mesh2 = mesh_2d(d, size=0.5, min_size=0.5)
     mesh3 = extrude_section(mesh2, width=0.5, end_name="symmetry_y")
-    r2 = simulate(d, SolverSettings(dim=2), mesh=mesh2)
-    r3 = simulate(d, SolverSettings(dim=3), mesh=mesh3)
+    # one time scheme for both: the default "auto" takes Euler in 2D and BDF2 in 3D, whose
+    # histories differ by 4e-3 of the peak (time-discretization error, measured)
+    step = StepSettings(scheme="euler")
+    r2 = simulate(d, SolverSettings(dim=2, stepping=step), mesh=mesh2)
+    r3 = simulate(d, SolverSettings(dim=3, stepping=step), mesh=mesh3)
     assert r2.ok and r3.ok, (r2.summary["error"], r3.summary["error"])
     peak = r2.curvature.max()
     assert peak > 0.02
@@ -35,4 +39,4 @@ def test_plane_strain_section_equals_constrained_prism_slab():
     k3 = np.interp(r2.times, r3.times, r3.curvature)
     diff = np.max(np.abs(k3 - r2.curvature)) / peak
     print(f"max |k3D - k2D| / peak = {diff:.2e}")
-    assert diff < 1e-4  # measured 1.1e-5
+    assert diff < 1e-4  # measured 7.9e-8 (0.5.0; 1.1e-5 in earlier versions)
