@@ -170,12 +170,14 @@ def _newton(problem, x, scales, settings):
             return x, report(False, it, f"linear solver failed: {exc}")
         if not np.all(np.isfinite(dx)):
             return x, report(False, it, "Newton increment is not finite (singular Jacobian)")
-        worst = int(np.argmax(np.abs(dx) / scales * free))
+        scaled = np.abs(dx) / scales
+        size = np.max(scaled)  # the full step's largest scaled increment
+        worst = int(np.argmax(scaled * free))
         alpha, r_new, exhausted = 1.0, np.inf, False
         for _ in range(settings.max_backtracks + 1):
             r_new = residual_norm(x - alpha * dx)
             if np.isfinite(r_new) and (r_new < settings.growth_allowed * history[-1]
-                                       or alpha * np.max(np.abs(dx) / scales) < settings.tol * 10):
+                                       or alpha * size < settings.tol * 10):
                 break
             alpha *= 0.5
         else:
@@ -186,7 +188,7 @@ def _newton(problem, x, scales, settings):
         if exhausted:
             residual_norm(x)  # ``res`` must hold R(x), the right-hand side of the next iteration
         history.append(r_new)
-        inc = alpha * np.max(np.abs(dx) / scales)
+        inc = alpha * size
         stagnated = r_new <= floor and r_new > 0.5 * history[-2]
         if alpha == 1.0 and (inc < settings.tol or r_new <= settings.rtol * r0 or stagnated):
             return x, report(True, it)
