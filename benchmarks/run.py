@@ -91,8 +91,9 @@ class _Timer:
 def _instrument_linear_solves():
     """Time every NGSolve matrix Inverse (factorization) and every application of an inverse
     (forward/back substitution) by wrapping BaseMatrix.Inverse: the returned inverse is a
-    Python BaseMatrix that times its Mult and its Update (refactorization). Also times BilinearForm.AssembleLinearization
-    (Jacobian assembly) and BilinearForm.Apply (residuals)."""
+    Python BaseMatrix that times its Mult and its Update (refactorization); and the factor and
+    solve of groovemorph's own single-precision Pardiso (solve/pardiso.py). Also times
+    BilinearForm.AssembleLinearization (Jacobian assembly) and BilinearForm.Apply (residuals)."""
     import ngsolve as ngs
 
     timer = _Timer()
@@ -143,6 +144,25 @@ def _instrument_linear_solves():
             return TimedInverse(inv)
 
         setattr(cls, "Inverse", wrapped)
+    from groovemorph.solve import pardiso   # single-precision factorizations (3D default since 0.6)
+
+    lu = pardiso.PardisoLU
+    orig_factor, orig_solve = lu.factor, lu.solve
+
+    def factor(self, *a, **k):
+        t0 = time.perf_counter()
+        orig_factor(self, *a, **k)
+        timer.factor_s += time.perf_counter() - t0
+        timer.factorizations += 1
+
+    def solve(self, *a, **k):
+        t0 = time.perf_counter()
+        out = orig_solve(self, *a, **k)
+        timer.solve_s += time.perf_counter() - t0
+        timer.solves += 1
+        return out
+
+    lu.factor, lu.solve = factor, solve
     bf = ngs.comp.BilinearForm
     orig_lin, orig_apply = bf.AssembleLinearization, bf.Apply
 
@@ -241,7 +261,8 @@ def child(spec_path: str, out_path: str) -> int:
 
     from groovemorph.solve.stepping import StepSettings
 
-    disc = Discretization(threads=spec.get("ours_threads", 1), compile=spec.get("ours_compile", True))
+    disc = Discretization(threads=spec.get("ours_threads", 1), compile=spec.get("ours_compile", True),
+                          precision=spec.get("precision", "auto"))
     stepping = StepSettings(scheme=spec.get("time_scheme", StepSettings().scheme)).resolved(case.dim)
     if spec.get("tol_factor"):  # tighter (or looser) time-error tolerances, e.g. for a reference run
         u_tol, js_tol = stepping.tolerances(design.sheet.thickness)
@@ -258,7 +279,8 @@ def child(spec_path: str, out_path: str) -> int:
         _export_case(work / "case.npz", case, design, mesh, result)
     out = {k: s.get(k) for k in ("status", "error", "dofs", "steps", "newton_iterations", "chord_iterations", "rejected_steps",
                                  "wall_time_s", "peak_curvature_per_mm", "time_of_peak_s", "reached_time_s",
-                                 "vertices", "elements")}
+                                 "vertices", "elements", "krylov_iterations", "precision_fallbacks")}
+    out["precision"] = s["solver"]["precision_used"]
     out.update(mesh_s=mesh_s, linear_s=timer.factor_s + timer.solve_s, factor_s=timer.factor_s,
                solve_s=timer.solve_s, factorizations=timer.factorizations, solves=timer.solves,
                linearize_s=timer.linearize_s, apply_s=timer.apply_s, applies=timer.applies,
@@ -317,6 +339,7 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
     spec = work / "spec.json"
     spec.write_text(json.dumps({"case": asdict(case), "work": str(work), "ours_threads": args.ours_threads,
                                 "time_scheme": args.time_scheme, "tol_factor": getattr(args, "tol_factor", None),
+                                "precision": getattr(args, "precision", "auto"),
                                 "ours_compile": {"true": True}.get(args.ours_compile, args.ours_compile)}))
     res_path = work / "ours.json"
     rc, rss, cpu = _spawn([sys.executable, str(Path(__file__).resolve()), "--child", str(spec), str(res_path)],
@@ -327,6 +350,9 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
         return [_row(label, rss_mib=rss, note=f"FAILED (exit {rc}): {tail[0][:120]}")]
     o = json.loads(res_path.read_text())
     note = [] if o["status"] == "ok" else [f"failed at {o['reached_time_s']:.1f} s: {o['error'][:80]}"]
+    if o.get("precision") == "single":
+        note.append(f"single-precision factorizations ({o.get('precision_fallbacks') or 0} redone in double), "
+                    f"{o.get('krylov_iterations') or 0} GMRES its")
     note.append(f"{o['rejected_steps']} rejected; {o.get('chord_iterations') or 0} chord steps; process CPU {cpu:.0f} s; "
                 f"per Newton it.: {_per_it(o)}; mesh {o['mesh_s']:.1f} s")
     ours = _row(label, dofs=o["dofs"], steps=o["steps"], newton=o["newton_iterations"], wall_s=o["wall_time_s"],
@@ -439,13 +465,13 @@ def table_markdown(rows) -> str:
     return "\n".join(out)
 
 
-def machine_line(threads, ours_threads=1, ours_compile="auto", time_scheme="auto") -> str:
+def machine_line(threads, ours_threads=1, ours_compile="auto", time_scheme="auto", precision="auto") -> str:
     import ngsolve
 
     return (f"{platform.node()} {platform.machine()}, {os.cpu_count()} cores (shared), "
             f"python {platform.python_version()}, NGSolve {ngsolve.__version__}, "
             f"threads per process {threads or 'default'} (ours: task manager {ours_threads}, compile {ours_compile}, "
-            f"time scheme {time_scheme}), "
+            f"time scheme {time_scheme}, precision {precision}), "
             f"load average {os.getloadavg()[0]:.2f} at start")
 
 
@@ -474,6 +500,9 @@ def main(argv=None) -> int:
                     help="our time scheme (default auto, the package's since 0.5: euler in 2D, bdf2 in 3D; "
                          "euler everywhere in the figures of sessions 1-13 unless they say otherwise; the peer "
                          "takes each step by the scheme our run took it with)")
+    ap.add_argument("--precision", choices=("auto", "single", "double"), default="auto",
+                    help="precision of our factorizations (default auto, the package's since 0.6: single in 3D, "
+                         "where they precondition GMRES on the double Jacobian; double in 2D)")
     ap.add_argument("--peer-predictor", action="store_true",
                     help="the peer starts Newton from the linear extrapolation, as ours (default: last state)")
     ap.add_argument("--out", help="folder for table.csv, table.md, table.txt and the per-case files")
@@ -485,7 +514,7 @@ def main(argv=None) -> int:
     env = _env(args.threads)
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="groovemorph-bench-"))
     out.mkdir(parents=True, exist_ok=True)
-    print(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme)}", flush=True)
+    print(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme, args.precision)}", flush=True)
     peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else peer_available(env)
     print(f"peer: {peer_msg}" if peer_ok else f"peer skipped: {peer_msg}", flush=True)
     rows = []
@@ -517,7 +546,7 @@ def main(argv=None) -> int:
     text = table_text(rows)
     print()
     print(text)
-    (out / "table.txt").write_text(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme)}\n\n{text}\n")
+    (out / "table.txt").write_text(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme, args.precision)}\n\n{text}\n")
     (out / "table.md").write_text(table_markdown(rows) + "\n")
     with open(out / "table.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=[k for _, k, _ in COLUMNS])

@@ -132,7 +132,8 @@ def test_cli_simulate_writes_results_folder(tmp_path, capsys):
     """simulate writes summary.json with the documented keys, curvature.csv, frames and plot;
     --reuse-factorization on is stored and factorizes less often than Newton iterates; the
     CLI's time scheme is the package's default (StepSettings.scheme "auto": Euler in 2D),
-    recorded as the scheme it ran."""
+    recorded as the scheme it ran; the precision of the factorizations ("auto": double in 2D)
+    likewise."""
     out = tmp_path / "run"
     rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
                "--end", "30s", "--quiet", "--json", "--reuse-factorization", "on"])
@@ -144,6 +145,8 @@ def test_cli_simulate_writes_results_folder(tmp_path, capsys):
                 "material", "solver", "version"):
         assert key in s
     assert s["solver"]["discretization"]["reuse_factorization"] is True
+    assert s["solver"]["discretization"]["precision"] == "auto" and s["solver"]["precision_used"] == "double"
+    assert s["precision_fallbacks"] == 0
     assert StepSettings().scheme == "auto" and s["solver"]["stepping"]["scheme"] == "euler"
     assert 0 < s["factorizations"] < s["newton_iterations"]
     assert s["reached_time_s"] == pytest.approx(30.0)

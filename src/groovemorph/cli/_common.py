@@ -58,12 +58,16 @@ def add_run_options(p, default_threads: int = 1) -> None:
     p.add_argument("--reuse-factorization", choices=("auto", "on", "off"), default="auto",
                    help="keep factorized Jacobians as GMRES preconditioners across iterations and steps "
                         "(default auto: on for 3D meshes, where it pays; 2D from 150,000 dofs)")
+    p.add_argument("--precision", choices=("auto", "single", "double"), default="auto",
+                   help="precision of the factorizations: single (MKL Pardiso; preconditions GMRES on the "
+                        "double-precision Jacobian: about half the time and memory), double, or auto (default: "
+                        "single in 3D, where factorizations are reused, when MKL is installed; docs/model.md)")
 
 
 def run_options(args) -> dict:
     """The Discretization fields that add_run_options' arguments set (threads, linear_solver,
-    reuse_factorization: --reuse-factorization on/off/auto -> True/False/"auto")."""
-    return {"threads": args.threads, "linear_solver": args.linear_solver,
+    reuse_factorization: --reuse-factorization on/off/auto -> True/False/"auto", precision)."""
+    return {"threads": args.threads, "linear_solver": args.linear_solver, "precision": args.precision,
             "reuse_factorization": {"on": True, "off": False}.get(args.reuse_factorization, args.reuse_factorization)}
 
 

@@ -24,7 +24,8 @@ problems GMRES preconditioned with a kept (lagged) factorization
 (Discretization.reuse_factorization) on the exact Jacobian or on differenced residuals
 (Discretization.jacobian_products, then the Jacobian is assembled only to refactorize):
 exact up to the GMRES tolerance, so Newton's iterations barely change (19 = 19 at 252k dofs;
-125 vs 123 on the demo's first 60 s).
+125 vs 123 on the demo's first 60 s). In 3D the factorizations are in single precision
+(Discretization.precision) and GMRES refines every increment on the double Jacobian.
 
 Measured and not adopted: Deuflhard's natural-monotonicity damping (NLEQ-ERR) instead of
 the residual test: 702 instead of 195 iterations on the 2D half strip, full steps that fail

@@ -61,6 +61,15 @@ class Discretization:
     #: 28.9 s, 73k 131.6 -> 108.7 s, 252k 637.5 -> 380.6 s; 2D half strip 16k dofs 33.5 -> 34.6
     #: s (there the assembly, not the factorization, dominates an iteration)
     reuse_factorization: bool | str = "auto"
+    #: precision of the factorizations: "double"; "single" (MKL Pardiso through ctypes,
+    #: solve/pardiso.py: about half the time and memory of a double one; its solves, accurate
+    #: to ~1e-2 on these Jacobians, only precondition GMRES on the double-precision Jacobian,
+    #: which refines every increment to REUSE_RTOL; with a double factorization as the fallback
+    #: where that GMRES fails); "auto" = single on 3D meshes where factorizations are reused
+    #: (there they are GMRES preconditioners already) and Pardiso is the solver, else double
+    #: (2D Jacobians are too ill-conditioned: a single-precision solve of the 16k-dof half
+    #: strip's is off by 15 %; benchmarks/README.md, "Session 15")
+    precision: str = "auto"
     #: how the lagged GMRES applies the Jacobian: "assembled" (the exact Jacobian, assembled
     #: every Newton iteration) or "differenced" (forward differences of the residual,
     #: J v ~ (R(x + h v) - R(x)) / h: Jacobian-free Newton-Krylov, Knoll & Keyes 2004; the
@@ -114,6 +123,21 @@ PARDISO_ORDERING = "metis"
 #: assembled Jacobian): 1e-7: 3.1e-6 (truncation, ~linear in the step), 1e-8: 4.4e-7, 1e-9:
 #: 2.9e-6 (round-off); GMRES stops at 1e-6
 DIFFERENCE_STEP = 1e-8
+
+
+def resolve_precision(value: str, dim: int, reuse: bool, linear_solver: str) -> str:
+    """What Discretization.precision stands for on a ``dim``-dimensional mesh, given whether
+    factorizations are reused and the direct solver in use."""
+    from .pardiso import mkl_runtime
+
+    if value == "auto":
+        auto = dim == 3 and reuse and linear_solver == "pardiso"
+        return "single" if auto and mkl_runtime() is not None else "double"
+    if value == "single" and mkl_runtime() is None:
+        raise GroovemorphError("precision 'single' needs MKL Pardiso: pip install mkl (or use 'double')")
+    if value in ("single", "double"):
+        return value
+    raise GroovemorphError(f"precision = {value!r}: use 'single', 'double' or 'auto'")
 
 
 def resolve_products(value: str) -> str:
@@ -245,6 +269,10 @@ class GelProblem:
         self._inverse = None
         self.reuse = resolve_reuse(disc.reuse_factorization, self.X.ndof, self.dim)  #: lagged factorizations on?
         self.products = resolve_products(disc.jacobian_products)  #: how the lagged GMRES applies J
+        #: precision of the factorizations ("single": solve/pardiso.py; "double": NGSolve's solver)
+        self.precision = resolve_precision(disc.precision, self.dim, self.reuse, self.linear_solver)
+        self._single = self._double = None   # the kept factorizations (by precision)
+        self.fallbacks = 0    #: single-precision factorizations replaced by double ones
         self._stale = True  # the kept factorization must be refreshed before it is reused
         self._exact = False  # the kept factorization is of the Jacobian at the last Newton iterate
         self.refresh = REUSE_REFRESH_LARGE if self.X.ndof >= REUSE_LARGE_DOFS else REUSE_REFRESH
@@ -280,6 +308,12 @@ class GelProblem:
         self._exact = False
         inv = self.factorize()
         self._stale, self._exact = False, True
+        if self.precision == "single":
+            dx = self._lagged_gmres(rhs, self.form.mat)   # refined to double-precision accuracy
+            if dx is not None:
+                return dx
+            self.fallbacks += 1
+            inv = self.factorize("double")
         return (inv * rhs).Evaluate().FV().NumPy().copy()
 
     def simplified_increment(self, rhs) -> np.ndarray | None:
@@ -321,24 +355,33 @@ class GelProblem:
         self._stale = gmres.iterations > self.refresh
         return dx
 
-    def factorize(self):
-        """The factorized Jacobian ``form.mat`` as assembled last. The sparsity pattern never
-        changes, so the first call analyses it and later calls only refactorize numerically
-        (NGSolve ``Update``: UMFPACK 0.082 instead of 0.104 s on the demo's 13.9k dofs, MKL
-        Pardiso 0.031 instead of 0.125 s). Raises what the linear solver raises."""
+    def factorize(self, precision: str | None = None):
+        """The factorized Jacobian ``form.mat`` as assembled last, in ``precision`` (default
+        ``self.precision``; "double" by NGSolve's direct solver, "single" by solve/pardiso.py).
+        The sparsity pattern never changes, so the first call analyses it and later calls only
+        refactorize numerically (NGSolve ``Update``: UMFPACK 0.082 instead of 0.104 s on the
+        demo's 13.9k dofs, MKL Pardiso 0.031 instead of 0.125 s). Raises what the linear
+        solver raises."""
         self.factorizations += 1
-        if self._inverse is None:
+        precision = precision or self.precision
+        slot = "_single" if precision == "single" else "_double"
+        inv = getattr(self, slot)
+        self._inverse = None
+        setattr(self, slot, None)   # a breakdown leaves it unusable: analyse afresh next time
+        if inv is not None:
+            inv.Update()
+        elif precision == "single":
+            from .pardiso import PardisoInverse
+
+            inv = PardisoInverse(self.form.mat, self.free_mask, "single")
+        else:
             flags = None
             if self.linear_solver == "pardiso":
                 flags = Flags({**PARDISO_FLAGS, "ordering": PARDISO_ORDERING})
-            self._inverse = self.form.mat.Inverse(self.freedofs, inverse=self.linear_solver, flags=flags)
-            return self._inverse
-        try:
-            self._inverse.Update()
-        except Exception:
-            self._inverse = None  # a breakdown leaves the factorization unusable: analyse afresh next time
-            raise
-        return self._inverse
+            inv = self.form.mat.Inverse(self.freedofs, inverse=self.linear_solver, flags=flags)
+        setattr(self, slot, inv)
+        self._inverse = inv
+        return inv
 
     def set_levels(self, x_old: np.ndarray, dt: float, x_old2: np.ndarray | None = None,
                    dt_old: float | None = None) -> None:
@@ -366,6 +409,7 @@ class GelProblem:
         if form is not self.form:
             self.form = form
             self._inverse, self._stale, self._exact = None, True, False
+            self._single = self._double = None   # factorizations of the other form's matrix
         return on
 
     def _damping(self, fraction: float) -> float:
