@@ -148,3 +148,24 @@ def test_precision_setting(monkeypatch):
     assert resolve_precision("auto", 3, True, "pardiso") == "double"
     with pytest.raises(GroovemorphError, match="pip install mkl"):
         resolve_precision("single", 3, True, "pardiso")
+
+
+@needs_mkl
+def test_a_single_precision_breakdown_falls_back_to_double(quarter_strip, monkeypatch):
+    """Reference: the run with double-precision factorizations (reused as well). When every
+    single-precision factorization breaks down (forced: Pardiso reports an error), each is
+    redone in double and the run is that run: the same steps and iterations, curvatures to
+    1e-9 relative of the peak."""
+    short = shorten(quarter_strip, 10.0)
+    double = simulate(short, dataclasses.replace(SETTINGS_3D, discretization=Discretization(precision="double")))
+
+    def breakdown(self, values):
+        raise pardiso.PardisoError("MKL Pardiso phase 22: error -4 (zero pivot: the matrix is singular)")
+
+    monkeypatch.setattr(pardiso.PardisoLU, "factor", breakdown)
+    forced = simulate(short, dataclasses.replace(SETTINGS_3D, discretization=Discretization(precision="single")))
+    assert double.ok and forced.ok
+    d, f = double.summary, forced.summary
+    assert (d["steps"], d["newton_iterations"]) == (f["steps"], f["newton_iterations"])
+    assert f["precision_fallbacks"] == d["factorizations"] > 0
+    np.testing.assert_allclose(forced.curvature, double.curvature, rtol=0, atol=1e-9 * np.abs(double.curvature).max())

@@ -29,7 +29,8 @@ frames = 5
 """
 # measures compared between runs: the solver is deterministic, so equal to round-off (not the
 # effort counters: a resumed run counts only the factorizations and GMRES iterations it did)
-NUMERIC = [c for c in MEASURES if c not in ("factorizations", "krylov_iterations", "jacobian_assemblies")]
+NUMERIC = [c for c in MEASURES if c not in ("factorizations", "krylov_iterations", "jacobian_assemblies",
+                                            "precision_fallbacks")]
 
 
 def spec(vary=VARY):

@@ -306,15 +306,29 @@ class GelProblem:
         if not assembled:
             self._assemble()
         self._exact = False
-        inv = self.factorize()
-        self._stale, self._exact = False, True
         if self.precision == "single":
-            dx = self._lagged_gmres(rhs, self.form.mat)   # refined to double-precision accuracy
+            dx = self._single_increment(rhs)
             if dx is not None:
                 return dx
             self.fallbacks += 1
             inv = self.factorize("double")
+        else:
+            inv = self.factorize()
+        self._stale, self._exact = False, True
         return (inv * rhs).Evaluate().FV().NumPy().copy()
+
+    def _single_increment(self, rhs) -> np.ndarray | None:
+        """J^-1 rhs by GMRES on the just-assembled Jacobian, preconditioned with its fresh
+        single-precision factorization (refined to REUSE_RTOL: double-precision accuracy), or
+        None where that factorization breaks down or GMRES does not converge."""
+        from .pardiso import PardisoError
+
+        try:
+            self.factorize()
+        except PardisoError:
+            return None
+        self._stale, self._exact = False, True
+        return self._lagged_gmres(rhs, self.form.mat)
 
     def simplified_increment(self, rhs) -> np.ndarray | None:
         """J(x_k)^-1 rhs by the factorization the last Newton increment was made with, when
