@@ -3,8 +3,9 @@
 A factorization in single precision takes about half the time and half the memory of one in
 double (MKL Pardiso, METIS ordering, Jacobians of the 3D Movie S2 quarter strip, 42,651 free
 dofs: 0.62 instead of 1.13 s on one thread, 0.42 instead of 0.78 s on two; solves 0.016
-instead of 0.021 s; benchmarks/README.md, "Session 15"). Its solves are accurate to ~1e-7
-only, so it is never the answer itself: it preconditions GMRES on the double-precision
+instead of 0.021 s; benchmarks/README.md, "Session 15"). Its solves of these ill-conditioned
+Jacobians are off by 1e-3..1e-2 (2D: 15-28 %), so it is never the answer itself: it
+preconditions GMRES on the double-precision
 Jacobian (GMRES-based iterative refinement: Carson and Higham, SIAM J. Sci. Comput. 40,
 A817, 2018), which restores the double-precision increment in a few iterations. NGSolve's
 own Pardiso interface factorizes in double only, so this module calls MKL's ``pardiso``
@@ -27,9 +28,9 @@ import sys
 import ngsolve as ngs
 import numpy as np
 
-#: Pardiso's matrix type: real and structurally symmetric (our Jacobians: the pattern of a
-#: bilinear form, values unsymmetric), which skips the nonsymmetric type's matching;
-#: measured on the 42,651-dof Jacobian above: factorization 1.13 vs 1.20 s (double)
+#: Pardiso's matrix type: real unsymmetric (11, NGSolve's too). On the 42,651-dof Jacobian
+#: above its single-precision solve was 3x more accurate than the structurally symmetric
+#: type's (1: error 4.5e-3 vs 1.3e-2) at the same speed (factorization 0.68 vs 0.66 s)
 MATRIX_TYPE = 11
 #: iparm entries set (0-based as in C): user values (0), METIS ordering (1), no iterative
 #: refinement by Pardiso (7: GMRES does it in double), 0-based indices (34); 27 = precision
