@@ -287,8 +287,10 @@ class GelProblem:
         preconditioned with the kept factorization of an earlier Jacobian, on the assembled
         Jacobian or on differenced residuals (Discretization.jacobian_products); the
         factorization is refreshed when GMRES needs more than ``refresh`` iterations (on the
-        next call) or does not converge (at once). Leaves ``gf.vec`` = x. Raises what the
-        linear solver raises."""
+        next call) or does not converge (at once). A fresh factorization in single precision
+        (Discretization.precision) only preconditions GMRES on the just-assembled Jacobian;
+        where that fails, the iteration is factorized again in double. Leaves ``gf.vec`` = x.
+        Raises what the linear solver raises."""
         gvec = self.gf.vec
         gvec.FV().NumPy()[:] = x
         assembled = False
