@@ -99,6 +99,17 @@ def _instrument_linear_solves():
     timer = _Timer()
     base = ngs.la.BaseMatrix
 
+    def timed(method, seconds: str, count: str | None = None):
+        """``method`` wrapped to add its wall time to ``timer.<seconds>`` (and 1 to ``timer.<count>``)."""
+        def wrapper(self, *a, **k):
+            t0 = time.perf_counter()
+            out = method(self, *a, **k)
+            setattr(timer, seconds, getattr(timer, seconds) + time.perf_counter() - t0)
+            if count:
+                setattr(timer, count, getattr(timer, count) + 1)
+            return out
+        return wrapper
+
     class TimedInverse(base):
         def __init__(self, inv):
             super().__init__()
@@ -119,67 +130,24 @@ def _instrument_linear_solves():
         def CreateColVector(self):
             return self.inv.CreateColVector()
 
-        def Update(self):  # numeric refactorization (GelProblem.factorize)
-            t0 = time.perf_counter()
-            self.inv.Update()
-            timer.factor_s += time.perf_counter() - t0
-            timer.factorizations += 1
-
-        def Mult(self, x, y):
-            t0 = time.perf_counter()
-            self.inv.Mult(x, y)
-            timer.solve_s += time.perf_counter() - t0
-            timer.solves += 1
+        # numeric refactorization (GelProblem.factorize) and forward/back substitution
+        Update = timed(lambda self: self.inv.Update(), "factor_s", "factorizations")
+        Mult = timed(lambda self, x, y: self.inv.Mult(x, y), "solve_s", "solves")
 
     classes = [c for c in vars(ngs.la).values() if isinstance(c, type) and issubclass(c, base)
                and "Inverse" in c.__dict__]
     for cls in classes:
-        orig = cls.__dict__["Inverse"]
+        factorize = timed(cls.__dict__["Inverse"], "factor_s", "factorizations")
+        setattr(cls, "Inverse", lambda self, *a, _factorize=factorize, **k: TimedInverse(_factorize(self, *a, **k)))
 
-        def wrapped(self, *a, _orig=orig, **k):
-            t0 = time.perf_counter()
-            inv = _orig(self, *a, **k)
-            timer.factor_s += time.perf_counter() - t0
-            timer.factorizations += 1
-            return TimedInverse(inv)
-
-        setattr(cls, "Inverse", wrapped)
     from groovemorph.solve import pardiso   # single-precision factorizations (3D default since 0.6)
 
     lu = pardiso.PardisoLU
-    orig_factor, orig_solve = lu.factor, lu.solve
-
-    def factor(self, *a, **k):
-        t0 = time.perf_counter()
-        orig_factor(self, *a, **k)
-        timer.factor_s += time.perf_counter() - t0
-        timer.factorizations += 1
-
-    def solve(self, *a, **k):
-        t0 = time.perf_counter()
-        out = orig_solve(self, *a, **k)
-        timer.solve_s += time.perf_counter() - t0
-        timer.solves += 1
-        return out
-
-    lu.factor, lu.solve = factor, solve
+    lu.factor = timed(lu.factor, "factor_s", "factorizations")
+    lu.solve = timed(lu.solve, "solve_s", "solves")
     bf = ngs.comp.BilinearForm
-    orig_lin, orig_apply = bf.AssembleLinearization, bf.Apply
-
-    def lin(self, *a, **k):
-        t0 = time.perf_counter()
-        out = orig_lin(self, *a, **k)
-        timer.linearize_s += time.perf_counter() - t0
-        return out
-
-    def apply(self, *a, **k):
-        t0 = time.perf_counter()
-        out = orig_apply(self, *a, **k)
-        timer.apply_s += time.perf_counter() - t0
-        timer.applies += 1
-        return out
-
-    bf.AssembleLinearization, bf.Apply = lin, apply
+    bf.AssembleLinearization = timed(bf.AssembleLinearization, "linearize_s")
+    bf.Apply = timed(bf.Apply, "apply_s", "applies")
     return timer
 
 
@@ -514,7 +482,8 @@ def main(argv=None) -> int:
     env = _env(args.threads)
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="groovemorph-bench-"))
     out.mkdir(parents=True, exist_ok=True)
-    print(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme, args.precision)}", flush=True)
+    machine = machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme, args.precision)
+    print(f"machine: {machine}", flush=True)
     peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else peer_available(env)
     print(f"peer: {peer_msg}" if peer_ok else f"peer skipped: {peer_msg}", flush=True)
     rows = []
@@ -546,7 +515,7 @@ def main(argv=None) -> int:
     text = table_text(rows)
     print()
     print(text)
-    (out / "table.txt").write_text(f"machine: {machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme, args.precision)}\n\n{text}\n")
+    (out / "table.txt").write_text(f"machine: {machine}\n\n{text}\n")
     (out / "table.md").write_text(table_markdown(rows) + "\n")
     with open(out / "table.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=[k for _, k, _ in COLUMNS])

@@ -122,11 +122,6 @@ class PardisoLU:
         self._call(33, bb, x)
         return x.astype(np.float64)
 
-    @property
-    def factor_nonzeros(self) -> int:
-        """Nonzeros of the factors (Pardiso's iparm(18))."""
-        return int(self.iparm[17])
-
     def __del__(self):
         if getattr(self, "_analysed", False):
             try:
@@ -152,7 +147,6 @@ class PardisoInverse(ngs.BaseMatrix):
         renumber = np.cumsum(self.free) - 1
         indptr = np.concatenate([[0], np.cumsum(np.bincount(renumber[row_of[keep]], minlength=int(self.free.sum())))])
         self.lu = PardisoLU(indptr, renumber[cols[keep]], precision)
-        self.precision = precision
         self.Update()
 
     def Update(self):
