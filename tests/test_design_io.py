@@ -73,7 +73,7 @@ def test_round_trip_awkward_values():
                          GrooveGroup("parallel", "top", 0.5, 0.15, gap=0.7, angle=math.radians(33.3))),
                 protocol=Protocol((Stage("swell", 100.0 / 7.0, t_d=5.5), Stage("deswell", 60.0)),
                                   switch_width=2.5),
-                mesh=MeshSettings(0.25, 0.05), name="awkward", min_wall=0.05)
+                mesh=MeshSettings(0.25, 0.05, 0.07, corner_segments=12), name="awkward", min_wall=0.05)
     assert from_dict(to_dict(d1)) == d1
     assert loads(dumps(d1)) == d1
     assert to_dict(d1)["grooves"][0]["region"] == {"xmin": "-30 mm"}      # infinite bounds left out

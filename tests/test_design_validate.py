@@ -299,6 +299,17 @@ def test_mesh_sizes_positive():
     assert one_problem(BASE + '\n[mesh]\nsize = "0 mm"') == "mesh.size: 0 mm must be positive"
 
 
+@pytest.mark.parametrize("value, problem", [
+    ("1", "mesh.corner_segments: 1 must be a whole number from 2 to 48 (segments of a rounded corner per 90 deg)"),
+    ("100", "mesh.corner_segments: 100 must be a whole number from 2 to 48 (segments of a rounded corner per 90 deg)"),
+    ("2.5", "mesh.corner_segments: expected a whole number, got 2.5"),
+    ('"6"', "mesh.corner_segments: expected a whole number, got '6'"),
+])
+def test_corner_segments_a_whole_number_in_range(value, problem):
+    assert one_problem(BASE + f"\n[mesh]\ncorner_segments = {value}") == problem
+    assert loads(BASE + "\n[mesh]\ncorner_segments = 12").mesh.corner_segments == 12
+
+
 def test_loading_raises_every_problem_once():
     text = BASE.replace('depth = "1 mm"', 'depth = "3 mm"\nwall_tilt = "60 deg"').replace('"600 s"', '"-1 s"')
     with pytest.raises(DesignError) as info:

@@ -15,35 +15,44 @@ from groovemorph.mesh import dof_count, layer_heights, mesh_2d, section_area
 L, W, T = 25.5, 5.0, 2.0
 
 
-def strip(*groups, half=False, name="strip", corner_radius=0.0):
+def strip(*groups, half=False, name="strip", corner_radius=0.0, corner_segments=None):
     """(sharp groove corners unless asked: the hand-computed areas below are for sharp ones)"""
     return Design(material=preset("pdms"), sheet=Sheet(Rectangle(L, W), T), grooves=tuple(groups),
-                  symmetry=Symmetry(x=half), name=name, mesh=MeshSettings(corner_radius=corner_radius))
+                  symmetry=Symmetry(x=half), name=name,
+                  mesh=MeshSettings(corner_radius=corner_radius, corner_segments=corner_segments))
 
 
-def movie_s2(half=False, tilt=0.0, corner_radius=0.0):
+def movie_s2(half=False, tilt=0.0, corner_radius=0.0, corner_segments=None):
     return strip(GrooveGroup("parallel", "top", 1.5, 1.0, gap=1.5, wall_tilt=tilt), half=half,
-                 corner_radius=corner_radius)
+                 corner_radius=corner_radius, corner_segments=corner_segments)
 
 
-@pytest.mark.parametrize("tilt_deg", [0.0, 15.0])
+@pytest.mark.parametrize("tilt_deg, segments", [(0.0, None), (15.0, None), (0.0, 3), (15.0, 12)])
 @pytest.mark.parametrize("half", [False, True])
-def test_rounded_corners_add_the_fillet_area(tilt_deg, half):
+def test_rounded_corners_add_the_fillet_area(tilt_deg, segments, half):
     """Reference: the sharp section's exact area plus, per groove-bottom corner of interior
-    angle theta (90 + tilt deg), the area between the corner and the 6-segment polyline arc of
-    radius r: r t - n r^2 sin(sweep / n) / 2 with t = r / tan(theta / 2), sweep = 180 deg - theta.
+    angle theta (90 + tilt deg), the area between the corner and the polyline arc of radius r
+    with s segments per 90 deg (mesh.corner_segments, default 6): n = ceil(s sweep / 90 deg)
+    segments, r t - n r^2 sin(sweep / n) / 2 with t = r / tan(theta / 2), sweep = 180 deg - theta.
     Tolerance 1e-9 (the polyline is meshed exactly)."""
     r = 0.1
     sharp = movie_s2(half=half, tilt=math.radians(tilt_deg))
-    rounded = movie_s2(half=half, tilt=math.radians(tilt_deg), corner_radius=r)
+    rounded = movie_s2(half=half, tilt=math.radians(tilt_deg), corner_radius=r, corner_segments=segments)
     theta = math.radians(90 + tilt_deg)
     sweep = math.pi - theta
-    n = max(2, math.ceil(sweep / (math.pi / 2) * 6 - 1e-9))
+    n = max(2, math.ceil(sweep / (math.pi / 2) * (segments or 6) - 1e-9))
     one = r * r / math.tan(theta / 2) - n * r * r * math.sin(sweep / n) / 2
     corners = 16 if not half else 8
     assert section_area(rounded) == pytest.approx(section_area(sharp) + corners * one, rel=1e-12)
     mesh = mesh_2d(rounded, size=0.5, min_size=1 / 64)
     assert ng.Integrate(ng.CoefficientFunction(1.0), mesh) == pytest.approx(section_area(rounded), rel=1e-9)
+    # each corner's polyline: n segments, so n - 1 vertices strictly inside its arc
+    centre = (1.5 + r, 1.0 + r) if tilt_deg == 0 else None
+    if centre is not None:
+        pts = np.array([v.point for v in mesh.vertices])
+        on_arc = np.abs(np.hypot(pts[:, 0] - centre[0], pts[:, 1] - centre[1]) - r) < 1e-9
+        inside = on_arc & (pts[:, 0] < centre[0] - 1e-9) & (pts[:, 1] < centre[1] - 1e-9)
+        assert int(inside.sum()) == n - 1
 
 
 def bnd_length(mesh, name=None):
@@ -179,3 +188,38 @@ def test_section_needs_beta_90_and_a_rectangle():
     partial = strip(GrooveGroup("parallel", "top", 1.5, 1.0, gap=1.5, region=Region(ymin=1.0)))
     with pytest.raises(DesignError, match="full width"):
         mesh_2d(partial)
+
+
+@pytest.mark.parametrize("key, mesh", [("corner_radius", MeshSettings(corner_radius=0.1)),
+                                       ("corner_segments", MeshSettings(corner_segments=12))])
+def test_rounded_corner_settings_are_refused_in_3d(key, mesh):
+    """3D meshes keep sharp corners: an explicit radius or segment count is an error there, not
+    silently ignored."""
+    import dataclasses
+
+    from groovemorph.solve.simulate import SolverSettings, build_mesh
+
+    with pytest.raises(DesignError, match=f"mesh.{key}: rounded groove corners are built in 2D sections only"):
+        build_mesh(dataclasses.replace(movie_s2(), mesh=mesh), SolverSettings(dim=3))
+
+
+def test_rounded_corner_centres_and_the_fold_hint():
+    """Reference: the Movie S2 grooves (w = g = 1.5 mm, depth 1 mm from the top of the 2 mm
+    sheet, the first groove from x = 1.5 to 3 mm) put the r = 0.1 mm arcs' centres at
+    (x0 + r, 1 + r) and (x0 + 1.5 - r, 1 + r): 16 corners, 8 in the half model. A failure on
+    such an arc gets the hint, one on the smooth face or with sharp corners none."""
+    from groovemorph.mesh.section2d import corner_fold_hint, rounded_corner_centres
+
+    r = 0.1
+    full, half = movie_s2(corner_radius=r), movie_s2(half=True, corner_radius=r)
+    centres = rounded_corner_centres(full)
+    assert len(centres) == 16 and len(rounded_corner_centres(half)) == 8
+    assert min(centres) == pytest.approx((1.5 + r, 1.0 + r), abs=1e-12)
+    assert (3.0 - r, 1.0 + r) == pytest.approx(sorted(centres)[1], abs=1e-12)
+    on_arc = (1.6 - r * math.cos(math.radians(37.5)), 1.1 - r * math.sin(math.radians(37.5)))
+    hint = corner_fold_hint(half, on_arc)
+    assert hint is not None and "rounded groove corner (radius 0.1 mm, 6 segments per 90 deg)" in hint
+    assert "mesh.corner_segments = 6" in hint
+    assert corner_fold_hint(half, (6.0, 0.0)) is None                 # the smooth bottom face
+    assert corner_fold_hint(movie_s2(half=True), on_arc) is None      # sharp corners
+    assert corner_fold_hint(half, None) is None

@@ -231,3 +231,27 @@ def test_half_model_measures_the_whole_strip():
     assert half.summary["dofs"] < 0.6 * full.summary["dofs"]
     on_half_times = np.interp(half.times, full.times, full.curvature)
     assert np.max(np.abs(half.curvature - on_half_times)) <= 0.01 * np.max(np.abs(full.curvature))
+
+
+def test_a_failure_at_a_rounded_corner_says_the_corner_folds(monkeypatch, tmp_path):
+    """A run that gives up on a rounded groove corner's arc (there: the fold of
+    docs/convergence.md, "Session 16", seen on 8, 16, 24 segments) says so and how to get past
+    it, in the result and in summary.json; the stepping itself is replaced by one that gives up
+    at once with the worst node on the first groove's left corner."""
+    from groovemorph.errors import ConvergenceError
+    from groovemorph.solve import simulate as simulate_mod
+    from groovemorph.solve.stepping import initial_state
+
+    def gives_up(problem, bc, end, settings, **kw):
+        st = initial_state(problem, bc)
+        yield st.t, st
+        raise ConvergenceError("solver gave up at t = 0 s: no convergence", time=0.0, reason="no convergence",
+                               point=np.array([1.521, 1.039]))
+
+    monkeypatch.setattr(simulate_mod, "run", gives_up)
+    d = dataclasses.replace(strip(corner_radius=0.1), symmetry=Symmetry(x=True))
+    res = simulate(d, SolverSettings(dim=2, size=0.5, min_size=1 / 16), out=tmp_path / "run")
+    assert res.summary["status"] == "failed"
+    assert "rounded groove corner (radius 0.1 mm, 6 segments per 90 deg)" in res.summary["error"]
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["error"] == res.summary["error"]
+    assert res.summary["corner_segments"] == 6 and res.summary["corner_radius_mm"] == 0.1

@@ -33,9 +33,12 @@ class MeshError(GroovemorphError):
 
 
 class ConvergenceError(GroovemorphError):
-    """The solver gave up. ``time`` is where, ``reason`` why; results up to ``time`` are kept."""
+    """The solver gave up. ``time`` is when, ``reason`` why; results up to ``time`` are kept.
+    ``point``: the reference coordinates [mm] of the node where the last Newton increment was
+    largest (None if not known)."""
 
-    def __init__(self, message, time=None, reason=None):
+    def __init__(self, message, time=None, reason=None, point=None):
         self.time = time
         self.reason = reason
+        self.point = point
         super().__init__(message)

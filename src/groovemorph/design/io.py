@@ -204,6 +204,8 @@ def to_dict(design: Design) -> dict:
            "symmetry": {"x": design.symmetry.x, "y": design.symmetry.y}}
     mesh = {k: fmt(getattr(design.mesh, k), "length") for k in ("size", "groove_size", "corner_radius")
             if getattr(design.mesh, k) is not None}
+    if design.mesh.corner_segments is not None:
+        mesh["corner_segments"] = design.mesh.corner_segments
     if mesh:
         out["mesh"] = mesh
     if not out["grooves"]:

@@ -149,6 +149,11 @@ class MeshSettings:
     #: re-entrant corner is a singularity of the swelling problem: the peak curvature keeps
     #: rising as the mesh is refined (docs/convergence.md); moulded grooves are rounded anyway.
     corner_radius: float | None = None
+    #: segments of the polyline of a rounded corner per 90 deg of turn (2D sections); None =
+    #: mesh.section2d.DEFAULT_CORNER_SEGMENTS (6). The peak curvature depends on it: refining the
+    #: arc lets the compressed corner fold, and the runs read +5 % (12) or fail there (8, 24)
+    #: (docs/convergence.md, "Session 16")
+    corner_segments: int | None = None
 
 
 @dataclass(frozen=True)

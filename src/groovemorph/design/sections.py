@@ -201,8 +201,9 @@ def read_mesh(r: Reader, t: dict | None) -> MeshSettings | None:
     if t is None:
         return MeshSettings()
     before = _count(r)
-    r.keys(t, ("size", "groove_size", "corner_radius"), "mesh")
+    r.keys(t, ("size", "groove_size", "corner_radius", "corner_segments"), "mesh")
     size = r.quantity(t, "size", "length", "mesh")
     gsize = r.quantity(t, "groove_size", "length", "mesh")
     radius = r.quantity(t, "corner_radius", "length", "mesh")
-    return None if _count(r) > before else MeshSettings(size, gsize, radius)
+    segments = r.integer(t, "corner_segments", "mesh")
+    return None if _count(r) > before else MeshSettings(size, gsize, radius, segments)

@@ -15,6 +15,9 @@ from .model import AnnulusSector, Design, GrooveGroup, Polygon, Rectangle
 from .shapes import circle_through, outline_polygon
 
 _AREA_EPS = 1e-9
+#: allowed segments of a rounded corner per 90 deg (mesh.corner_segments): 2 is the coarsest
+#: polyline that still rounds; beyond 48 the arc's segments are far below any layer height
+MIN_CORNER_SEGMENTS, MAX_CORNER_SEGMENTS = 2, 48
 
 
 def _mm(x):
@@ -294,6 +297,10 @@ def _mesh_and_symmetry(design, layout_ok, indices):
             if r >= cap:
                 out.append(f"mesh.corner_radius: {_mm(r)} does not fit grooves[{i}] (must be below half the "
                            f"groove bottom width and below the depth: {_mm(cap)})")
+    n = design.mesh.corner_segments
+    if n is not None and not (isinstance(n, int) and MIN_CORNER_SEGMENTS <= n <= MAX_CORNER_SEGMENTS):
+        out.append(f"mesh.corner_segments: {n!r} must be a whole number from {MIN_CORNER_SEGMENTS} to "
+                   f"{MAX_CORNER_SEGMENTS} (segments of a rounded corner per 90 deg)")
     sym = design.symmetry
     if not (sym.x or sym.y):
         return out

@@ -15,14 +15,17 @@ from dataclasses import dataclass
 
 from ..design.layout import footprint, grooves
 from ..design.model import Design, Rectangle
-from ..errors import DesignError, MeshError
+from ..errors import DesignError, GroovemorphError, MeshError
 from .geometry import EXPOSED, SYMMETRY_X
 
 _TOL = 1e-9
 #: radius of the rounded groove-bottom corners when the design does not say [mm]
 DEFAULT_CORNER_RADIUS = 0.1
-#: segments of a rounded corner per 90 deg of turn (a polyline: the meshed area stays exact)
-_SEGMENTS_PER_90 = 6
+#: segments of a rounded corner per 90 deg of turn when the design does not say
+#: (``mesh.corner_segments``; a polyline: the meshed area stays exact). Not a converged choice:
+#: on the Movie S2 strip 4 segments read -2 %, 12 read +5 % and 8 or 24 fail where the
+#: compressed corner folds (docs/convergence.md, "Session 16")
+DEFAULT_CORNER_SEGMENTS = 6
 
 
 @dataclass(frozen=True)
@@ -93,7 +96,7 @@ def section_area(design: Design) -> float:
     area = xmax * T
     for n in notches(design):
         area -= _trapezoid_area_in(n, max(0.0, n.x_clip[0]), min(xmax, n.x_clip[1]))
-    return area + _fillet_area(design, xmax)
+    return area + _fillet_area(design)
 
 
 def _trapezoid_area_in(n: Notch, a: float, b: float) -> float:
@@ -154,9 +157,17 @@ def corner_radius(design: Design) -> float:
     return min([DEFAULT_CORNER_RADIUS] + caps)
 
 
-def _fillet_geometry(a, v, c, r):
-    """Polyline fillet of radius r at corner v between neighbours a and c: (points replacing
-    v, area between the corner and the polyline [mm^2], tangent length t [mm])."""
+def corner_segments(design: Design) -> int:
+    """Segments per 90 deg of turn of the rounded corners' polylines: ``mesh.corner_segments``
+    if given, else DEFAULT_CORNER_SEGMENTS."""
+    n = design.mesh.corner_segments
+    return DEFAULT_CORNER_SEGMENTS if n is None else n
+
+
+def _fillet_geometry(a, v, c, r, segments_per_90=DEFAULT_CORNER_SEGMENTS):
+    """Polyline fillet of radius r at corner v between neighbours a and c, ``segments_per_90``
+    segments per 90 deg of turn (at least 2): (points replacing v, area between the corner and
+    the polyline [mm^2], tangent length t [mm], centre of the arc (x, z) [mm])."""
     ax, ay = a[0] - v[0], a[1] - v[1]
     cx, cy = c[0] - v[0], c[1] - v[1]
     la, lc = math.hypot(ax, ay), math.hypot(cx, cy)
@@ -170,13 +181,13 @@ def _fillet_geometry(a, v, c, r):
     ta = (v[0] + t * ux, v[1] + t * uy)
     tc = (v[0] + t * wx, v[1] + t * wy)
     sweep = math.pi - theta
-    n = max(2, math.ceil(sweep / (math.pi / 2) * _SEGMENTS_PER_90 - 1e-9))
+    n = max(2, math.ceil(sweep / (math.pi / 2) * segments_per_90 - 1e-9))
     a0 = math.atan2(ta[1] - oy, ta[0] - ox)
     a1 = math.atan2(tc[1] - oy, tc[0] - ox)
     d = (a1 - a0 + math.pi) % (2 * math.pi) - math.pi  # the short way round
     pts = [ta] + [(ox + r * math.cos(a0 + d * k / n), oy + r * math.sin(a0 + d * k / n)) for k in range(1, n)] + [tc]
     area = r * t - n * r * r * math.sin(sweep / n) / 2
-    return pts, area, t
+    return pts, area, t, (ox, oy)
 
 
 def _notch_tool_points(n: Notch, T: float, e: float):
@@ -191,8 +202,8 @@ def _notch_tool_points(n: Notch, T: float, e: float):
 
 def _rounded_corners(design: Design, n: Notch, pts, corners, r):
     """Indices of the bottom corners that get a fillet (clear of clips, the symmetry cut and
-    the ends by the tangent length) with their polyline fillets. ``design`` is sectionable
-    (its callers checked)."""
+    the ends by the tangent length) with (their polyline fillets, the area they add, the arc's
+    centre). ``design`` is sectionable (its callers checked)."""
     out = {}
     if r <= 0:
         return out
@@ -200,26 +211,59 @@ def _rounded_corners(design: Design, n: Notch, pts, corners, r):
     cuts = [0.0, length, *[c for c in n.x_clip if math.isfinite(c)]]
     if design.symmetry.x:
         cuts.append(length / 2)
+    segments = corner_segments(design)
     for i in corners:
         a, v, c = pts[i - 1], pts[i], pts[(i + 1) % len(pts)]
-        fpts, area, t = _fillet_geometry(a, v, c, r)
+        fpts, area, t, centre = _fillet_geometry(a, v, c, r, segments)
         if all(abs(v[0] - x) > t + 1e-9 for x in cuts):
-            out[i] = (fpts, area)
+            out[i] = (fpts, area, centre)
     return out
 
 
-def _fillet_area(design: Design, xmax: float) -> float:
-    """Solid area the rounded corners add to the section (kept part, x < xmax) [mm^2]."""
+def _kept_fillets(design: Design):
+    """(area, arc centre) of every rounded corner in the kept part of the section."""
     r = corner_radius(design)
     T = design.sheet.thickness
-    total = 0.0
+    o = check_sectionable(design)
+    xmax = o.length / 2 if design.symmetry.x else o.length
     for n in notches(design):
         pts, corners = _notch_tool_points(n, T, 0.5)
-        for i, (_, area) in _rounded_corners(design, n, pts, corners, r).items():
+        for i, (_, area, centre) in _rounded_corners(design, n, pts, corners, r).items():
             x = pts[i][0]
             if 0.0 < x < xmax and n.x_clip[0] < x < n.x_clip[1]:
-                total += area
-    return total
+                yield area, centre
+
+
+def _fillet_area(design: Design) -> float:
+    """Solid area the rounded corners add to the section (kept part) [mm^2]."""
+    return sum(area for area, _ in _kept_fillets(design))
+
+
+def rounded_corner_centres(design: Design) -> list[tuple[float, float]]:
+    """Centres (x, z) [mm] of the arcs of the section's rounded groove corners (kept part);
+    empty for sharp corners."""
+    return [centre for _, centre in _kept_fillets(design)]
+
+
+def corner_fold_hint(design: Design, point) -> str | None:
+    """A hint for a solver failure at ``point`` (x, z) [mm], or None: at a rounded groove
+    corner (within two radii of its arc's centre) the swollen corner folds as the groove closes,
+    and on finely resolved corners the quasi-static run cannot follow the fold
+    (docs/convergence.md, "Session 16")."""
+    if point is None:
+        return None
+    try:
+        r = corner_radius(design)
+        centres = rounded_corner_centres(design) if r > 0 else []
+    except GroovemorphError:   # not a sectionable design: no rounded corners
+        return None
+    x, z = float(point[0]), float(point[1])
+    if not any(math.hypot(x - cx, z - cz) <= 2 * r for cx, cz in centres):
+        return None
+    return (f"this is at a rounded groove corner (radius {r:g} mm, {corner_segments(design)} segments per 90 deg), "
+            "which folds as the groove closes; on finely resolved corners the run cannot follow the fold "
+            f"(docs/convergence.md, \"Session 16\"): mesh.corner_segments = {DEFAULT_CORNER_SEGMENTS} (the default) "
+            "or fewer, or a larger mesh.corner_radius, runs through")
 
 
 def build_section(design: Design):

@@ -540,6 +540,21 @@ class GelProblem:
     def vertex_points(self) -> np.ndarray:
         return np.array([v.point for v in self.mesh.vertices])
 
+    def _dof_node(self, dof: int):
+        """("vertex" or "edge midpoint", reference coordinates [mm]) of the node that carries
+        ``dof``; (None, None) for a dof of neither."""
+        pts = self.vertex_points()
+        for kind, nodes in (("vertex", self.mesh.vertices), ("edge midpoint", self.mesh.edges)):
+            for node in nodes:
+                if dof in self.X.GetDofNrs(node):
+                    return kind, pts[[v.nr for v in node.vertices]].mean(axis=0)
+        return None, None
+
+    def dof_point(self, dof: int) -> np.ndarray | None:
+        """Reference coordinates [mm] of the vertex or edge midpoint that carries ``dof`` (None
+        for a dof of neither)."""
+        return self._dof_node(dof)[1]
+
     def describe_dof(self, dof: int) -> str:
         """The field and place of a dof, for messages ("w (solvent content) at the vertex (0, 1) mm")."""
         ranges = [("u", self.range_u), ("mu~ (chemical potential)", self.range_mu),
@@ -553,13 +568,10 @@ class GelProblem:
             per_comp = (self.range_u.stop - self.range_u.start) // self.dim
             axes = ("r", "z") if self.axisymmetric else ("x", "y", "z")
             name = f"u_{axes[(dof - self.range_u.start) // per_comp]} (displacement)"
-        pts = self.vertex_points()
-        for kind, nodes in (("vertex", self.mesh.vertices), ("edge midpoint", self.mesh.edges)):
-            for node in nodes:
-                if dof in self.X.GetDofNrs(node):
-                    where = pts[[v.nr for v in node.vertices]].mean(axis=0) if kind != "vertex" else pts[node.nr]
-                    return f"{name} at the {kind} ({', '.join(f'{c:.4g}' for c in where)}) mm"
-        return name
+        kind, where = self._dof_node(dof)
+        if kind is None:
+            return name
+        return f"{name} at the {kind} ({', '.join(f'{c:.4g}' for c in where)}) mm"
 
 
 class _DifferencedJacobian(ngs.BaseMatrix):

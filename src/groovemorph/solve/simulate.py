@@ -68,9 +68,10 @@ def build_mesh(design: Design, settings: SolverSettings):
 
     if settings.dim == 2:
         return meshing.mesh_2d(design, size=settings.size, min_size=settings.min_size)
-    if design.mesh.corner_radius:
-        raise DesignError("mesh.corner_radius: rounded groove corners are built in 2D sections only; "
-                          "remove it (3D meshes keep sharp corners) or use --dim 2")
+    for key in ("corner_radius", "corner_segments"):
+        if getattr(design.mesh, key):
+            raise DesignError(f"mesh.{key}: rounded groove corners are built in 2D sections only; "
+                              "remove it (3D meshes keep sharp corners) or use --dim 2")
     return meshing.mesh_3d(design, size=settings.size)
 
 
@@ -202,6 +203,9 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
                 bar.set_postfix_str(f"dt={st.dt:.3g}s newton={st.newton_iterations} kappa={k:.4f}/mm")
     except ConvergenceError as exc:
         status, error = "failed", str(exc)
+        hint = _failure_hint(design, problem.dim, exc)
+        if hint:
+            error += "; " + hint
         if writer is not None and recent[0] is not None:
             writer(recent[0].t, recent[0], force=True)
     finally:
@@ -215,6 +219,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         **log.measures(),
         "dofs": problem.ndof, "vertices": mesh.nv, "elements": mesh.ne,
         "corner_radius_mm": _corner_radius(design, problem.dim),
+        "corner_segments": _corner_segments(design, problem.dim),
         "steps": state.step if state else 0,
         "newton_iterations": state.total_newton_iterations if state else 0,
         "chord_iterations": state.total_chord_iterations if state else 0,
@@ -250,6 +255,26 @@ def _corner_radius(design, dim):
     except GroovemorphError:  # a 2D mesh given by the caller, not a section of the design
         return None
     return corner_radius(design)
+
+
+def _failure_hint(design, dim, exc) -> str | None:
+    """What the place of a solver failure suggests (2D sections: a rounded groove corner that
+    folds, mesh.section2d.corner_fold_hint), or None."""
+    if dim != 2 or getattr(exc, "point", None) is None:
+        return None
+    from ..mesh.section2d import corner_fold_hint
+
+    return corner_fold_hint(design, exc.point)
+
+
+def _corner_segments(design, dim):
+    """Segments per 90 deg of the rounded corners' polylines (None: no rounded corners)."""
+    radius = _corner_radius(design, dim)
+    if not radius:
+        return None
+    from ..mesh.section2d import corner_segments
+
+    return corner_segments(design)
 
 
 def _design_dict(design):

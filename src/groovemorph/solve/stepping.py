@@ -221,11 +221,13 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
             if dt < settings.dt_min or attempts > settings.max_rejections:
                 reason = rep.reason if not rep.converged else f"local error {err:.3g} x tolerance"
                 describe = getattr(problem, "describe_dof", None)
+                point = None
                 if not rep.converged and rep.worst_dof >= 0 and describe is not None:
                     reason += f"; the last Newton increment was largest in {describe(rep.worst_dof)}"
+                    point = problem.dof_point(rep.worst_dof)
                 raise ConvergenceError(
                     f"solver gave up at t = {state.t:.6g} s trying to reach {t_new:.6g} s "
-                    f"(step {dt:.3g} s, {attempts} attempts): {reason}", time=state.t, reason=reason)
+                    f"(step {dt:.3g} s, {attempts} attempts): {reason}", time=state.t, reason=reason, point=point)
         # next step size from the error estimate (grow at most grow_max)
         grow = settings.grow_max if err == 0.0 else min(settings.grow_max, _step_factor(err, order))
         if rep.iterations > 6:

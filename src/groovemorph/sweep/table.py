@@ -13,7 +13,7 @@ from pathlib import Path
 #: summary.json scalars, always present as columns (None/NaN for failed cases)
 MEASURES = ("peak_curvature_per_mm", "time_of_peak_s", "final_curvature_per_mm",
             "peak_curvature_fit_per_mm", "time_of_peak_fit_s", "min_curvature_per_mm", "time_of_min_s",
-            "dim", "dofs", "vertices", "elements", "corner_radius_mm", "steps", "newton_iterations", "chord_iterations",
+            "dim", "dofs", "vertices", "elements", "corner_radius_mm", "corner_segments", "steps", "newton_iterations", "chord_iterations",
             "rejected_steps",
             "factorizations", "krylov_iterations", "jacobian_assemblies", "precision_fallbacks",
             "end_time_s", "reached_time_s")
