@@ -261,9 +261,9 @@ def corner_fold_hint(design: Design, point) -> str | None:
     if not any(math.hypot(x - cx, z - cz) <= 2 * r for cx, cz in centres):
         return None
     return (f"this is at a rounded groove corner (radius {r:g} mm, {corner_segments(design)} segments per 90 deg), "
-            "which folds as the groove closes; on finely resolved corners the run cannot follow the fold "
-            f"(docs/convergence.md, \"Session 16\"): mesh.corner_segments = {DEFAULT_CORNER_SEGMENTS} (the default) "
-            "or fewer, or a larger mesh.corner_radius, runs through")
+            "which folds as the groove closes, and on finely resolved corners the run cannot follow the fold "
+            f"(docs/convergence.md, \"Session 16\"); fewer mesh.corner_segments (the default {DEFAULT_CORNER_SEGMENTS} "
+            "ran through there) or a larger mesh.corner_radius make the fold blunter")
 
 
 def build_section(design: Design):

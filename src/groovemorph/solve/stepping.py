@@ -224,7 +224,8 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
                 point = None
                 if not rep.converged and rep.worst_dof >= 0 and describe is not None:
                     reason += f"; the last Newton increment was largest in {describe(rep.worst_dof)}"
-                    point = problem.dof_point(rep.worst_dof)
+                    where = getattr(problem, "dof_point", None)
+                    point = where(rep.worst_dof) if where is not None else None
                 raise ConvergenceError(
                     f"solver gave up at t = {state.t:.6g} s trying to reach {t_new:.6g} s "
                     f"(step {dt:.3g} s, {attempts} attempts): {reason}", time=state.t, reason=reason, point=point)
