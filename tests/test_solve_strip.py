@@ -255,3 +255,22 @@ def test_a_failure_at_a_rounded_corner_says_the_corner_folds(monkeypatch, tmp_pa
     assert "rounded groove corner (radius 0.1 mm, 6 segments per 90 deg)" in res.summary["error"]
     assert json.loads((tmp_path / "run" / "summary.json").read_text())["error"] == res.summary["error"]
     assert res.summary["corner_segments"] == 6 and res.summary["corner_radius_mm"] == 0.1
+
+
+def test_dof_point_names_vertices_and_edge_midpoints():
+    """Reference: the mesh's own vertex coordinates and the mean of an edge's two ends -- where a
+    failed solve's message and the corner-fold hint place the largest increment."""
+    import ngsolve as ngs
+
+    d = strip()
+    p = GelProblem(build_mesh(d, COARSE), d.material)
+    pts = p.vertex_points()
+    v = next(iter(p.mesh.vertices))
+    w_dof = [k for k in p.X.GetDofNrs(v) if p.range_w.start <= k < p.range_w.stop][0]
+    assert np.allclose(p.dof_point(w_dof), pts[v.nr], atol=0)
+    assert p.describe_dof(w_dof).startswith("w (solvent content) at the vertex")
+    e = next(iter(p.mesh.edges))
+    u_dof = [k for k in p.X.GetDofNrs(e) if p.range_u.start <= k < p.range_u.stop][0]
+    ends = [vertex.nr for vertex in e.vertices]
+    assert np.allclose(p.dof_point(u_dof), pts[ends].mean(axis=0), atol=1e-15)
+    assert "at the edge midpoint" in p.describe_dof(u_dof)

@@ -547,7 +547,8 @@ class GelProblem:
         for kind, nodes in (("vertex", self.mesh.vertices), ("edge midpoint", self.mesh.edges)):
             for node in nodes:
                 if dof in self.X.GetDofNrs(node):
-                    return kind, pts[[v.nr for v in node.vertices]].mean(axis=0)
+                    where = pts[node.nr] if kind == "vertex" else pts[[v.nr for v in node.vertices]].mean(axis=0)
+                    return kind, where
         return None, None
 
     def dof_point(self, dof: int) -> np.ndarray | None:
