@@ -257,7 +257,7 @@ def test_a_failure_at_a_rounded_corner_says_the_corner_folds(monkeypatch, tmp_pa
     assert res.summary["corner_segments"] == 6 and res.summary["corner_radius_mm"] == 0.1
 
 
-def test_dof_point_names_vertices_and_edge_midpoints():
+def test_locate_dof_names_vertices_and_edge_midpoints():
     """Reference: the mesh's own vertex coordinates and the mean of an edge's two ends -- where a
     failed solve's message and the corner-fold hint place the largest increment."""
     import ngsolve as ngs
@@ -267,10 +267,10 @@ def test_dof_point_names_vertices_and_edge_midpoints():
     pts = p.vertex_points()
     v = next(iter(p.mesh.vertices))
     w_dof = [k for k in p.X.GetDofNrs(v) if p.range_w.start <= k < p.range_w.stop][0]
-    assert np.allclose(p.dof_point(w_dof), pts[v.nr], atol=0)
-    assert p.describe_dof(w_dof).startswith("w (solvent content) at the vertex")
+    assert np.allclose(p.locate_dof(w_dof)[1], pts[v.nr], atol=0)
+    assert p.locate_dof(w_dof)[0].startswith("w (solvent content) at the vertex")
     e = next(iter(p.mesh.edges))
     u_dof = [k for k in p.X.GetDofNrs(e) if p.range_u.start <= k < p.range_u.stop][0]
     ends = [vertex.nr for vertex in e.vertices]
-    assert np.allclose(p.dof_point(u_dof), pts[ends].mean(axis=0), atol=1e-15)
-    assert "at the edge midpoint" in p.describe_dof(u_dof)
+    assert np.allclose(p.locate_dof(u_dof)[1], pts[ends].mean(axis=0), atol=1e-15)
+    assert "at the edge midpoint" in p.locate_dof(u_dof)[0]

@@ -101,7 +101,7 @@ class NewtonReport:
     #: in ``iterations`` (which count Jacobians assembled and factorized or GMRES-solved)
     chord_iterations: int = 0
     #: the free dof with the largest scaled increment of the last full Newton step (-1: none):
-    #: where a failed Newton did not settle (GelProblem.describe_dof names it)
+    #: where a failed Newton did not settle (GelProblem.locate_dof names it)
     worst_dof: int = -1
 
 

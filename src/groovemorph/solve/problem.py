@@ -540,39 +540,28 @@ class GelProblem:
     def vertex_points(self) -> np.ndarray:
         return np.array([v.point for v in self.mesh.vertices])
 
-    def _dof_node(self, dof: int):
-        """("vertex" or "edge midpoint", reference coordinates [mm]) of the node that carries
-        ``dof``; (None, None) for a dof of neither."""
-        pts = self.vertex_points()
-        for kind, nodes in (("vertex", self.mesh.vertices), ("edge midpoint", self.mesh.edges)):
-            for node in nodes:
-                if dof in self.X.GetDofNrs(node):
-                    where = pts[node.nr] if kind == "vertex" else pts[[v.nr for v in node.vertices]].mean(axis=0)
-                    return kind, where
-        return None, None
-
-    def dof_point(self, dof: int) -> np.ndarray | None:
-        """Reference coordinates [mm] of the vertex or edge midpoint that carries ``dof`` (None
-        for a dof of neither)."""
-        return self._dof_node(dof)[1]
-
-    def describe_dof(self, dof: int) -> str:
-        """The field and place of a dof, for messages ("w (solvent content) at the vertex (0, 1) mm")."""
+    def locate_dof(self, dof: int) -> tuple[str, np.ndarray | None]:
+        """The field and place of a dof, for messages ("w (solvent content) at the vertex (0, 1)
+        mm"), and the reference coordinates [mm] of the vertex or edge midpoint that carries it
+        (None for a dof of neither): one scan of the mesh's nodes for both."""
         ranges = [("u", self.range_u), ("mu~ (chemical potential)", self.range_mu),
                   ("w (solvent content)", self.range_w)]
         if self.range_p is not None:
             ranges.append(("p (pressure)", self.range_p))
         name = next((n for n, r in ranges if r.start <= dof < r.stop), None)
         if name is None:
-            return f"dof {dof}"
+            return f"dof {dof}", None
         if name == "u":
             per_comp = (self.range_u.stop - self.range_u.start) // self.dim
             axes = ("r", "z") if self.axisymmetric else ("x", "y", "z")
             name = f"u_{axes[(dof - self.range_u.start) // per_comp]} (displacement)"
-        kind, where = self._dof_node(dof)
-        if kind is None:
-            return name
-        return f"{name} at the {kind} ({', '.join(f'{c:.4g}' for c in where)}) mm"
+        pts = self.vertex_points()
+        for kind, nodes in (("vertex", self.mesh.vertices), ("edge midpoint", self.mesh.edges)):
+            for node in nodes:
+                if dof in self.X.GetDofNrs(node):
+                    where = pts[node.nr] if kind == "vertex" else pts[[v.nr for v in node.vertices]].mean(axis=0)
+                    return f"{name} at the {kind} ({', '.join(f'{c:.4g}' for c in where)}) mm", where
+        return name, None
 
 
 class _DifferencedJacobian(ngs.BaseMatrix):

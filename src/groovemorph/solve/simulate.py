@@ -214,12 +214,15 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     state = recent[0]
     if out is not None and state is not None and status == "ok":
         ckpt.save(out, recent, log.rows, problem.ndof, writer.frames)
+    from ..mesh.section2d import corner_segments
+
+    radius = _corner_radius(design, problem.dim)   # None or 0: no rounded corners to segment
     summary = {
         "status": status, "error": error, "dim": problem.dim,
         **log.measures(),
         "dofs": problem.ndof, "vertices": mesh.nv, "elements": mesh.ne,
-        "corner_radius_mm": _corner_radius(design, problem.dim),
-        "corner_segments": _corner_segments(design, problem.dim),
+        "corner_radius_mm": radius,
+        "corner_segments": corner_segments(design) if radius else None,
         "steps": state.step if state else 0,
         "newton_iterations": state.total_newton_iterations if state else 0,
         "chord_iterations": state.total_chord_iterations if state else 0,
@@ -265,16 +268,6 @@ def _failure_hint(design, dim, exc) -> str | None:
     from ..mesh.section2d import corner_fold_hint
 
     return corner_fold_hint(design, exc.point)
-
-
-def _corner_segments(design, dim):
-    """Segments per 90 deg of the rounded corners' polylines (None: no rounded corners)."""
-    radius = _corner_radius(design, dim)
-    if not radius:
-        return None
-    from ..mesh.section2d import corner_segments
-
-    return corner_segments(design)
 
 
 def _design_dict(design):

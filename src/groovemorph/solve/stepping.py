@@ -220,12 +220,11 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
                 stabilized = True
             if dt < settings.dt_min or attempts > settings.max_rejections:
                 reason = rep.reason if not rep.converged else f"local error {err:.3g} x tolerance"
-                describe = getattr(problem, "describe_dof", None)
+                locate = getattr(problem, "locate_dof", None)
                 point = None
-                if not rep.converged and rep.worst_dof >= 0 and describe is not None:
-                    reason += f"; the last Newton increment was largest in {describe(rep.worst_dof)}"
-                    where = getattr(problem, "dof_point", None)
-                    point = where(rep.worst_dof) if where is not None else None
+                if not rep.converged and rep.worst_dof >= 0 and locate is not None:
+                    where, point = locate(rep.worst_dof)
+                    reason += f"; the last Newton increment was largest in {where}"
                 raise ConvergenceError(
                     f"solver gave up at t = {state.t:.6g} s trying to reach {t_new:.6g} s "
                     f"(step {dt:.3g} s, {attempts} attempts): {reason}", time=state.t, reason=reason, point=point)
