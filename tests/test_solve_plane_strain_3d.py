@@ -25,7 +25,7 @@ def test_plane_strain_section_equals_constrained_prism_slab():
     # the cross-check is of the 3D code path, not of the corners)
     d = dataclasses.replace(d, mesh=dataclasses.replace(d.mesh, corner_radius=0.0))
     mesh2 = mesh_2d(d, size=0.5, min_size=0.5)
-    mesh3 = extrude_section(mesh2, width=0.5, end_name="symmetry_y")
+    mesh3 = extrude_section(mesh2, 0.5, ("symmetry_y", "symmetry_y"))
     # one time scheme for both: the default "auto" takes Euler in 2D and BDF2 in 3D, whose
     # histories differ by 4e-3 of the peak (time-discretization error, measured)
     step = StepSettings(scheme="euler")
