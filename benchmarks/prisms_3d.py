@@ -74,12 +74,9 @@ def build(design, kind: str, sizes, sides: str = "exposed"):
 def line_curvature(p, u, y, half_length):
     """End-tangent curvature [1/mm] of the deformed bottom-face line at reference y, mirrored
     about x = L/2 (vertex polyline)."""
-    from groovemorph.analysis.curvature import end_tangent_curvature, mirrored_outline
+    from groovemorph.analysis.curvature import bottom_outline, end_tangent_curvature, mirrored_outline
 
-    tol = 1e-6
-    sel = np.flatnonzero((np.abs(p[:, 2]) < tol) & (np.abs(p[:, 1] - y) < tol))
-    sel = sel[np.argsort(p[sel, 0])]
-    q = p[sel] + u[sel]
+    q = bottom_outline(p, u, line_y=y)
     return end_tangent_curvature(mirrored_outline(q[:, [0, 2]], half_length), +1)
 
 
