@@ -24,13 +24,12 @@ from .mesh2d import layer_heights
 def width_layers(width: float, min_size: float, size: float, growth: float = 1.35,
                  graded=(True, True)) -> np.ndarray:
     """y levels 0 = y_0 < ... < y_n = ``width`` [mm]: layer heights min_size * growth**k from
-    each end marked in ``graded`` (an exposed face) while below ``size``, then a uniform
-    division of the rest into layers of at most ``size``."""
-    ends = [layer_heights(min_size, size, growth, width / (2 * sum(graded)) if any(graded) else 0.0)
-            if g else [] for g in graded]
-    lo, hi = ends
+    each end marked in ``graded`` (an exposed face) while below ``size`` and within half of the
+    end's share of the width, then a uniform division of the rest into layers of at most ``size``."""
+    share = width / (2 * max(1, sum(graded)))
+    lo, hi = [layer_heights(min_size, size, growth, share) if g else [] for g in graded]
     rest = width - sum(lo) - sum(hi)
-    k = max(1, int(np.ceil(rest / size - 1e-9)))
+    k = int(np.ceil(rest / size - 1e-9)) if rest > 1e-12 * width else 0
     steps = list(lo) + [rest / k] * k + list(reversed(hi))
     return np.concatenate([[0.0], np.cumsum(steps)]) * (width / sum(steps))
 
