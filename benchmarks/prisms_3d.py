@@ -10,7 +10,8 @@ and the end-tangent curvature of two lines of the deformed bottom face at END: i
 y = 0 (the measurement line, vertex polyline) and its centre line y = W/2; and how far the
 edge sinks below the centre across the width at x = L/2 (the transverse bending the plane
 section cannot show). Prism rows also run the 2D plane-strain section they were extruded from,
-on the same section mesh and the same time scheme ("2D peak"): 3D against 2D, like with like.
+on the same section mesh and the same time scheme, in plane strain ("2D peak") and with a free
+width (generalized plane strain, Discretization.width = "free"): 3D against 2D, like with like.
 
     /work/venv/bin/python benchmarks/prisms_3d.py [--end 130] [--only tet-h0.5,prism-0.5]
         [--corners sharp|rounded] [--sides exposed|sealed] [--json out.jsonl]
@@ -96,8 +97,12 @@ def run_case(name, kind, sizes, end, rounded, sides="exposed"):
                steps=s["steps"], newton=s["newton_iterations"], wall_s=wall,
                peak=float(np.max(r.curvature)), ok=r.ok, error=s.get("error"))
     if mesh2 is not None:
-        r2 = simulate(section_of(d), SolverSettings(dim=2, stepping=scheme), mesh=mesh2)
-        row["peak_2d"] = float(np.max(r2.curvature))
+        from groovemorph.solve.problem import Discretization
+
+        for key, width in (("peak_2d", "plane_strain"), ("peak_2d_free", "free")):
+            r2 = simulate(section_of(d), SolverSettings(dim=2, stepping=scheme, discretization=Discretization(width=width)),
+                          mesh=mesh2)
+            row[key] = float(np.max(r2.curvature))
     if r.final_state is not None:
         p = r.problem.vertex_points()
         u = r.problem.split(r.final_state.x)[0]
@@ -112,13 +117,13 @@ def run_case(name, kind, sizes, end, rounded, sides="exposed"):
 
 
 def table(rows) -> str:
-    head = ["case", "DOFs", "steps", "Newton its", "wall [s]", "peak kappa [1/mm]", "2D peak", "edge line",
+    head = ["case", "DOFs", "steps", "Newton its", "wall [s]", "peak kappa [1/mm]", "2D peak", "2D free width", "edge line",
             "centre line", "edge drop [mm]", "note"]
     out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         note = "ok" if r["ok"] else f"gave up at {r.get('t_end', float('nan')):.1f} s"
         out.append(f"| {r['case']} | {r['dofs']:,} | {r['steps']} | {r['newton']} | {r['wall_s']:.1f} | "
-                   f"{r['peak']:.4f} | {r.get('peak_2d', float('nan')):.4f} | {r.get('edge_line', float('nan')):.4f} | {r.get('centre_line', float('nan')):.4f} | "
+                   f"{r['peak']:.4f} | {r.get('peak_2d', float('nan')):.4f} | {r.get('peak_2d_free', float('nan')):.4f} | {r.get('edge_line', float('nan')):.4f} | {r.get('centre_line', float('nan')):.4f} | "
                    f"{r.get('edge_drop_mm', float('nan')):.3f} | {note} |")
     return "\n".join(out)
 

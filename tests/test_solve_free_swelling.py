@@ -102,3 +102,44 @@ def test_full_ring_swells_freely():
     w, _, vt = np.linalg.svd(b.T @ a)
     rot = w @ vt  # best rotation a -> b: the supports may shift and turn the ring rigidly
     assert np.abs(a @ rot.T - b).max() < 1e-6 * eq.stretch * 5.0
+
+
+def test_free_width_section_reaches_the_3d_free_swelling_equilibrium():
+    """Generalized plane strain (Discretization.width = "free"): a 2D square section, every edge
+    exposed, swells like a free 3D block -- reference the analytic free swelling (J^s and the
+    stretch lambda, in plane and across the width: F33 = 1 + e = lambda, k = 0), 1e-6 relative;
+    plane strain (the default) instead holds F33 = 1 and swells more in plane (checked to exceed
+    lambda by more than 5 %)."""
+    from netgen.occ import WorkPlane
+
+    face = WorkPlane().Rectangle(1, 1).Face()
+    face.edges.name = "exposed"
+    mesh = ngs.Mesh(OCCGeometry(face, dim=2).GenerateMesh(maxh=0.5))
+    mat = PRESETS["pdms"]
+    end = 2e5
+    bc = boundary_potential(mat, Protocol((Stage("swell", end),)))
+    eq = free_swelling(mat)
+    stretch = {}
+    for width in ("free", "plane_strain"):
+        prob = GelProblem(mesh, mat, Discretization(width=width))
+        for _, st in run(prob, bc, end, StepSettings(dt_max=end / 10), thickness=1.0):
+            pass
+        u, _, _ = prob.split(st.x)
+        stretch[width] = np.ptp(prob.vertex_points() + u, axis=0)
+        if width == "free":
+            assert np.abs(prob.swelling_ratio(st.x) / eq.swelling_ratio - 1).max() < 1e-6
+            assert np.abs(stretch[width] / eq.stretch - 1).max() < 1e-6
+            e, k = st.x[prob.range_width.start:prob.range_width.stop]
+            assert abs((1 + e) / eq.stretch - 1) < 1e-6 and abs(k) < 1e-6
+    assert np.all(stretch["plane_strain"] / eq.stretch - 1 > 0.05)
+
+
+@pytest.mark.parametrize("kw,match", [(dict(width="sideways"), "expected one of"),
+                                      (dict(width="free", mixed=True), "2D plane sections")])
+def test_free_width_refuses_what_it_cannot_do(cube, kw, match):
+    """Bad settings get a clear error: an unknown width; free width with the mixed pressure; on a
+    3D mesh (the cube)."""
+    from groovemorph.errors import GroovemorphError
+
+    with pytest.raises(GroovemorphError, match=match):
+        GelProblem(cube, PRESETS["pdms"], Discretization(**kw))

@@ -157,6 +157,23 @@ def test_cli_simulate_writes_results_folder(tmp_path, capsys):
     _assert_analyze_reproduces_curvature_csv(out, capsys)
 
 
+def test_cli_simulate_free_width(tmp_path, capsys):
+    """simulate --width free (generalized plane strain) stores the choice in summary.json and its
+    frames analyze like the solver's own measure (cross-check to 1e-9 /mm); --dim 3 --width free
+    is refused with one line (rc 2), not a traceback."""
+    out = tmp_path / "free"
+    rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
+               "--end", "30s", "--quiet", "--width", "free"])
+    assert rc == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "ok" and s["solver"]["discretization"]["width"] == "free"
+    _assert_analyze_reproduces_curvature_csv(out, capsys)
+    capsys.readouterr()
+    rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(tmp_path / "x"), "--dim", "3",
+               "--width", "free", "--end", "1s", "--quiet"])
+    assert rc == 2 and "2D plane sections" in capsys.readouterr().err
+
+
 def _assert_analyze_reproduces_curvature_csv(out, capsys):
     """Cross-check: ``analyze`` measures the outline from the quadratic VTU frames (vertices
     and edge midpoints, the P2 field sampled densely), the solver from its own state: the two

@@ -20,6 +20,10 @@ def add_args(p):
                    help="time integration of the fluid balance: bdf2 (second order, variable steps), euler "
                         "(backward Euler) or auto (default: bdf2 in 3D, where it takes half the steps, euler in "
                         "2D, where it is 2-26 %% cheaper; docs/model.md)")
+    p.add_argument("--width", choices=("plane-strain", "free"), default="plane-strain",
+                   help="what a 2D section assumes across the width: plane strain (default: held, F33 = 1) or "
+                        "free (generalized plane strain: it swells and bends across the width like a free strip; "
+                        "docs/model.md)")
     add_run_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print summary.json")
@@ -34,5 +38,6 @@ def run(args) -> int:
     design = load(args.design)
     result = run_design(design, args.out, dim=args.dim, size=args.size, min_size=args.min_size,
                         end=args.end, resume=args.resume, quiet=args.quiet,
-                        stepping=StepSettings(scheme=args.time_scheme), **run_options(args))
+                        stepping=StepSettings(scheme=args.time_scheme), width=args.width.replace("-", "_"),
+                        **run_options(args))
     return report(result, as_json=args.json)

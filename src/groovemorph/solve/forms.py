@@ -83,7 +83,7 @@ def swelling_ratio(material: Material, w):
 def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compile_cf: bool = False,
               axisymmetric: bool = False, lumped_coupling: bool = True, mixed: bool = False,
               damping=None, closed_form: bool = True, quadrature_degree: int | None = None,
-              history=None):
+              history=None, free_width: bool = False):
     """The nonlinear BilinearForm of one implicit step (residual + exact linearization).
 
     ``history``: (gf_old2, c0, c2) -- the level before ``gf_old`` and the two rate coefficients
@@ -102,20 +102,36 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
     while the constraint J ~ J^s is enforced only at the P1 nodes, which frees the P2 u from
     volumetric locking (K/G = 100).
 
+    ``free_width``: generalized plane strain of a 2D section (Discretization.width = "free"):
+    two more unknowns, e and k (NumberSpaces, last in X), give the stretch across the width
+    F33 = 1 + e + k (z - z_c) (z_c the mid-thickness), so the section swells and bends across
+    the width like a free strip instead of being held at F33 = 1; their equations are zero net
+    force and moment across the width, int P33 (de + dk (z - z_c)) = 0. P and mu~ then come
+    from the symbolic differentiation of psi with F33 in I1 and J, as the axisymmetric hoop.
+
     ``damping`` [MPa s/mm^2] (a number or an ngs.Parameter): viscous stabilization of the
     quasi-static mechanics, a force damping * (u - u_n)/dt per volume (the "stabilize" of
     commercial codes): it carries the solver through points where the equilibrium Jacobian is
     singular and vanishes at rest."""
     mesh = X.mesh
+    if free_width and (mixed or axisymmetric or dim != 2):
+        raise ValueError("free_width is a 2D plane section's option, without mixed pressure")
     if mixed:
         (u, mu, w, p), (v, q, r, s) = X.TnT()
+    elif free_width:
+        (u, mu, w, e, k), (v, q, r, de, dk) = X.TnT()
+        zs = [pt[1] for pt in (vx.point for vx in mesh.vertices)]
+        across = ngs.y - 0.5 * (min(zs) + max(zs))        # z - z_c (the section is (x, z) = (x, y))
+        width_stretch = 1.0 + e + k * across
     else:
         (u, mu, w), (v, q, r) = X.TnT()
     u_old, w_old = gf_old.components[0], gf_old.components[2]
     F, _, J = kinematics(u, dim)
     js = swelling_ratio(material, w)
     weight = lumped_weight = 1.0
-    if closed_form and not (axisymmetric or mixed):
+    if free_width:
+        P, mu_mix, mu_el, extra = _differentiated(material, F, js, dim, mesh, u, False, None, width_stretch)
+    elif closed_form and not (axisymmetric or mixed):
         P = piola_from(material, F, ngs.Inv(F).trans, J, js, log=ngs.log)
         mu_mix = mixing_potential(material, js, log=ngs.log)            # Eq. 5, two parts
         mu_el = elastic_potential(material, J, js, log=ngs.log)
@@ -163,14 +179,17 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
         a += c(-mu_el * r * weight) * dxg
     if damping is not None:
         a += c(damping / dt * ngs.InnerProduct(u - u_old, v) * weight, real=False) * dxg
+    if free_width:  # zero net force and moment across the width (Gauss points)
+        a += c(extra["width_stress"] * (de + dk * across)) * dxg
     if mixed:  # p = K ln J^e, weakly (Gauss points)
         a += c(extra["pressure_equation"] * s * weight) * dxg
     return a
 
 
-def _differentiated(material, F, js, dim, mesh, u, axisymmetric, p):
-    """P, the mixing and elastic parts of mu~ (and what the axisymmetric/mixed terms need) by
-    NGSolve's symbolic differentiation of psi (physics.gel) with respect to F and J^s."""
+def _differentiated(material, F, js, dim, mesh, u, axisymmetric, p, width_stretch=None):
+    """P, the mixing and elastic parts of mu~ (and what the axisymmetric/mixed/free-width terms
+    need) by NGSolve's symbolic differentiation of psi (physics.gel) with respect to F and J^s
+    (and the out-of-plane stretch: the hoop F_thth, or ``width_stretch`` F33)."""
     Fv = F.MakeVariable()
     jsv = js.MakeVariable()
     extra = {}
@@ -185,6 +204,10 @@ def _differentiated(material, F, js, dim, mesh, u, axisymmetric, p):
         centroid_r = ngs.GridFunction(ngs.L2(mesh, order=0))
         centroid_r.Set(ngs.x)
         extra.update(weight=radius, lumped_weight=centroid_r, safe_r=safe_r)
+    elif width_stretch is not None:
+        f33 = width_stretch.MakeVariable()
+        I1 = ngs.InnerProduct(Fv, Fv) + f33 * f33
+        jac = ngs.Det(Fv) * f33
     else:
         I1 = ngs.InnerProduct(Fv, Fv) + (1.0 if dim == 2 else 0.0)
         jac = ngs.Det(Fv)
@@ -197,6 +220,8 @@ def _differentiated(material, F, js, dim, mesh, u, axisymmetric, p):
         psi_el = elastic_energy(material, I1, jac, jsv, log=ngs.log)
     if axisymmetric:
         extra["hoop_stress"] = psi_el.Diff(hoop)
+    if width_stretch is not None:
+        extra["width_stress"] = psi_el.Diff(f33)
     psi_mix = mixing_energy(material, jsv, log=ngs.log)
     return psi_el.Diff(Fv), psi_mix.Diff(jsv), psi_el.Diff(jsv), extra
 

@@ -87,6 +87,16 @@ class Discretization:
     #: degree of the Gauss rules of the mechanics and flux terms; None = NGSolve's default for
     #: these P2 integrands (4: 6 points per triangle, 14 per tetrahedron)
     quadrature_degree: int | None = None
+    #: what a 2D section assumes across the width: "plane_strain" (F33 = 1, default: the section
+    #: can neither swell nor bend across the width) or "free" (generalized plane strain: F33 =
+    #: 1 + e + k (z - z_c) with two global unknowns and zero net force and moment across the
+    #: width, a free strip away from its side faces; docs/model.md, "Balance laws and boundary
+    #: conditions"). Not with mixed = True, axisymmetric problems or 3D meshes
+    width: str = "plane_strain"
+
+
+#: what Discretization.width may be
+WIDTHS = ("plane_strain", "free")
 
 
 #: GMRES stops at this residual reduction (preconditioned); 1e-6 changed the 252k-dof state by
@@ -227,8 +237,18 @@ class GelProblem:
         M = ngs.H1(mesh, order=1, dirichlet="exposed")
         W = ngs.H1(mesh, order=1)
         spaces = [U, M, W]
+        from ..errors import GroovemorphError
+
+        if disc.width not in WIDTHS:
+            raise GroovemorphError(f"discretization.width = {disc.width!r}: expected one of {', '.join(WIDTHS)}")
+        self.free_width = disc.width == "free"
+        if self.free_width and (self.dim != 2 or axisymmetric or disc.mixed):
+            raise GroovemorphError('discretization.width = "free" is for 2D plane sections without the mixed '
+                             "pressure (3D meshes have their width; axisymmetric sections their hoop)")
         if disc.mixed:
             spaces.append(ngs.H1(mesh, order=1))  # pressure p = K ln J^e [MPa]
+        if self.free_width:  # F33 = 1 + e + k (z - z_c): e and k, one global dof each
+            spaces += [ngs.NumberSpace(mesh), ngs.NumberSpace(mesh)]
         self.X = ngs.FESpace(spaces)
         self.gf = ngs.GridFunction(self.X)
         self.gf_old = ngs.GridFunction(self.X)
@@ -243,6 +263,7 @@ class GelProblem:
             return gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=compile_cf,
                              axisymmetric=axisymmetric, lumped_coupling=disc.lumped_coupling,
                              mixed=disc.mixed, damping=damping, quadrature_degree=disc.quadrature_degree,
+                             free_width=self.free_width,
                              history=(self.gf_old2, self.rate_c0, self.rate_c2))
         self._forms = forms
         try:
@@ -265,6 +286,8 @@ class GelProblem:
         self.nv = mesh.nv
         self.range_u, self.range_mu, self.range_w = (self.X.Range(i) for i in range(3))
         self.range_p = self.X.Range(3) if disc.mixed else None
+        #: the width strain e and its gradient k across the thickness [1/mm] (width = "free")
+        self.range_width = range(self.X.Range(3).start, self.X.Range(4).stop) if self.free_width else None
         self.exposed_vertices = self._boundary_vertices("exposed")
         self._inverse = None
         self.reuse = resolve_reuse(disc.reuse_factorization, self.X.ndof, self.dim)  #: lagged factorizations on?
@@ -548,6 +571,8 @@ class GelProblem:
                   ("w (solvent content)", self.range_w)]
         if self.range_p is not None:
             ranges.append(("p (pressure)", self.range_p))
+        if self.range_width is not None:
+            ranges.append(("the stretch across the width (e, k)", self.range_width))
         name = next((n for n, r in ranges if r.start <= dof < r.stop), None)
         if name is None:
             return f"dof {dof}", None

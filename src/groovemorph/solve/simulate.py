@@ -99,7 +99,7 @@ ROUNDOFF_ONLY = ("threads", "linear_solver", "reuse_factorization", "jacobian_pr
 #: Discretization fields added after results and caches were made, with the value that
 #: reproduces the solver from before they existed: left out of keys at that value, so the
 #: cached strip laws and verified runs made before stay valid
-ADDED_LATER = {"quadrature_degree": None}
+ADDED_LATER = {"quadrature_degree": None, "width": "plane_strain"}
 
 
 #: NewtonSettings fields that change results within Newton's tolerance only (measured:

@@ -142,6 +142,9 @@ def _scales(problem, length):
     s[problem.range_w.start:problem.range_w.stop] = 1.0
     if getattr(problem, "range_p", None) is not None:
         s[problem.range_p.start:problem.range_p.stop] = problem.material.rt_over_omega
+    if getattr(problem, "range_width", None) is not None:   # a strain and a strain per thickness
+        s[problem.range_width.start] = 1.0
+        s[problem.range_width.start + 1] = 1.0 / length
     return s
 
 
