@@ -237,14 +237,7 @@ class GelProblem:
         M = ngs.H1(mesh, order=1, dirichlet="exposed")
         W = ngs.H1(mesh, order=1)
         spaces = [U, M, W]
-        from ..errors import GroovemorphError
-
-        if disc.width not in WIDTHS:
-            raise GroovemorphError(f"discretization.width = {disc.width!r}: expected one of {', '.join(WIDTHS)}")
-        self.free_width = disc.width == "free"
-        if self.free_width and (self.dim != 2 or axisymmetric or disc.mixed):
-            raise GroovemorphError('discretization.width = "free" is for 2D plane sections without the mixed '
-                             "pressure (3D meshes have their width; axisymmetric sections their hoop)")
+        self.free_width = self._free_width(disc, axisymmetric)
         if disc.mixed:
             spaces.append(ngs.H1(mesh, order=1))  # pressure p = K ln J^e [MPa]
         if self.free_width:  # F33 = 1 + e + k (z - z_c): e and k, one global dof each
@@ -302,6 +295,16 @@ class GelProblem:
         self.factorizations = 0     #: numeric factorizations so far
         self.krylov_iterations = 0  #: GMRES iterations so far (with reuse)
         self.assemblies = 0         #: Jacobian assemblies so far
+
+    def _free_width(self, disc: Discretization, axisymmetric: bool) -> bool:
+        """True for Discretization.width = "free"; GroovemorphError where it does not apply."""
+        if disc.width not in WIDTHS:
+            raise GroovemorphError(f"discretization.width = {disc.width!r}: expected one of {', '.join(WIDTHS)}")
+        free = disc.width == "free"
+        if free and (self.dim != 2 or axisymmetric or disc.mixed):
+            raise GroovemorphError('discretization.width = "free" is for 2D plane sections without the mixed '
+                                   "pressure (3D meshes have their width; axisymmetric sections their hoop)")
+        return free
 
     def newton_increment(self, x: np.ndarray, rhs, scales: np.ndarray) -> np.ndarray:
         """J(x)^-1 rhs (a numpy array) for the residual ``rhs`` = R(x) (an NGSolve vector) at
