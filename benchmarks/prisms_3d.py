@@ -63,9 +63,8 @@ def build(design, kind: str, sizes, sides: str = "exposed"):
     from groovemorph.mesh import mesh_2d, mesh_3d
     from groovemorph.mesh.extrude import extrude_section, width_layers
 
-    if kind == "tet":
-        plain = dataclasses.replace(design, mesh=dataclasses.replace(design.mesh, corner_radius=None))
-        return mesh_3d(plain, size=sizes[0]), None
+    if kind == "tet":   # mesh_3d builds sharp corners whatever mesh.corner_radius says
+        return mesh_3d(design, size=sizes[0]), None
     bulk, face, ysize = sizes
     mesh2 = mesh_2d(section_of(design), size=bulk, min_size=face)
     ys = width_layers(design.sheet.outline.width / 2, face, ysize, graded=(sides == "exposed", False))
