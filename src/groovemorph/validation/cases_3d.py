@@ -12,7 +12,7 @@ import numpy as np
 from ..design.model import MeshSettings, Rectangle, Sheet, Symmetry, shorten
 from . import plots
 from .base import Case, CaseResult
-from .cases_strips import _example, _failed, _fmt, _run_line, fig3b_run
+from .cases_strips import _example, _failed, _fmt, _run_line, strip_3d_run
 from .runner import arrays
 
 SIZE_3D, GROOVE_SIZE_3D = 1.0, 0.375
@@ -43,7 +43,10 @@ def helix_design(beta_deg):
 def run_fig3d(ctx) -> CaseResult:
     from ..models.helix import predict_helix
 
-    ref = fig3b_run(ctx)            # kappa_b(t) of the beta = 90 deg strip (2D, Fig. 3B)
+    # kappa_b(t) of Eq. 1: the beta = 90 deg strip of Fig. 3B in 3D on the helices' mesh sizes, so
+    # that Eq. 1 is tested on one discretization (these coarse tetrahedra are ~40 % stiff: Fig. 3B)
+    ref = strip_3d_run(ctx, shorten(_example("fig3_strip"), HELIX_END),
+                       f"3D beta = 90 deg strip (Fig. 3B) 0-{HELIX_END:g} s, helix mesh", SIZE_3D, GROOVE_SIZE_3D)
     runs = [ctx.simulate3d(helix_design(b), _settings(12), f"3D helix strip beta = {b:g} deg, L = {HELIX_LENGTH:g} mm")
             for b in HELIX_BETAS_DEG]
     bad = _failed("fig3d-helix", [ref] + runs)
@@ -80,9 +83,9 @@ def run_fig3d(ctx) -> CaseResult:
                      f"{_fmt(np.nanmedian(v['gamma_sim_deg']))} deg vs gamma_bar {v['gamma_bar_deg']:g} deg"
                      for b, v in nums.items() if "median_rel_diff" in v)
     why = (f"pitch within {PITCH_TOL:.0%} of Eq. 1 with the simulated gamma" if ok else
-           f"pitch differs from Eq. 1 by more than {PITCH_TOL:.0%}: kappa_b comes from the 2D beta = 90 deg strip "
-           "on its own (finer) mesh while the helix runs on a coarse 3D mesh (docs/convergence.md: coarse meshes are "
-           "stiffer), and the L = 30 mm strips make less than one loop, where the helix fit is poorly conditioned")
+           f"pitch differs from Eq. 1 by more than {PITCH_TOL:.0%} (kappa_b from the 3D beta = 90 deg strip on the "
+           "helices' coarse mesh): the L = 30 mm strips make less than one loop, where the helix fit is poorly "
+           "conditioned, and their gamma departs from the grooves' (Eq. 1 takes it from the simulation)")
     png = plots.points_vs_model(ctx.out, "fig3d_pitch.png", sim, model, ylabel="helix pitch p [mm]",
                                 title=f"Fig. 3D: PDMS strips L = {HELIX_LENGTH:g} mm, 3D coarse vs Eq. 1", logy=True)
     return CaseResult("fig3d-helix", "match" if ok else "differs", ours, why, numbers=nums,
@@ -109,7 +112,8 @@ def run_fig4cd(ctx) -> CaseResult:
     from ..models.cone import predict_cone
     from .cases_disk_period import a_series, fig4b_runs
 
-    gaps, strips = fig4b_runs(ctx)
+    # A(t) of Eq. 6 from the Fig. 4B strips in 3D on the sector's mesh sizes (one discretization)
+    gaps, strips = fig4b_runs(ctx, mesh_3d=(SIZE_3D, GROOVE_SIZE_3D), end=CONE_END)
     design = cone_design()
     run = ctx.simulate3d(design, _settings(10), f"3D annulus sector {CONE_RADII[0]:g}-{CONE_RADII[1]:g} mm, "
                                                 f"{CONE_ANGLE_DEG:g} deg")
@@ -145,10 +149,9 @@ def run_fig4cd(ctx) -> CaseResult:
                  f"(rms {fit.get('rms', math.nan):.2f} mm) vs Eq. 5 {a6:.0f} deg")
     more = bool(np.nanmedian(np.abs(hc[keep]) - h6[keep]) > 0) if np.any(keep) else False
     why = (f"centre height within {HEIGHT_TOL:.0%} of Eq. 6 (A(t) from the Fig. 4B strips)" if ok else
-           f"the 3D sector bends {'more' if more else 'less'} than Eq. 6 with A(t) of the Fig. 4B strips. A(t) comes "
-           "from 2D strips with rounded groove corners (0.1 mm), the sector from a coarse 3D mesh with sharp ones "
-           "(a singularity that raises the bending, docs/convergence.md); Eq. 6 also takes the as-made radii, "
-           "while the swelling sheet grows")
+           f"the 3D sector bends {'more' if more else 'less'} than Eq. 6 with A(t) of the Fig. 4B strips (3D "
+           "quarter strips on the sector's mesh sizes); Eq. 6 takes the as-made radii, while the swelling sheet "
+           "grows")
     why += f"; sector reduced to {CONE_RADII[0]:g}-{CONE_RADII[1]:g} mm over {CONE_ANGLE_DEG:g} deg (paper: 12-36 mm, 180 deg)"
     png = plots.points_vs_model(ctx.out, "fig4d_cone_heights.png",
                                 [("centre (3D)", t[keep], np.abs(hc[keep])), ("edge (3D)", t[keep], np.abs(he[keep]))],

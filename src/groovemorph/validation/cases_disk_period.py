@@ -9,7 +9,7 @@ import numpy as np
 from ..design.model import shorten
 from . import plots
 from .base import Case, CaseResult
-from .cases_strips import _failed, _run_line, strip_design
+from .cases_strips import _failed, _run_line, strip_3d_run, strip_design
 from .runner import arrays
 from .trends import inverse_period_fit, peak, trend_verdict, value_at
 
@@ -75,16 +75,21 @@ R2_MIN = 0.95
 A_TIMES = (30.0, 56.0, 100.0, 150.0, 200.0)
 
 
-def fig4b_runs(ctx):
+def fig4b_runs(ctx, mesh_3d=None, end=None):
     """The Fig. 4B strips: PDMS, w = 1, d = 0.75, h = 1.5 mm, T = 5 mm, N whole periods
-    (length N (g + w), half a gap at each end) so every strip is the same periodic array."""
+    (length N (g + w), half a gap at each end) so every strip is the same periodic array; 2D
+    sections, or with ``mesh_3d`` = (bulk, groove size) [mm] 3D quarter strips (cases_strips.
+    strip_3d_run), over 0-``end`` s (default FIG4B_END)."""
     q = 0 if ctx.quick else 1
     n = PERIODS[q]
+    end = end or FIG4B_END[q]
     runs = []
     for g in GAPS[q]:
-        d = strip_design("fig3_strip", gap=g, length=n * (g + FIG4B["width"]), count=n, name=f"fig4b_g{g:g}",
-                         **FIG4B)
-        runs.append(ctx.strip(shorten(d, FIG4B_END[q]), f"PDMS strip g = {g:g} mm, {n} periods"))
+        d = shorten(strip_design("fig3_strip", gap=g, length=n * (g + FIG4B["width"]), count=n,
+                                 name=f"fig4b_g{g:g}", **FIG4B), end)
+        label = f"PDMS strip g = {g:g} mm, {n} periods"
+        runs.append(ctx.strip(d, label) if mesh_3d is None else
+                    strip_3d_run(ctx, d, f"3D {label}, 0-{end:g} s", *mesh_3d))
     return GAPS[q], runs
 
 

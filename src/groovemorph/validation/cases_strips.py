@@ -4,7 +4,8 @@ grooves) and Fig. 3B (kappa_b of the beta = 90 deg PDMS strip at 56 s).
 
 All strips are 2D plane-strain sections (beta = 90 deg grooves across the strip: the
 section is the reduced model, the 2D-vs-3D cross-check in tests/test_solve_plane_strain_3d.py),
-as half models about x = L/2. Curvature: the paper's end-tangent measure (Supplementary Text)
+as half models about x = L/2; Fig. 3B also runs the section with a free width and, in the full
+mode, the 3D quarter strip (strip_3d_run), which the 3D rows use for their strip curvatures. Curvature: the paper's end-tangent measure (Supplementary Text)
 of the smooth face, positive when the grooved face becomes concave.
 """
 from __future__ import annotations
@@ -285,6 +286,11 @@ def run_fig2c(ctx) -> CaseResult:
 
 PAPER_KAPPA_56 = 2 * math.pi / 80.4     # 0.078 /mm: one loop of the L = 80.4 mm strip (Eq. 1)
 FIG3B_TOL = 0.2                           # relative agreement counted as a match
+#: the 3D quarter strip of the full mode [mm] (bulk, grooves): kappa_b(56 s) on tetrahedra of
+#: 1.0/0.375, 0.5/0.25, 0.35/0.175, 0.25/0.125 mm: 0.0472, 0.0716, 0.0764, 0.0740 /mm (12.9k,
+#: 26.0k, 62.8k, 135k dofs; docs/convergence.md, "Session 18"): within 3 % from 63k dofs; the
+#: coarse 3D meshes of the other 3D rows (1.0/0.375) are ~40 % stiff on this 1.5 mm sheet
+FIG3B_3D_MESH = (0.35, 0.175)
 
 
 def fig3b_run(ctx):
@@ -292,35 +298,80 @@ def fig3b_run(ctx):
     return ctx.strip(shorten(_example("fig3_strip"), end), f"Fig. 3B PDMS strip (beta = 90 deg) 0-{end:.0f} s")
 
 
-def run_fig3b(ctx) -> CaseResult:
-    run = fig3b_run(ctx)
-    bad = _failed("fig3b-kappa56", [run])
-    if bad:
-        return bad
+def strip_3d_run(ctx, design, label: str, size: float, groove_size: float, frames: int = 2):
+    """3D run of a strip with beta = 90 deg grooves on tetrahedra (bulk ``size``, ``groove_size``
+    at the grooves, sharp groove corners), as a quarter model (mirrors x = L/2 and y = T/2) when
+    the grooves allow it; ``frames`` VTU frames for ``analyze`` (the curvature history is the
+    solver's own measure either way)."""
+    from ..design.model import MeshSettings, Symmetry
+    from ..design.validate import validate
+    from ..solve.simulate import SolverSettings
+
+    design = dataclasses.replace(design, mesh=MeshSettings(size=size, groove_size=groove_size))
+    for sym in (Symmetry(x=True, y=True), Symmetry(x=True), Symmetry()):
+        if not validate(dataclasses.replace(design, symmetry=sym)):
+            design = dataclasses.replace(design, symmetry=sym)
+            break
+    return ctx.simulate3d(design, SolverSettings(dim=3, frames=frames, checkpoint_every=0), label)
+
+
+def _kappa56(run) -> dict:
     t, k = arrays(run, "times", "curvature")
-    k56 = value_at(t, k, 56.0)
     pk = peak(t, k)
-    t_reach = first_crossing(t, k, PAPER_KAPPA_56)
+    return {"kappa_56s_per_mm": value_at(t, k, 56.0), "peak_per_mm": pk["value"], "time_of_peak_s": pk["time_s"],
+            "time_reaching_paper_value_s": first_crossing(t, k, PAPER_KAPPA_56)}
+
+
+def run_fig3b(ctx) -> CaseResult:
+    """kappa_b(56 s) of the beta = 90 deg strip three ways: the 2D section in plane strain (F33 =
+    1), with a free width (generalized plane strain) and, in the full mode, the 3D quarter strip
+    (T = 5 mm, exposed side faces: what the paper simulated). The verdict is the most faithful
+    model's: the 3D strip, or the free-width section in the quick mode."""
     from .trends import agreement, relative_difference
 
+    end = 150.0 if ctx.quick else 250.0
+    design = shorten(_example("fig3_strip"), end)
+    named = [("2D plane strain", fig3b_run(ctx)),
+             ("2D free width", ctx.strip(design, f"Fig. 3B PDMS strip (beta = 90 deg) 0-{end:.0f} s, free width",
+                                         width="free"))]
+    if not ctx.quick:
+        size, gs = FIG3B_3D_MESH
+        named.append(("3D", strip_3d_run(ctx, shorten(_example("fig3_strip"), 150.0),
+                                         f"Fig. 3B PDMS strip (beta = 90 deg) 0-150 s, 3D", size, gs)))
+    runs = [r for _, r in named]
+    bad = _failed("fig3b-kappa56", runs)
+    if bad:
+        return bad
+    nums = {name: _kappa56(r) for name, r in named}
+    verdict_by, best = named[-1][0], nums[named[-1][0]]
+    k56 = best["kappa_56s_per_mm"]
     status = agreement(k56, PAPER_KAPPA_56, FIG3B_TOL)
-    ours = (f"kappa_b(56 s) = {k56:.4f} /mm ({100 * relative_difference(k56, PAPER_KAPPA_56):+.0f} %); "
-            f"peak {pk['value']:.4f} /mm at {pk['time_s']:.0f} s; 0.078 /mm "
-            + (f"reached at {t_reach:.0f} s" if math.isfinite(t_reach) else "never reached"))
-    why = (f"within {FIG3B_TOL:.0%} of the paper's 0.078 /mm" if status == "match" else
-           "lower than the paper at 56 s (our 2D mesh is converged with the rounded groove corners, "
-           "docs/convergence.md: the strip bends later, not much less). Possible contributors: the groove-corner "
-           "radius, which the paper does not give (0.1 mm here; 0.2 mm lowers the Movie S2 peak by 18 %, sharp "
-           "corners are mesh-dependent); 2D plane strain vs the paper's 3D strip (T = 5 mm, free side faces); the "
-           "paper's 0.078 /mm is what Eq. 1 needs for one loop of the 3D L = 80.4 mm strip, read off its Fig. 3B "
-           "curve (a FEniCS run), not a measurement. Not tuned: Table S1 as given")
-    png = plots.histories(ctx.out, "fig3b_kappa.png", [("end-tangent (paper's method)", t, k),
-                          ("circle fit", t, run["curvature_fit"])], hlines=[(PAPER_KAPPA_56, "paper: 0.078 /mm at 56 s")],
+
+    def line(name):
+        v = nums[name]
+        reach = v["time_reaching_paper_value_s"]
+        return (f"{name}: {v['kappa_56s_per_mm']:.4f} /mm "
+                f"({100 * relative_difference(v['kappa_56s_per_mm'], PAPER_KAPPA_56):+.0f} %), peak "
+                f"{v['peak_per_mm']:.4f} /mm at {v['time_of_peak_s']:.0f} s, 0.078 /mm "
+                + (f"reached at {reach:.0f} s" if math.isfinite(reach) else "never reached"))
+
+    ours = "kappa_b(56 s) -- " + "; ".join(line(n) for n, _ in named)
+    why = (f"{verdict_by} within {FIG3B_TOL:.0%} of the paper's 0.078 /mm" if status == "match" else
+           f"{verdict_by} {'lower' if k56 < PAPER_KAPPA_56 else 'higher'} than the paper's 0.078 /mm by more than "
+           f"{FIG3B_TOL:.0%}")
+    why += (". The 2D sections bend less than the 3D strip: plane strain holds the width (F33 = 1), the free "
+            "width lets it swell and bend across, and only 3D lets the solvent in through the side faces "
+            "(docs/model.md, 'Balance laws and boundary conditions'). The 3D mesh keeps sharp groove corners "
+            "(kappa_b(56 s) still rises with refinement: docs/convergence.md, 'Session 18'). The paper's 0.078 /mm "
+            "is what Eq. 1 needs for one loop of the 3D L = 80.4 mm strip, read off its Fig. 3B curve (a FEniCS "
+            "run), not a measurement. Not tuned: Table S1 as given")
+    png = plots.histories(ctx.out, "fig3b_kappa.png",
+                          [(f"{name} (end tangents)", r["times"], r["curvature"]) for name, r in named],
+                          hlines=[(PAPER_KAPPA_56, "paper: 0.078 /mm at 56 s")],
                           vlines=[(56.0, "t = 56 s")], title="Fig. 3B: PDMS strip beta = 90 deg, L = 21.5 mm")
     return CaseResult("fig3b-kappa56", status, ours, why,
-                      numbers={"kappa_56s_per_mm": k56, "paper_per_mm": PAPER_KAPPA_56, "peak_per_mm": pk["value"],
-                               "time_of_peak_s": pk["time_s"], "time_reaching_paper_value_s": t_reach},
-                      runs=[_run_line(run)], plots=[png])
+                      numbers={"paper_per_mm": PAPER_KAPPA_56, "verdict_by": verdict_by, **best, "models": nums},
+                      runs=[_run_line(r) for r in runs], plots=[png])
 
 
 CASES = [

@@ -177,16 +177,21 @@ class Context:
         return dataclasses.replace(settings, discretization=disc)
 
     # -- runs --------------------------------------------------------------------------
-    def strip(self, design, label: str, half: bool = True, extract=None, frames: int = 0) -> dict:
-        """2D plane-strain run of a strip with beta = 90 deg grooves, as a half model (x = L/2
-        mirror) when ``half`` and the grooves are mirror-symmetric. Returns {"status", "error",
-        "times", "curvature", "curvature_fit", "summary": {dofs, elements, ...}, "mesh": text,
-        "extra": extract(results_dir) if given (needs ``frames`` > 0 VTU frames)}."""
+    def strip(self, design, label: str, half: bool = True, extract=None, frames: int = 0,
+              width: str = "plane_strain") -> dict:
+        """2D run of the section of a strip with beta = 90 deg grooves, as a half model (x = L/2
+        mirror) when ``half`` and the grooves are mirror-symmetric; ``width``: "plane_strain"
+        (F33 = 1) or "free" (generalized plane strain, Discretization.width). Returns {"status",
+        "error", "times", "curvature", "curvature_fit", "summary": {dofs, elements, ...}, "mesh":
+        text, "extra": extract(results_dir) if given (needs ``frames`` > 0 VTU frames)}."""
         from ..design.model import Symmetry
 
         if half and _mirror_x_ok(design):
             design = dataclasses.replace(design, symmetry=Symmetry(x=True))
         settings = dataclasses.replace(self.settings_2d(design), frames=frames)
+        if width != "plane_strain":
+            settings = dataclasses.replace(settings, discretization=dataclasses.replace(
+                settings.discretization, width=width))
         payload = {"design": design_key_dict(design), "settings": _settings_dict(settings),
                    "extract": getattr(extract, "__name__", None)}
 
@@ -295,7 +300,9 @@ def _mesh_text(settings, summary, design) -> str:
     if settings.dim == 2:
         size = settings.size or default_size_2d(design)
         mins = settings.min_size or size / 32
-        text = f"2D plane strain,{half} bulk {size:.3g} mm, first layer {mins:.3g} mm"
+        across = ("plane strain" if settings.discretization.width == "plane_strain"
+                  else "free width (generalized plane strain)")
+        text = f"2D {across},{half} bulk {size:.3g} mm, first layer {mins:.3g} mm"
     else:
         size = settings.size or design.mesh.size
         gs = design.mesh.groove_size
