@@ -6,18 +6,56 @@ import json
 from ..units import parse
 
 
-def quantity(kind: str, flag: str):
-    """argparse type: a quantity with a unit ("0.25mm"), returned in internal units."""
+def quantity(kind: str, flag: str, positive: bool = False):
+    """argparse type: a quantity with a unit ("0.25mm"), returned in internal units;
+    ``positive``: zero and negative values are an argument error too."""
     def convert(text):
-        from ..errors import UnitError
+        from ..errors import GroovemorphError
         import argparse
 
         try:
-            return parse(text, kind, flag)
-        except UnitError as exc:
+            return parse_positive(text, kind, flag) if positive else parse(text, kind, flag)
+        except GroovemorphError as exc:
             raise argparse.ArgumentTypeError(str(exc)) from None
     convert.__name__ = kind
     return convert
+
+
+def parse_positive(text, kind: str, flag: str) -> float:
+    """:func:`~groovemorph.units.parse`, and the value must be > 0 (GroovemorphError names ``flag``)."""
+    from ..errors import GroovemorphError
+
+    x = parse(text, kind, flag)
+    if not x > 0:
+        raise GroovemorphError(f"{flag}: {text!r} must be positive")
+    return x
+
+
+def resolve_design(name) -> "Path":
+    """The design file ``name`` as given if it exists, else the built-in example of that bare
+    name ("pasta_strip", or "pasta_strip.toml"), else the path (loading it then reports 'no such file')."""
+    from pathlib import Path
+
+    from ..examples import example_path, list_examples
+
+    path = Path(name)
+    if path.exists():
+        return path
+    stem = name[:-5] if name.endswith(".toml") else name
+    if "/" not in name and stem in list_examples():
+        return example_path(stem)
+    return path
+
+
+def load_design(name):
+    """Load the design a command was given: a file or a built-in example's bare name."""
+    from ..design import load
+
+    return load(resolve_design(name))
+
+
+#: help text of every DESIGN argument (see :func:`load_design`)
+DESIGN_HELP = "design TOML file, or the bare name of a built-in example (e.g. pasta_strip)"
 
 
 def threads_arg(text):

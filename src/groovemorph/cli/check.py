@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 NAME = "check"
 HELP = "validate a design file and print it with normalised units"
@@ -15,22 +14,10 @@ DESCRIPTION = ("Validate a design file (TOML) and print it with normalised units
 
 
 def add_args(parser):
-    parser.add_argument("design", metavar="DESIGN.toml", help="design file, or the name of a built-in example")
+    from ._common import DESIGN_HELP
+
+    parser.add_argument("design", metavar="DESIGN.toml", help=DESIGN_HELP)
     parser.add_argument("--json", action="store_true", help="print JSON {design, summary} instead of TOML")
-
-
-def resolve_design_path(name: str) -> Path:
-    """A path as given if it exists, else the built-in example of that name, else the path
-    (whose loading then reports 'no such file')."""
-    path = Path(name)
-    if path.exists():
-        return path
-    from ..examples import list_examples, example_path
-
-    stem = name[:-5] if name.endswith(".toml") else name
-    if "/" not in name and stem in list_examples():
-        return example_path(stem)
-    return path
 
 
 def summary(design) -> dict:
@@ -66,8 +53,9 @@ def _summary_lines(s) -> list[str]:
 
 def run(args) -> int:
     from ..design import io
+    from ._common import load_design
 
-    design = io.load(resolve_design_path(args.design))
+    design = load_design(args.design)
     s = summary(design)
     if args.json:
         print(json.dumps({"design": io.to_dict(design), "summary": s}, indent=2))

@@ -16,7 +16,9 @@ DESCRIPTION = ("Mesh a design: --dim 2 is the plane-strain section of a strip wi
 
 
 def add_args(parser):
-    parser.add_argument("design", metavar="DESIGN.toml", help="design file, or the name of a built-in example")
+    from ._common import DESIGN_HELP
+
+    parser.add_argument("design", metavar="DESIGN.toml", help=DESIGN_HELP)
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
     parser.add_argument("--dim", type=int, choices=(2, 3), default=None,
                         help="2 = plane-strain section, 3 = solid (default: 2 if possible)")
@@ -36,18 +38,17 @@ def _length(value, flag):
 
 
 def run(args) -> int:
-    from ..design import load
     from ..errors import DesignError, MeshError
     from ..mesh import dof_count, has_section, mesh_2d, mesh_3d, mesh_summary, write_vtu
     from ..units import parse
     from ..viz.design_plot import plot_design
-    from .check import resolve_design_path
+    from ._common import load_design
 
     size = _length(args.size, "--size")
     min_size = _length(args.min_size, "--min-size")
     groove_size = _length(args.groove_size, "--groove-size")
     growth = parse(args.growth, "dimensionless", "--growth")
-    design = load(resolve_design_path(args.design))
+    design = load_design(args.design)
     dim = args.dim or (2 if has_section(design) else 3)
     if dim == 2 and groove_size is not None:
         raise MeshError("--groove-size is for --dim 3 (in 2D, --min-size grades toward every exposed face)")

@@ -20,7 +20,9 @@ HELP = "stamp or casting mould for a design, as a watertight STL/3MF"
 
 
 def add_args(parser):
-    parser.add_argument("design", metavar="DESIGN.toml", help="the design")
+    from ._common import DESIGN_HELP
+
+    parser.add_argument("design", metavar="DESIGN.toml", help=DESIGN_HELP)
     parser.add_argument("--out", required=True, help="output file, .stl or .3mf")
     parser.add_argument("--kind", choices=("stamp", "cast"), default="stamp",
                         help="stamp: plate with ridges and depth stoppers (dough); cast: open box with ridges (PDMS)")
@@ -34,10 +36,10 @@ def add_args(parser):
 
 
 def run(args) -> int:
-    from ..design.io import load
+    from ._common import load_design
     from ..fabricate.mould import cast_mould, cast_volume, save_mould, stamp_mould, stamp_volume
 
-    design = load(args.design)
+    design = load_design(args.design)
     if args.kind == "stamp":
         opts = {"plate_thickness": parse(args.plate_thickness, "length", "--plate-thickness"),
                 "margin": parse(args.margin, "length", "--margin"),

@@ -6,9 +6,9 @@ HELP = "simulate swelling/deswelling of a design; writes a results folder"
 
 
 def add_args(p):
-    from ._common import add_run_options, quantity
+    from ._common import DESIGN_HELP, add_run_options, quantity
 
-    p.add_argument("design", help="design TOML file")
+    p.add_argument("design", metavar="DESIGN.toml", help=DESIGN_HELP)
     p.add_argument("--out", required=True, help="results folder")
     p.add_argument("--dim", type=int, choices=(2, 3), default=2, help="2 = plane-strain section (default), 3 = solid")
     p.add_argument("--size", type=quantity("length", "--size"), help="bulk element size, e.g. 0.25mm")
@@ -30,12 +30,11 @@ def add_args(p):
 
 
 def run(args) -> int:
-    from ..design import load
     from ..solve.stepping import StepSettings
-    from ._common import run_options
+    from ._common import load_design, run_options
     from .run_design import report, run_design
 
-    design = load(args.design)
+    design = load_design(args.design)
     result = run_design(design, args.out, dim=args.dim, size=args.size, min_size=args.min_size,
                         end=args.end, resume=args.resume, quiet=args.quiet,
                         stepping=StepSettings(scheme=args.time_scheme), width=args.width.replace("-", "_"),

@@ -1,0 +1,34 @@
+"""Every command taking a design accepts a built-in example's bare name (examples/README.md)."""
+import pytest
+
+from groovemorph.cli import main
+
+
+def test_mould_accepts_bare_name(tmp_path):
+    assert main(["mould", "movie_s2_strip", "--out", str(tmp_path / "m.stl")]) == 0
+    assert (tmp_path / "m.stl").stat().st_size > 0
+
+
+def test_check_accepts_name_with_suffix(capsys):
+    assert main(["check", "pasta_strip.toml", "--json"]) == 0
+    assert '"name": "pasta_strip"' in capsys.readouterr().out
+
+
+def test_simulate_resolves_bare_name(tmp_path, monkeypatch):
+    # stop at the run itself: the design handed on must be the example, not "no such file"
+    import groovemorph.cli.run_design as rd
+
+    seen = {}
+
+    def fake_run_design(design, out, **kw):
+        seen["name"] = design.name
+        raise SystemExit(0)
+    monkeypatch.setattr(rd, "run_design", fake_run_design)
+    with pytest.raises(SystemExit):
+        main(["simulate", "pasta_strip", "--out", str(tmp_path / "r")])
+    assert seen["name"] == "pasta_strip"
+
+
+def test_unknown_name_still_says_no_such_file(tmp_path, capsys):
+    assert main(["mould", "no_such_example", "--out", str(tmp_path / "m.stl")]) == 2
+    assert "no such file" in capsys.readouterr().err
