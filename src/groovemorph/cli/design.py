@@ -18,7 +18,7 @@ import json
 from pathlib import Path
 
 from ..errors import GroovemorphError
-from ._common import add_kinds, run_kind
+from ._common import add_kinds, parse_positive, run_kind
 from ..units import parse
 
 NAME = "design"
@@ -73,13 +73,23 @@ def _add_common(p, design=True):
 
 
 def _length(text, flag):
-    return None if text is None else parse(text, "length", flag)
+    return None if text is None else parse_positive(text, "length", flag)
+
+
+def _corner_radius(text):
+    """--corner-radius: 0 (sharp) or positive."""
+    if text is None:
+        return None
+    r = parse(text, "length", "--corner-radius")
+    if r < 0:
+        raise GroovemorphError(f"--corner-radius: {text!r} must not be negative (0 mm = sharp)")
+    return r
 
 
 def _lengths(text, flag):
     if text is None:
         return None
-    vals = [parse(v.strip(), "length", flag) for v in str(text).split(",") if v.strip()]
+    vals = [parse_positive(v.strip(), "length", flag) for v in str(text).split(",") if v.strip()]
     if not vals:
         raise GroovemorphError(f"{flag}: give one or more lengths separated by commas, e.g. '1mm,2mm'")
     return vals
@@ -94,7 +104,7 @@ def _material(name):
 def _time(text, flag="--time"):
     if text is None or str(text).strip().lower() == "peak":
         return None
-    return parse(text, "time", flag)
+    return parse_positive(text, "time", flag)
 
 
 def _law(args):
@@ -102,6 +112,8 @@ def _law(args):
                                      default_solver_settings)
     from ..solve.simulate import SolverSettings
 
+    if args.max_runs < 0:
+        raise GroovemorphError(f"--max-runs {args.max_runs}: must be >= 0")
     m = _material(args.material)
     h = _length(args.thickness, "--thickness") or {"pdms": 1.5}.get(m.name.lower(), 2.0)
     end = _time(args.law_end, "--law-end") if args.law_end else DEFAULT_END.get(m.name.lower(), 720.0)
@@ -112,12 +124,12 @@ def _law(args):
     gaps = _lengths(args.gaps, "--gaps") or g0
     depths = _lengths(args.depths, "--depths") or d0
     base = default_solver_settings()
-    settings = SolverSettings(dim=2, size=parse(args.law_size, "length", "--law-size"),
-                              min_size=parse(args.law_min_size, "length", "--law-min-size"),
+    settings = SolverSettings(dim=2, size=parse_positive(args.law_size, "length", "--law-size"),
+                              min_size=parse_positive(args.law_min_size, "length", "--law-min-size"),
                               frames=base.frames, checkpoint_every=0)
     cache = StripCache(args.cache)
     spec = StripSpec(material=m, thickness=h, end_time=end,
-                     corner_radius=_length(args.corner_radius, "--corner-radius"))
+                     corner_radius=_corner_radius(args.corner_radius))
     law = build_strip_law(spec, widths, gaps, depths, settings, cache, max_runs=args.max_runs)
     return law, cache, settings
 
@@ -277,7 +289,7 @@ def _run_helix(args) -> int:
     out, name = _out(args)
     law, cache, settings = _law(args)
     design, report = helix_loop(law, target, _time(args.time), _limits(args), _fixed(args),
-                                parse(args.strip_width, "length", "--strip-width"), _verify_settings(args, settings, 3),
+                                parse_positive(args.strip_width, "length", "--strip-width"), _verify_settings(args, settings, 3),
                                 out.parent / f"{out.stem}_verify", name, args.correct, cache=cache.path,
                                 mesh=_verify_mesh(args))
     return _write(args, out, design, report)

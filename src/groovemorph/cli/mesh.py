@@ -32,9 +32,9 @@ def add_args(parser):
 
 
 def _length(value, flag):
-    from ..units import parse
+    from ._common import parse_positive
 
-    return None if value is None else parse(value, "length", flag)
+    return None if value is None else parse_positive(value, "length", flag)
 
 
 def run(args) -> int:

@@ -11,9 +11,9 @@ def add_args(p):
     p.add_argument("design", metavar="DESIGN.toml", help=DESIGN_HELP)
     p.add_argument("--out", required=True, help="results folder")
     p.add_argument("--dim", type=int, choices=(2, 3), default=2, help="2 = plane-strain section (default), 3 = solid")
-    p.add_argument("--size", type=quantity("length", "--size"), help="bulk element size, e.g. 0.25mm")
-    p.add_argument("--min-size", type=quantity("length", "--min-size"), help="element size at exposed faces (2D)")
-    p.add_argument("--end", type=quantity("time", "--end"), help="stop at this time (shortens the protocol)")
+    p.add_argument("--size", type=quantity("length", "--size", positive=True), help="bulk element size, e.g. 0.25mm")
+    p.add_argument("--min-size", type=quantity("length", "--min-size", positive=True), help="element size at exposed faces (2D)")
+    p.add_argument("--end", type=quantity("time", "--end", positive=True), help="stop at this time (shortens the protocol)")
     p.add_argument("--resume", action="store_true", help="continue from the folder's last checkpoint")
     # (the package default, StepSettings.scheme, spelled out: the parser does not import the solver)
     p.add_argument("--time-scheme", choices=("auto", "bdf2", "euler"), default="auto",
