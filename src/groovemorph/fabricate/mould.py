@@ -262,16 +262,22 @@ def cast_volume(design, wall: float = 3.0, floor: float | None = None, tol: floa
 # --- files ------------------------------------------------------------------------------------
 
 def save_mould(mesh, path) -> None:
-    """Write ``mesh`` [mm] as binary STL (``.stl``) or 3MF (``.3mf``, unit millimetre)."""
+    """Write ``mesh`` [mm] as binary STL (``.stl``) or 3MF (``.3mf``, unit millimetre);
+    missing parent folders are created."""
     import os
 
     ext = os.path.splitext(os.fspath(path))[1].lower()
+    if ext not in (".stl", ".3mf"):
+        raise GroovemorphError(f"{path}: unknown mould format {ext!r} (use .stl or .3mf)")
+    parent = os.path.dirname(os.path.abspath(os.fspath(path)))
+    try:
+        os.makedirs(parent, exist_ok=True)
+    except OSError as exc:
+        raise GroovemorphError(f"{path}: cannot create the folder {parent} ({exc.strerror})") from None
     if ext == ".stl":
         mesh.export(path, file_type="stl")
     elif ext == ".3mf":
         _write_3mf(mesh, path)
-    else:
-        raise GroovemorphError(f"{path}: unknown mould format {ext!r} (use .stl or .3mf)")
 
 
 def _write_3mf(mesh, path) -> None:
