@@ -27,30 +27,54 @@ def add_args(parser):
     parser.add_argument("--kind", choices=("stamp", "cast"), default="stamp",
                         help="stamp: plate with ridges and depth stoppers (dough); cast: open box with ridges (PDMS)")
     parser.add_argument("--side", choices=("top", "bottom"), help="stamp: which grooved face (double-sided designs)")
-    parser.add_argument("--plate-thickness", default="3 mm", help="stamp plate thickness (default 3 mm)")
-    parser.add_argument("--margin", default="2 mm", help="stamp: clearance outline to stoppers (default 2 mm)")
-    parser.add_argument("--stopper-width", default="3 mm", help="stamp: stopper bar width (default 3 mm)")
-    parser.add_argument("--wall", default="3 mm", help="cast: wall thickness (default 3 mm)")
+    # defaults are filled in run(): an option of the other kind is an error, not ignored
+    parser.add_argument("--plate-thickness", help="stamp plate thickness (default 3 mm)")
+    parser.add_argument("--margin", help="stamp: clearance outline to stoppers (default 2 mm)")
+    parser.add_argument("--stopper-width", help="stamp: stopper bar width (default 3 mm)")
+    parser.add_argument("--wall", help="cast: wall thickness (default 3 mm)")
     parser.add_argument("--floor", help="cast: floor thickness (default: the wall thickness)")
     parser.add_argument("--json", action="store_true", help="print JSON")
 
 
+#: options of each kind: flag -> (attribute, default)
+_STAMP = {"--plate-thickness": ("plate_thickness", "3 mm"), "--margin": ("margin", "2 mm"),
+          "--stopper-width": ("stopper_width", "3 mm")}
+_CAST = {"--wall": ("wall", "3 mm"), "--floor": ("floor", None)}
+
+
+def _sizes(args, own: dict, other: dict, other_kind: str) -> dict:
+    """Lengths of this kind's options (positive; --margin may be 0); the other kind's are refused."""
+    from ._common import parse_positive
+
+    given = [flag for flag, (attr, _) in other.items() if getattr(args, attr) is not None]
+    if given:
+        raise GroovemorphError(f"{', '.join(given)}: for --kind {other_kind} moulds only")
+    opts = {}
+    for flag, (attr, default) in own.items():
+        text = getattr(args, attr) or default
+        if text is None:
+            opts[attr] = None
+        elif attr == "margin":
+            opts[attr] = parse(text, "length", flag)
+            if opts[attr] < 0:
+                raise GroovemorphError(f"{flag}: {text!r} must not be negative")
+        else:
+            opts[attr] = parse_positive(text, "length", flag)
+    return opts
+
+
 def run(args) -> int:
-    from ._common import load_design
     from ..fabricate.mould import cast_mould, cast_volume, save_mould, stamp_mould, stamp_volume
+    from ._common import load_design
 
     design = load_design(args.design)
     if args.kind == "stamp":
-        opts = {"plate_thickness": parse(args.plate_thickness, "length", "--plate-thickness"),
-                "margin": parse(args.margin, "length", "--margin"),
-                "stopper_width": parse(args.stopper_width, "length", "--stopper-width"),
-                "side": args.side}
+        opts = {**_sizes(args, _STAMP, _CAST, "cast"), "side": args.side}
         mesh, volume = stamp_mould(design, **opts), stamp_volume(design, **opts)
     else:
         if args.side:
             raise GroovemorphError("--side applies to stamps; a casting mould moulds the only grooved face")
-        opts = {"wall": parse(args.wall, "length", "--wall"),
-                "floor": None if args.floor is None else parse(args.floor, "length", "--floor")}
+        opts = _sizes(args, _CAST, _STAMP, "stamp")
         mesh, volume = cast_mould(design, **opts), cast_volume(design, **opts)
     save_mould(mesh, args.out)
     info = {"file": os.path.abspath(args.out), "kind": args.kind, "side": mesh.metadata["side"],

@@ -10,7 +10,6 @@ from __future__ import annotations
 import json
 
 from ..fabricate.pack import MEASURES, pack_results
-from ..units import parse
 
 NAME = "pack"
 HELP = "flat-pack saving: packing volume of the flat sheet vs the morphed shape"
@@ -27,7 +26,9 @@ def add_args(parser):
 
 
 def run(args) -> int:
-    width = None if args.width is None else parse(args.width, "length", "--width")
+    from ._common import parse_positive
+
+    width = None if args.width is None else parse_positive(args.width, "length", "--width")
     res = pack_results(args.results, frame=args.frame, width=width)
     if args.json:
         print(json.dumps(res.to_dict(), indent=2))

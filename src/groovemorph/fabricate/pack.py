@@ -179,6 +179,8 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
     import meshio
 
     results_dir = os.fspath(results_dir)
+    if width is not None and not (np.isfinite(width) and width > 0):
+        raise GroovemorphError(f"packing volume: sheet width = {width!r} mm must be positive")
     if not os.path.isdir(results_dir):
         raise GroovemorphError(f"{results_dir}: not a results folder")
     frames = _frames(results_dir)
