@@ -28,7 +28,8 @@ def add_args(parser):
     h.add_argument("--length", required=True, help="strip length L, e.g. 80mm")
     h.add_argument("--angle", required=True, help="groove angle beta to the strip axis, e.g. 30deg")
     h.add_argument("--curvature", required=True,
-                   help="bending curvature kappa_b of the same grooves at beta = 90 deg, e.g. '0.078 1/mm'")
+                   help="bending curvature kappa_b of the same grooves at beta = 90 deg, e.g. '0.078 1/mm' "
+                        "(negative, as analyze reports reversed bending: the mirror-image helix)")
     h.add_argument("--helix-angle", help="simulated helix angle gamma (default: ideal pi/2 - beta)")
     h.add_argument("--json", action="store_true", help="print JSON")
     h.set_defaults(_model=_run_helix)
@@ -68,7 +69,10 @@ def _run_helix(args) -> int:
         print(json.dumps(out, indent=2))
         return 0
     print(f"helix (Eq. 1): L = {pred.length:g} mm, beta = {out['groove_angle_deg']:g} deg, "
-          f"kappa_b = {pred.kappa_b:g} 1/mm")
+          f"kappa_b = {pred.bending_sign * pred.kappa_b:g} 1/mm")
+    if pred.bending_sign < 0:
+        print(f"  kappa_b < 0: the strip bends the other way, so the helix is the mirror image of the "
+              f"{pred.kappa_b:g} 1/mm one (same numbers, winds the other way)")
     print(f"  helix angle   {out['helix_angle_deg']:.4g} deg"
           + ("" if gamma is None else f" (given; ideal {out['ideal_helix_angle_deg']:.4g} deg)"))
     print(f"  loops         {pred.loops:.4g}")

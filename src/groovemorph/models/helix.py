@@ -38,7 +38,9 @@ kappa_b sin(beta) and the strip wraps a cylinder of radius 1/kappa_b; pass
 ``kappa_b * sin(beta)`` to get that variant.
 
 Sign: gamma (and with it the pitch and axial length) is signed; beta > 90 deg gives the
-mirror-image helix. Which one is right-handed also depends on which face the grooves are
+mirror-image helix. A negative kappa_b (the strip bends the other way, e.g. on deswelling)
+reverses omega: the helix of |kappa_b| mirrored, same loops, pitch, radius and axial length,
+opposite torsion (``bending_sign`` = -1). Which one is right-handed also depends on which face the grooves are
 on and on swelling vs deswelling, so no handedness is claimed here.
 """
 from __future__ import annotations
@@ -55,7 +57,7 @@ class HelixPrediction:
 
     length: float              #: strip length L [mm]
     groove_angle: float        #: beta, groove lines vs the strip axis [rad]
-    kappa_b: float             #: bending curvature of the beta = 90 deg strip [1/mm]
+    kappa_b: float             #: |bending curvature| of the beta = 90 deg strip [1/mm]
     ideal_helix_angle: float   #: gamma_bar = pi/2 - beta [rad]
     helix_angle: float         #: gamma used for r, p (the simulated one if given) [rad]
     loops: float               #: n = L kappa_b / (2 pi) [-]
@@ -63,7 +65,8 @@ class HelixPrediction:
     radius: float              #: r = cos(gamma) / kappa_b [mm]
     axial_length: float        #: H = n p = L sin(gamma) [mm]
     curvature: float           #: centre-line curvature kappa_b cos(gamma) [1/mm]
-    torsion: float             #: centre-line torsion kappa_b sin(gamma) [1/mm]
+    torsion: float             #: centre-line torsion bending_sign kappa_b sin(gamma) [1/mm]
+    bending_sign: int = 1      #: -1: kappa_b was negative, the mirror-image helix (winds the other way)
 
     def to_dict(self) -> dict:
         """Plain numbers with their units in the keys (as the CLI prints them)."""
@@ -79,6 +82,7 @@ class HelixPrediction:
             "axial_length_mm": self.axial_length,
             "curvature_per_mm": self.curvature,
             "torsion_per_mm": self.torsion,
+            "bending_sign": self.bending_sign,
         }
 
 
@@ -91,18 +95,28 @@ def predict_helix(length: float, groove_angle: float, kappa_b: float,
                   helix_angle: float | None = None) -> HelixPrediction:
     """Eq. 1: the helix formed by a strip of ``length`` [mm] with grooves at ``groove_angle``
     beta [rad] to its axis that bend with curvature ``kappa_b`` [1/mm] (that of the same
-    grooves at beta = 90 deg). ``helix_angle`` [rad]: the simulated gamma, else gamma_bar."""
+    grooves at beta = 90 deg; negative: bent the other way, the mirror-image helix).
+    ``helix_angle`` [rad]: the simulated gamma, else gamma_bar."""
     problems = []
     if not (math.isfinite(length) and length > 0):
         problems.append(f"length = {length!r} mm must be positive")
     if not (math.isfinite(groove_angle) and 0.0 <= groove_angle <= math.pi):
-        problems.append(f"groove angle beta = {groove_angle!r} rad must lie in [0, 180] deg")
-    if not (math.isfinite(kappa_b) and kappa_b > 0):
-        problems.append(f"curvature kappa_b = {kappa_b!r} 1/mm must be positive (a flat strip makes no helix)")
-    if helix_angle is not None and not (math.isfinite(helix_angle) and abs(helix_angle) <= 0.5 * math.pi):
-        problems.append(f"helix angle gamma = {helix_angle!r} rad must lie in [-90, 90] deg")
+        problems.append(f"groove angle beta = {math.degrees(groove_angle):.6g} deg must lie in [0, 180] deg")
+    elif abs(math.sin(groove_angle)) < 1e-9:
+        problems.append(f"groove angle beta = {math.degrees(groove_angle):.6g} deg: grooves along the strip "
+                        "make no helix (it twists about its own axis, radius 0); use 0 < beta < 180 deg")
+    if not (math.isfinite(kappa_b) and kappa_b != 0):
+        problems.append(f"curvature kappa_b = {kappa_b!r} 1/mm must not be zero (a flat strip makes no helix)")
+    if helix_angle is not None:
+        if not (math.isfinite(helix_angle) and abs(helix_angle) <= 0.5 * math.pi):
+            problems.append(f"helix angle gamma = {math.degrees(helix_angle):.6g} deg must lie in [-90, 90] deg")
+        elif abs(math.cos(helix_angle)) < 1e-9:
+            problems.append(f"helix angle gamma = {math.degrees(helix_angle):.6g} deg makes no helix "
+                            "(radius 0: a straight twisted strip); use -90 < gamma < 90 deg")
     if problems:
         raise GroovemorphError("helix model: " + "; ".join(problems))
+    sign = 1 if kappa_b > 0 else -1
+    kappa_b = abs(kappa_b)  # the numbers of |kappa_b|; the sign mirrors the helix
     gamma_bar = ideal_helix_angle(groove_angle)
     gamma = gamma_bar if helix_angle is None else helix_angle
     turn_length = 2.0 * math.pi / kappa_b
@@ -114,16 +128,18 @@ def predict_helix(length: float, groove_angle: float, kappa_b: float,
         radius=math.cos(gamma) / kappa_b,
         axial_length=length * math.sin(gamma),
         curvature=kappa_b * math.cos(gamma),
-        torsion=kappa_b * math.sin(gamma),
+        torsion=sign * kappa_b * math.sin(gamma),
+        bending_sign=sign,
     )
 
 
 def helix_centerline(prediction: HelixPrediction, n_points: int = 200):
     """Points (n_points, 3) [mm] of the predicted centre line, axis along z, starting at
-    (r, 0, 0); for plotting and for cross-checks against simulated shapes."""
+    (r, 0, 0); for plotting and for cross-checks against simulated shapes. A mirrored helix
+    (``bending_sign`` -1) turns the other way about the axis."""
     import numpy as np
 
     s = np.linspace(0.0, prediction.length, n_points)
-    phi = s * prediction.kappa_b  # angle turned about the axis; 2 pi per turn length
+    phi = prediction.bending_sign * s * prediction.kappa_b  # angle about the axis; 2 pi per turn length
     r = prediction.radius
     return np.column_stack([r * np.cos(phi), r * np.sin(phi), s * math.sin(prediction.helix_angle)])
