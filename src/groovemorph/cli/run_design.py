@@ -41,6 +41,24 @@ def _present(out):
     return [n for n in names if (Path(out) / n).exists()]
 
 
+def _k(x) -> str:
+    return "n/a" if x is None else f"{x:.5f} /mm"
+
+
+def _t(x) -> str:
+    return "n/a" if x is None else f"{x:.1f} s"
+
+
+def _most_negative(s) -> str:
+    """The most negative curvature, or that it never went negative (not "0.00000 at t = 0")."""
+    k = s.get("min_curvature_per_mm")
+    if k is None:
+        return "n/a"
+    if k >= 0:
+        return "never negative (the bending did not reverse)"
+    return f"{_k(k)} at t = {_t(s['time_of_min_s'])}"
+
+
 def report(result, as_json=False) -> int:
     s = result.summary
     if as_json:
@@ -53,10 +71,10 @@ def report(result, as_json=False) -> int:
             f"{s['newton_iterations']} Newton iterations ({s['rejected_steps']} rejected, {s['factorizations']} "
             f"factorizations, {s.get('chord_iterations', 0)} chord steps), wall {s['wall_time_s']:.1f} s "
             f"({s['solver']['linear_solver_used']}, {s['solver']['discretization']['threads']} thread(s))",
-            f"peak curvature    {s['peak_curvature_per_mm']:.5f} /mm at t = {s['time_of_peak_s']:.1f} s "
-            f"(circle fit {s['peak_curvature_fit_per_mm']:.5f} /mm)",
-            f"most negative     {s['min_curvature_per_mm']:.5f} /mm at t = {s['time_of_min_s']:.1f} s",
-            f"final curvature   {s['final_curvature_per_mm']:.5f} /mm",
+            f"peak curvature    {_k(s['peak_curvature_per_mm'])} at t = {_t(s['time_of_peak_s'])} "
+            f"(circle fit {_k(s['peak_curvature_fit_per_mm'])})",
+            f"most negative     {_most_negative(s)}",
+            f"final curvature   {_k(s['final_curvature_per_mm'])}",
             f"results           {result.out}/ ({', '.join(_present(result.out))})",
         ]
         print("\n".join(lines))
