@@ -44,22 +44,45 @@ def read_swelling_csv(path):
     return t, ratio
 
 
+def check_swelling_data(times, fit_t_d: bool = False) -> None:
+    """Refuse data that cannot determine the fitted parameters: R/R0 = 1 at t = 0 whatever D
+    is, so it takes one measurement at a distinct time t > 0 per parameter (D, and t_d)."""
+    times = np.asarray(times, float)
+    if np.any(times < 0):
+        raise GroovemorphError(f"swelling fit: negative times ({times.min():g} s)")
+    n_params = 2 if fit_t_d else 1
+    n = len(np.unique(times[times > 0]))
+    if n < n_params:
+        what = "D and t_d" if fit_t_d else "D"
+        raise GroovemorphError(f"swelling fit: {n} measurement(s) at t > 0; fitting {what} needs at least "
+                               f"{n_params} (R/R0 at t = 0 is 1 whatever D is)")
+
+
 def fit_swelling(times, ratio, material: Material, thickness: float, radius: float, fit_t_d: bool = False,
-                 size=None, edge_size=None) -> SwellingFit:
-    """Least-squares fit of D (and t_d) so that the simulated R/R0 matches ``ratio`` at ``times``."""
+                 size=None, edge_size=None, progress=None) -> SwellingFit:
+    """Least-squares fit of D (and t_d) so that the simulated R/R0 matches ``ratio`` at ``times``.
+    Every evaluation runs one disk simulation to the last time; ``progress(k, D, t_d, rms, seconds)``,
+    if given, is called after evaluation k (1, 2, ...)."""
+    import time
+
     from scipy.optimize import least_squares
 
     times, ratio = np.asarray(times, float), np.asarray(ratio, float)
+    check_swelling_data(times, fit_t_d)
     end = float(times.max())
     calls = [0]
 
     def simulate(theta):
         calls[0] += 1
+        t0 = time.perf_counter()
         D = float(np.exp(theta[0]))
         td = float(np.exp(theta[1])) if fit_t_d else material.t_d
         r = disk_swelling(material.replace(diffusivity=D, t_d=td), radius, thickness, end, size=size,
                           edge_size=edge_size)
-        return np.interp(times, r.times, r.radius_ratio) - ratio
+        res = np.interp(times, r.times, r.radius_ratio) - ratio
+        if progress is not None:
+            progress(calls[0], D, td, float(np.sqrt(np.mean(res ** 2))), time.perf_counter() - t0)
+        return res
 
     x0 = [np.log(material.diffusivity)] + ([np.log(material.t_d)] if fit_t_d else [])
     sol = least_squares(simulate, x0, diff_step=1e-3, xtol=1e-4, ftol=1e-8)

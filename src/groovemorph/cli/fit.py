@@ -87,6 +87,7 @@ def _add_swelling(p):
     p.add_argument("--radius", type=quantity("length", "--radius"), default=5.0, help="disk radius R0 (default 5 mm)")
     p.add_argument("--fit-td", action="store_true", help="fit t_d (Eq. 6) as well as D")
     p.add_argument("--material-out", metavar="TOML", help="write the fitted material")
+    p.add_argument("--quiet", action="store_true", help="no progress lines (one per disk simulation)")
     p.add_argument("--json", action="store_true", help="print JSON")
 
 
@@ -98,8 +99,22 @@ def _run_swelling(args) -> int:
     from ._common import print_json
 
     m = materials.load(args.material) if Path(args.material).suffix == ".toml" else materials.preset(args.material)
+    import sys
+
+    from ..calibrate.swelling import check_swelling_data
+
     t, ratio = read_swelling_csv(args.data)
-    fit = fit_swelling(t, ratio, m, args.thickness, args.radius, fit_t_d=args.fit_td)
+    check_swelling_data(t, args.fit_td)   # before announcing minutes of work
+    progress = None
+    if not args.quiet:   # on stderr: stdout stays the result (and valid JSON with --json)
+        print(f"fitting {'D and t_d' if args.fit_td else 'D'} to {len(t)} points: each evaluation runs one disk "
+              f"simulation to t = {t.max():g} s (about 30-60 s for 10 min on a small machine); "
+              f"usually 5-20 evaluations", file=sys.stderr, flush=True)
+
+        def progress(k, D, td, rms, seconds):
+            print(f"  evaluation {k}: D = {D * 1e-6:.4g} m^2/s" + (f", t_d = {td:.4g} s" if args.fit_td else "")
+                  + f", rms misfit {rms:.2e} ({seconds:.0f} s)", file=sys.stderr, flush=True)
+    fit = fit_swelling(t, ratio, m, args.thickness, args.radius, fit_t_d=args.fit_td, progress=progress)
     out = {"diffusivity_m2_per_s": fit.diffusivity * 1e-6, "t_d_s": fit.t_d, "rms_misfit": fit.rms,
            "tau_s": args.thickness ** 2 / fit.diffusivity, "evaluations": fit.evaluations}
     if args.material_out:
