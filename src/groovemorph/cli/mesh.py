@@ -3,6 +3,7 @@ mesh a design, write DIR/mesh.vtu (ParaView) and DIR/design.png, print the count
 from __future__ import annotations
 
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -13,6 +14,10 @@ DESCRIPTION = ("Mesh a design: --dim 2 is the plane-strain section of a strip wi
                "in and around the grooves (default: 2 when the design has a section, else 3). Writes "
                "DIR/mesh.vtu and DIR/design.png and prints element, vertex and DOF counts "
                "(P2 displacement + two P1 fields). Sizes need units, e.g. 0.25mm.")
+
+
+#: above this many dofs a simulation is out of reach of a small (2-core) machine: warn
+LARGE_DOFS = 300_000
 
 
 def add_args(parser):
@@ -69,6 +74,9 @@ def run(args) -> int:
     info = mesh_summary(mesh)
     info.update(design=design.name, dofs_p2p1p1=dof_count(mesh), mesh_seconds=round(seconds, 3),
                 files=[str(out / "mesh.vtu"), str(out / "design.png")])
+    if info["dofs_p2p1p1"] > LARGE_DOFS:   # on stderr: --json output stays valid
+        print(f"warning: {info['dofs_p2p1p1']:,} dofs is far beyond what `groovemorph simulate` handles on a small "
+              f"machine (~{LARGE_DOFS:,}); coarsen it with --size or [mesh] size", file=sys.stderr)
     if args.json:
         print(json.dumps(info, indent=2))
         return 0

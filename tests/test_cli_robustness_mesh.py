@@ -1,0 +1,24 @@
+"""mesh warns (stderr, one line) when the mesh has more dofs than simulate handles on a small machine."""
+import json
+
+import groovemorph.mesh
+from groovemorph.cli import main
+from groovemorph.cli.mesh import LARGE_DOFS
+
+
+def test_large_mesh_warns(tmp_path, capsys, monkeypatch):
+    # the 2D strip meshes in a second; its dof count is replaced by a 3D saddle's
+    monkeypatch.setattr(groovemorph.mesh, "dof_count", lambda mesh: 1_410_000)
+    assert main(["mesh", "movie_s2_strip", "--out", str(tmp_path), "--json"]) == 0
+    cap = capsys.readouterr()
+    assert json.loads(cap.out)["dofs_p2p1p1"] == 1_410_000          # JSON unharmed
+    warning = cap.err.strip()
+    assert warning.count("\n") == 0 and "1,410,000 dofs" in warning and "--size" in warning
+
+
+def test_small_mesh_is_quiet(tmp_path, capsys):
+    assert main(["mesh", "movie_s2_strip", "--out", str(tmp_path), "--size", "1mm"]) == 0
+    cap = capsys.readouterr()
+    assert "warning" not in cap.err
+    dofs = int(next(l for l in cap.out.splitlines() if "DOFs" in l).rsplit(":", 1)[1])
+    assert dofs < LARGE_DOFS
