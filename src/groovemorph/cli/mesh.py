@@ -3,6 +3,7 @@ mesh a design, write DIR/mesh.vtu (ParaView) and DIR/design.png, print the count
 from __future__ import annotations
 
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -15,8 +16,14 @@ DESCRIPTION = ("Mesh a design: --dim 2 is the plane-strain section of a strip wi
                "(P2 displacement + two P1 fields). Sizes need units, e.g. 0.25mm.")
 
 
+#: above this many dofs a simulation is out of reach of a small (2-core) machine: warn
+LARGE_DOFS = 300_000
+
+
 def add_args(parser):
-    parser.add_argument("design", metavar="DESIGN.toml", help="design file, or the name of a built-in example")
+    from ._common import DESIGN_HELP
+
+    parser.add_argument("design", metavar="DESIGN.toml", help=DESIGN_HELP)
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
     parser.add_argument("--dim", type=int, choices=(2, 3), default=None,
                         help="2 = plane-strain section, 3 = solid (default: 2 if possible)")
@@ -30,24 +37,23 @@ def add_args(parser):
 
 
 def _length(value, flag):
-    from ..units import parse
+    from ._common import parse_positive
 
-    return None if value is None else parse(value, "length", flag)
+    return None if value is None else parse_positive(value, "length", flag)
 
 
 def run(args) -> int:
-    from ..design import load
     from ..errors import DesignError, MeshError
     from ..mesh import dof_count, has_section, mesh_2d, mesh_3d, mesh_summary, write_vtu
     from ..units import parse
     from ..viz.design_plot import plot_design
-    from .check import resolve_design_path
+    from ._common import load_design
 
     size = _length(args.size, "--size")
     min_size = _length(args.min_size, "--min-size")
     groove_size = _length(args.groove_size, "--groove-size")
     growth = parse(args.growth, "dimensionless", "--growth")
-    design = load(resolve_design_path(args.design))
+    design = load_design(args.design)
     dim = args.dim or (2 if has_section(design) else 3)
     if dim == 2 and groove_size is not None:
         raise MeshError("--groove-size is for --dim 3 (in 2D, --min-size grades toward every exposed face)")
@@ -68,6 +74,9 @@ def run(args) -> int:
     info = mesh_summary(mesh)
     info.update(design=design.name, dofs_p2p1p1=dof_count(mesh), mesh_seconds=round(seconds, 3),
                 files=[str(out / "mesh.vtu"), str(out / "design.png")])
+    if info["dofs_p2p1p1"] > LARGE_DOFS:   # on stderr: --json output stays valid
+        print(f"warning: {info['dofs_p2p1p1']:,} dofs is far beyond what `groovemorph simulate` handles on a small "
+              f"machine (~{LARGE_DOFS:,}); coarsen it with --size or [mesh] size", file=sys.stderr)
     if args.json:
         print(json.dumps(info, indent=2))
         return 0
