@@ -33,7 +33,8 @@ _IDENTITY = (1.0, 0.0, 0.0, 1.0, 0.0, 0.0)
 
 
 def read_outline(path, scale: float = 1.0) -> tuple[tuple[float, float], ...]:
-    """Points (mm) of the largest closed shape in an SVG or DXF file, times ``scale``."""
+    """Points (mm) of the largest closed shape in an SVG or DXF file, times ``scale``,
+    counter-clockwise (drawings come either way; the 3D geometry needs counter-clockwise)."""
     path = Path(path)
     if not path.exists():
         raise OutlineFileError(f"{path}: no such file")
@@ -51,7 +52,9 @@ def read_outline(path, scale: float = 1.0) -> tuple[tuple[float, float], ...]:
     if not rings:
         raise OutlineFileError(f"{path}: no closed path, polygon or polyline found")
     best = max(rings, key=lambda r: abs(_area(r)))
-    return tuple((x * scale, y * scale) for x, y in best)
+    from .shapes import counter_clockwise
+
+    return counter_clockwise((x * scale, y * scale) for x, y in best)
 
 
 def _area(r):

@@ -10,6 +10,7 @@ from ..errors import GroovemorphError
 from .model import (AnnulusSector, GrooveGroup, MeshSettings, Polygon, Protocol, Rectangle, Region,
                     Sheet, Stage, Symmetry)
 from .reader import Reader
+from .shapes import counter_clockwise
 
 OUTLINE_KEYS = {
     "rectangle": ("length", "width"),
@@ -71,8 +72,8 @@ def read_sheet(r: Reader, t: dict, base_dir) -> tuple[Sheet | None, float | None
     elif kind == "polygon":
         pts = r.points(t, "points", "sheet")
         source = r.string(t, "source", "sheet")
-        if pts is not None:
-            outline = Polygon(pts, source)
+        if pts is not None:   # counter-clockwise, as the 3D geometry needs (either way is accepted)
+            outline = Polygon(counter_clockwise(pts), source)
     elif kind == "file":
         outline = _read_file_outline(r, t, base_dir)
     if _count(r) > before or outline is None or thickness is None:
@@ -102,7 +103,7 @@ def _read_file_outline(r: Reader, t: dict, base_dir):
     except GroovemorphError as exc:
         r.add(f"sheet.path: {exc}")
         return None
-    return Polygon(pts, source=name)
+    return Polygon(pts, source=name)   # read_outline returns it counter-clockwise
 
 
 def read_region(r: Reader, raw, where) -> Region | None:

@@ -61,6 +61,25 @@ def _arc_points(center, radius, a0, a1, tol):
 # ---------------------------------------------------------------- polygons
 
 
+def signed_area(points) -> float:
+    """Shoelace area of a closed ring [mm^2]: > 0 counter-clockwise, < 0 clockwise."""
+    pts = list(points)
+    return 0.5 * sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1]))
+
+
+def counter_clockwise(points) -> tuple[tuple[float, float], ...]:
+    """The ring's points in counter-clockwise order (the OCC outline face of a clockwise
+    polygon is flipped and its 3D solid cannot be meshed). A clockwise ring is reversed keeping
+    its first point first (and a repeated closing point last); others are returned as given."""
+    pts = tuple(points)
+    if len(pts) < 3 or not signed_area(pts) < 0:
+        return pts
+    closed = len(pts) > 3 and pts[0] == pts[-1]
+    body = pts[:-1] if closed else pts
+    out = (body[0],) + tuple(reversed(body[1:]))
+    return out + (out[0],) if closed else out
+
+
 @functools.lru_cache(maxsize=64)
 def outline_polygon(outline, tol: float = 1e-3):
     """The outline as a shapely polygon (mm). Arcs are approximated by points on them with

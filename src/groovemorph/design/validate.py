@@ -12,7 +12,7 @@ from shapely.validation import explain_validity
 from ..units import format_quantity
 from .layout import _bands, footprint, label, layout_group
 from .model import AnnulusSector, Design, GrooveGroup, Polygon, Rectangle
-from .shapes import circle_through, outline_polygon
+from .shapes import circle_through, outline_polygon, signed_area
 
 _AREA_EPS = 1e-9
 #: allowed segments of a rounded corner per 90 deg (mesh.corner_segments): 2 is the coarsest
@@ -125,6 +125,12 @@ def _sheet(design):
                 out.append(f"{where}: the polygon is not simple: {explain_validity(poly)}")
             elif poly.area <= 0:
                 out.append(f"{where}: the polygon has no area")
+            elif signed_area(o.points) < 0:
+                # design files are turned counter-clockwise on reading (io, outline_file); a
+                # Polygon built in Python is not, and its 3D solid cannot be meshed
+                out.append(f"{where}: the points run clockwise; list them counter-clockwise "
+                           f"(groovemorph.design.shapes.counter_clockwise turns them; design files are "
+                           f"turned on reading)")
     return out
 
 
