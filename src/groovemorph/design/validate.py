@@ -18,6 +18,15 @@ _AREA_EPS = 1e-9
 #: allowed segments of a rounded corner per 90 deg (mesh.corner_segments): 2 is the coarsest
 #: polyline that still rounds; beyond 48 the arc's segments are far below any layer height
 MIN_CORNER_SEGMENTS, MAX_CORNER_SEGMENTS = 2, 48
+#: smallest length of a feature the solid is built from [mm] (1 um): sheet sizes, groove
+#: width/gap/depth/bottom width, floors and walls left between grooves, regions, mesh sizes.
+#: OpenCASCADE merges whatever is closer than its tolerance (Precision::Confusion, 1e-7 in the
+#: mm units of the models): a groove 1e-7 mm deep or wide vanishes from the solid without a
+#: word, and at 1e-9 mm `mesh` failed ("BRep_API: command not done"), the 2D mesher hung and
+#: `mould --kind cast` silently dropped the ridges. 1 um keeps four orders of magnitude above
+#: that tolerance (a 1 um deep groove in a 10 mm square builds and meshes in 3D), and is well
+#: below anything the PDMS moulds or pasta dies of the paper make (grooves of 0.1-2 mm).
+MIN_FEATURE = 1e-3
 
 
 def _mm(x):
@@ -26,6 +35,22 @@ def _mm(x):
 
 def _deg(x):
     return format_quantity(x, "angle", digits=6)
+
+
+def _tiny(where, what, value):
+    """The problem of a positive length below :data:`MIN_FEATURE` (None if it is not); ``what``
+    names the length before its value ("" for a key named by ``where``), a phrase ending in
+    "of" reads "... of 1e-09 mm, below ..."."""
+    if 0 < value < MIN_FEATURE:
+        lead = f"{what} " if what else ""
+        verb = ", below" if what.endswith(" of") else " is below"
+        return (f"{where}: {lead}{_mm(value)}{verb} the smallest feature size {_mm(MIN_FEATURE)} "
+                f"(1 um) that the geometry kernel builds reliably")
+    return None
+
+
+def _tinies(*problems):
+    return [p for p in problems if p is not None]
 
 
 def validate(design: Design) -> list[str]:
@@ -94,15 +119,20 @@ def _sheet(design):
     s, o, out = design.sheet, design.sheet.outline, []
     if s.thickness <= 0:
         out.append(f"sheet.thickness: {_mm(s.thickness)} must be positive")
+    out += _tinies(_tiny("sheet.thickness", "", s.thickness))
     if isinstance(o, Rectangle):
         for key in ("length", "width"):
             if getattr(o, key) <= 0:
                 out.append(f"sheet.{key}: {_mm(getattr(o, key))} must be positive")
+            out += _tinies(_tiny(f"sheet.{key}", "", getattr(o, key)))
     elif isinstance(o, AnnulusSector):
         if o.inner_radius < 0:
             out.append(f"sheet.inner_radius: {_mm(o.inner_radius)} must not be negative")
         if o.outer_radius <= max(o.inner_radius, 0.0):
             out.append(f"sheet.outer_radius: {_mm(o.outer_radius)} must exceed inner_radius {_mm(o.inner_radius)}")
+        else:
+            out += _tinies(_tiny("sheet.inner_radius", "", o.inner_radius),
+                           _tiny("sheet.outer_radius", "minus inner_radius", o.outer_radius - max(o.inner_radius, 0.0)))
         if not 0 < o.angle <= 2 * math.pi + 1e-12:
             out.append(f"sheet.angle: {_deg(o.angle)} must lie in (0, 360] deg")
         if o.outer_circle is not None:
@@ -125,7 +155,14 @@ def _sheet(design):
                 out.append(f"{where}: the polygon is not simple: {explain_validity(poly)}")
             elif poly.area <= 0:
                 out.append(f"{where}: the polygon has no area")
-            elif signed_area(o.points) < 0:
+            else:
+                pts = list(o.points)
+                if pts[0] == pts[-1]:
+                    pts = pts[:-1]
+                edges = [math.dist(a, b) for a, b in zip(pts, pts[1:] + pts[:1])]
+                k = min(range(len(edges)), key=edges.__getitem__)
+                out += _tinies(_tiny(where, f"edge {k} (from point {k})", edges[k]))
+            if not out and signed_area(o.points) < 0:
                 # design files are turned counter-clockwise on reading (io, outline_file); a
                 # Polygon built in Python is not, and its 3D solid cannot be meshed
                 out.append(f"{where}: the points run clockwise; list them counter-clockwise "
@@ -146,10 +183,13 @@ def _group(design, i, g: GrooveGroup, thickness):
     for key in ("width", "depth"):
         if getattr(g, key) <= 0:
             out.append(f"{lab}: {key} {_mm(getattr(g, key))} must be positive")
+        out += _tinies(_tiny(lab, key, getattr(g, key)))
     if g.gap is not None and g.gap <= 0:
         out.append(f"{lab}: gap {_mm(g.gap)} must be positive")
     elif g.gap is not None and g.gap < design.min_wall:
         out.append(f"{lab}: gap {_mm(g.gap)} leaves walls thinner than min_wall {_mm(design.min_wall)}")
+    elif g.gap is not None:
+        out += _tinies(_tiny(lab, "gap", g.gap))
     if g.pattern == "parallel" and g.gap is None:
         out.append(f"{lab}: parallel grooves need a gap")
     if g.pattern == "radial" and g.gap is None and g.angular_period is None:
@@ -163,6 +203,9 @@ def _group(design, i, g: GrooveGroup, thickness):
     elif g.width > 0 and g.depth > 0 and g.bottom_width <= 0:
         out.append(f"{lab}: wall_tilt {_deg(g.wall_tilt)} closes the groove: bottom width "
                    f"w - 2 d tan(tilt) = {_mm(g.bottom_width)} <= 0")
+    elif g.width >= MIN_FEATURE and g.depth >= MIN_FEATURE:
+        out += _tinies(_tiny(lab, f"wall_tilt {_deg(g.wall_tilt)} leaves a groove bottom w - 2 d tan(tilt) of",
+                             g.bottom_width))
     if thickness is not None and g.depth > 0:
         h = thickness
         if g.depth >= h:
@@ -170,14 +213,21 @@ def _group(design, i, g: GrooveGroup, thickness):
         elif h - g.depth < design.min_wall:
             out.append(f"{lab}: depth {_mm(g.depth)} leaves a floor of {_mm(h - g.depth)} under the "
                        f"grooves, thinner than min_wall {_mm(design.min_wall)}")
+        else:
+            out += _tinies(_tiny(lab, f"depth {_mm(g.depth)} leaves a floor under the grooves of", h - g.depth))
     if g.region is not None:
         r = g.region
         if not r.xmin < r.xmax or not r.ymin < r.ymax:
             out.append(f"{lab}: region is empty (needs xmin < xmax and ymin < ymax)")
+        else:
+            out += _tinies(_tiny(lab, "region width xmax - xmin", r.xmax - r.xmin),
+                           _tiny(lab, "region height ymax - ymin", r.ymax - r.ymin))
     if g.inner_radius is not None and g.inner_radius < 0:
         out.append(f"{lab}: inner_radius {_mm(g.inner_radius)} must not be negative")
     if g.outer_radius is not None and g.outer_radius <= (g.inner_radius or 0.0):
         out.append(f"{lab}: outer_radius {_mm(g.outer_radius)} must exceed inner_radius {_mm(g.inner_radius or 0.0)}")
+    elif g.outer_radius is not None:
+        out += _tinies(_tiny(lab, "outer_radius - inner_radius", g.outer_radius - (g.inner_radius or 0.0)))
     return out
 
 
@@ -205,6 +255,9 @@ def _layout(design, indices, good):
                 out.append(f"{label(i, g)}: neighbouring grooves leave walls of only {_mm(wall)} "
                            f"(at the inner radius {_mm(lay.inner_radius)}), thinner than min_wall "
                            f"{_mm(design.min_wall)}")
+            else:
+                out += _tinies(_tiny(label(i, g), "neighbouring grooves leave walls (at the inner radius "
+                                     f"{_mm(lay.inner_radius)}) of", wall))
         prints[i] = (g, lay.grooves, fps)
     out += _between_groups(design, prints)
     return out
@@ -228,6 +281,9 @@ def _between_groups(design, prints):
                     if dist < wall_min - 1e-9:
                         out.append(f"{label(a, ga)} and {label(b, gb)}: grooves leave a wall of only "
                                    f"{_mm(dist)} between them, thinner than min_wall {_mm(wall_min)}")
+                    else:
+                        out += _tinies(_tiny(f"{label(a, ga)} and {label(b, gb)}",
+                                             "grooves leave a wall between them of", dist))
                 continue
             deepest = _deepest_crossing(design, gra, fpa, grb, fpb)
             if deepest is None:
@@ -238,6 +294,9 @@ def _between_groups(design, prints):
             elif h - deepest < wall_min - 1e-12:
                 out.append(f"{label(a, ga)} and {label(b, gb)}: where top and bottom grooves cross they leave "
                            f"{_mm(h - deepest)} of material, thinner than min_wall {_mm(wall_min)}")
+            else:
+                out += _tinies(_tiny(f"{label(a, ga)} and {label(b, gb)}",
+                                     "where top and bottom grooves cross they leave a layer of", h - deepest))
     return out
 
 
@@ -294,9 +353,13 @@ def _mesh_and_symmetry(design, layout_ok, indices):
         v = getattr(design.mesh, key)
         if v is not None and v <= 0:
             out.append(f"mesh.{key}: {_mm(v)} must be positive")
+        elif v is not None:
+            out += _tinies(_tiny(f"mesh.{key}", "", v))
     r = design.mesh.corner_radius
     if r is not None and r < 0:
         out.append(f"mesh.corner_radius: {_mm(r)} must be >= 0 (0 = sharp corners)")
+    elif r and r < MIN_FEATURE:
+        out.append(_tiny("mesh.corner_radius", "", r) + " (0 = sharp corners)")
     elif r:
         for i, g in enumerate(design.grooves):
             cap = min(g.bottom_width / 2, g.depth) if g.width > 0 and g.depth > 0 else math.inf
