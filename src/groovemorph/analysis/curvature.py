@@ -49,6 +49,11 @@ def planar_coordinates(points, plane: str = "fit") -> np.ndarray:
     plane, where the result equals ``"xz"``), u along the projection of e_x and v = n x u.
     A (nearly) collinear outline has no plane; it falls back to ``"xz"`` (its turning is ~0
     in any plane). A bending plane tilted about x by more than 90 degrees flips the sign.
+    The least-squares plane is the bending plane only when the bending dominates the
+    scatter off it: the node means of an unstructured face's x bins (helix.strip_centreline)
+    zig-zag across the width by a fraction of a cell, more than a nearly flat strip bends,
+    and their "plane" is the face itself, its normal's sign set by round-off. Measure such
+    strips on a line in a known plane (``"xz"``; ``analyze`` measures the solver's line).
     """
     p = as_points(points)
     if p.shape[1] == 2:

@@ -95,54 +95,138 @@ def _section_outline(frame, idx):
     return idx[corners[idx]], False
 
 
+def _corner_mask(frame):
+    """True at the mesh vertices (corners of the quadratic cells), False at edge midpoints."""
+    for quadratic, k in (("tetra10", 4), ("triangle6", 3)):
+        if quadratic in frame.cells:
+            corners = np.zeros(len(frame.points), dtype=bool)
+            corners[np.unique(frame.cells[quadratic][:, :k])] = True
+            return corners
+    return np.ones(len(frame.points), dtype=bool)
+
+
+def _solid_outline(frame, face):
+    """(outline node ids, dense?, tol) of a 3D strip: the solver's measurement line
+    (solve/measure.py), i.e. the flat face's edge at y = min, its vertices and edge midpoints
+    alternating along it when the cells are quadratic (the P2 field sampled densely, as
+    curvature.csv does), else its vertices. A face without a straight edge there (fewer than 3
+    vertices on it) falls back, as the solver does, to the face vertices nearest its mean y
+    (at least 3, 5 %), measured as a vertex polyline. Same tolerance as the solver."""
+    p = frame.points
+    corners = _corner_mask(frame)
+    tol = 1e-7 * max(1.0, float(np.ptp(p[corners, 0])))
+    z = p[:, 2]
+    zf = z[corners].min() if face == "bottom" else z[corners].max()
+    on_face = np.abs(z - zf) < tol
+    line = on_face & (np.abs(p[:, 1] - p[corners, 1].min()) < tol)
+    if np.count_nonzero(line & corners) < 3 and np.count_nonzero(on_face & corners) >= 3:
+        fidx = np.flatnonzero(on_face & corners)
+        dist = np.abs(p[fidx, 1] - p[fidx, 1].mean())
+        keep = max(3, int(np.ceil(0.05 * fidx.size)))
+        idx = fidx[np.argsort(dist)[:keep]]
+        return idx[np.argsort(p[idx, 0])], False, tol
+    idx = np.flatnonzero(line)
+    idx = idx[np.argsort(p[idx, 0])]
+    if len(idx) < 3:
+        raise ResultsError(f"{frame.path.name}: the {face} face's measurement line has {len(idx)} node(s)")
+    pattern = corners[idx]
+    if len(idx) % 2 == 1 and pattern[0::2].all() and not pattern[1::2].any() and not pattern.all():
+        return idx, True, tol
+    return idx[pattern], False, tol
+
+
+#: cross-check of the analyze series against curvature.csv: |difference| <= this absolute
+#: floor + this fraction of |curvature.csv| (the csv's 9 significant digits round to 5e-9
+#: relative; the measures are the same code on the same field, docs in _strip_series)
+CSV_ATOL_PER_MM = 1e-9
+CSV_RTOL = 1e-8
+
+
+def _csv_check(res, times, k_end, notes):
+    """Compare the series with curvature.csv at the frames whose time is a csv row (frames
+    are written at accepted steps; a frame time that is not a row is left out, not
+    interpolated). Returns the report keys (empty without a usable csv)."""
+    try:
+        csv = read_curvature_csv(res.path)
+    except ResultsError as exc:
+        notes.append(str(exc))
+        return {}
+    if not csv or "time_s" not in csv or "curvature_per_mm" not in csv or not len(csv["time_s"]):
+        return {}
+    ct, ck = np.asarray(csv["time_s"]), np.asarray(csv["curvature_per_mm"])
+    diffs, refs = [], []
+    for t, k in zip(times, k_end):
+        j = int(np.argmin(np.abs(ct - t)))
+        if abs(ct[j] - t) <= 1e-8 * max(1.0, abs(t)) and math.isfinite(ck[j]):
+            diffs.append(abs(k - ck[j]))
+            refs.append(abs(ck[j]))
+    if not diffs:
+        notes.append("curvature.csv has no row at the frame times: no cross-check")
+        return {}
+    diffs, refs = np.array(diffs), np.array(refs)
+    tol = CSV_ATOL_PER_MM + CSV_RTOL * refs
+    i = int(np.argmax(diffs - tol))
+    out = {"max_abs_diff_vs_curvature_csv_per_mm": float(diffs.max()),
+           "curvature_csv_tolerance_per_mm": float(CSV_ATOL_PER_MM + CSV_RTOL * refs.max()),
+           "frames_compared_with_curvature_csv": len(diffs),
+           "agrees_with_curvature_csv": bool(np.all(diffs <= tol))}
+    if not out["agrees_with_curvature_csv"]:
+        out["csv_warning"] = (f"analyze's curvature differs from curvature.csv (the solver's measure) by up to "
+                              f"{diffs.max():.3g} 1/mm (tolerance {tol[i]:.3g} 1/mm): the frames and "
+                              f"curvature.csv do not measure the same outline (older results, edited files?)")
+    return out
+
+
 def _strip_series(res, frames, dim, info, notes):
-    """Bending curvature of every frame: 2D from the flat-face outline (the P2 field sampled
-    densely, as the solver measures it), 3D from the x-binned centre line of the flat face
-    (projected on its best plane)."""
+    """Bending curvature of every frame, measured on the solver's measurement line the way
+    the solver measures it (solve/measure.py), so the series reproduces curvature.csv to its
+    9 digits: 2D the flat-face outline, 3D the flat face's edge at y = min seen from the side
+    (its (x, z) coordinates), both with the P2 field sampled densely along the edges
+    (quadratic frames) and mirrored about the symmetry plane of a half/quarter model.
+
+    (Until 0.6.2 the 3D series came from the x-binned mean of the whole flat face projected on
+    its least-squares plane: on an unstructured mesh the bin means scatter across the width
+    (~0.25 mm on the Movie S2 strip) far more than a nearly flat strip bends, so that "plane"
+    was the face itself, and the measure read the in-plane zig-zag, with a sign set by
+    round-off: -0.0094 1/mm on the flat frame 0.)"""
     side = info.side
     face = "bottom" if side == 1 else "top"
     f0 = frames[0]
     pts = f0.points if dim == 3 else f0.points[:, :2]
-    dense = False
+    # a half/quarter model: measure the whole strip's mirrored outline, as curvature.csv does
+    plane = info.length / 2.0 if info.symmetry_x and info.length else None
     if dim == 2:
         idx = bottom_outline_indices(pts, face=face)
         idx, dense = _section_outline(f0, idx)
+        cols, tol = [0, 1], 1e-6 * (plane or 1.0)
     else:
-        z = f0.points[:, 2]
-        tol = 1e-6 * float(np.ptp(f0.points, axis=0).max())
-        idx = np.flatnonzero(z <= z.min() + tol) if face == "bottom" else np.flatnonzero(z >= z.max() - tol)
-    # a half/quarter model: measure the whole strip's mirrored outline, as curvature.csv does
-    plane = info.length / 2.0 if info.symmetry_x and info.length else None
+        idx, dense, tol = _solid_outline(f0, face)
+        cols = [0, 2]   # the side view: the (x, z) plane
     times, k_end, k_fit, angle = [], [], [], []
     for fr in frames:
         if len(fr.points) != len(f0.points):
             raise ResultsError(f"{fr.path.name}: the mesh changes between frames")
         u = fr.displacement
+        ref = fr.points[idx][:, cols]
+        cur = ref + u[idx][:, cols]
         if dense:   # the P2 field along the face, as curvature.csv measures it
-            ref = fr.points[idx, :2]
-            line = measured_outline(ref, ref + u[idx, :2], plane, tol=1e-6 * (plane or 1.0))
+            line = measured_outline(ref, cur, plane, tol=tol)
         else:
-            line = fr.points[idx, :2] + u[idx, :2] if dim == 2 else strip_centreline(fr.points[idx], u[idx])
-            if plane is not None:
-                line = mirrored_outline(line, plane, tol=1e-6 * plane)
+            line = cur if plane is None else mirrored_outline(cur, plane, tol=tol)
         m = end_tangent_measure(line, side)
         times.append(fr.time)
         k_end.append(m.curvature)
         angle.append(m.bending_angle)
         k_fit.append(circle_fit_curvature(line, side))
     out = {"side": side, "outline_face": face, "time_s": times, "curvature_per_mm": k_end,
-           "curvature_fit_per_mm": k_fit, "bending_angle_rad": angle}
+           "curvature_fit_per_mm": k_fit, "bending_angle_rad": angle,
+           "outline": ("flat-face outline" if dim == 2 else f"{face} face edge at y = min, (x, z)")
+                      + (", P2 sampled densely" if dense else ", vertex polyline")
+                      + (", mirrored at the symmetry plane" if plane is not None else "")}
     out["peak_curvature_per_mm"], out["time_of_peak_s"] = _peak(times, k_end)
     out["peak_curvature_fit_per_mm"], _ = _peak(times, k_fit)
     out["final_curvature_per_mm"] = k_end[-1]
-    csv = None
-    try:
-        csv = read_curvature_csv(res.path)
-    except ResultsError as exc:
-        notes.append(str(exc))
-    if csv and "time_s" in csv and "curvature_per_mm" in csv and len(csv["time_s"]):
-        ref = np.interp(times, csv["time_s"], csv["curvature_per_mm"])
-        out["max_abs_diff_vs_curvature_csv_per_mm"] = float(np.max(np.abs(ref - np.array(k_end))))
+    out.update(_csv_check(res, times, k_end, notes))
     return out
 
 
@@ -271,21 +355,30 @@ def _regions_block(frames, info, dim):
 def analyze_results(res: Results, time: float | None = None, outdir=None) -> dict:
     """All measures that apply to the design of the opened results folder ``res``:
     strips (2D, or 3D rectangles without inclined grooves): curvature vs time and its peak;
-    3D strips with inclined grooves on one face: helix fit (at ``time`` [s] or the last
-    frame) and vs time (at most 40 frames); annulus sectors (3D): cone heights; any 3D: K/H statistics of the mid-surface
+    3D strips with inclined grooves on one face: helix fit (at the selected frame) and vs time
+    (at most 40 frames); annulus sectors (3D): cone heights; any 3D: K/H statistics of the mid-surface
     (written to ``outdir``/analysis_surface.vtu if outdir is given); disks: R/R0 vs t and
-    t/tau; strips with grooves: polymer fraction in the Fig. 1E regions."""
+    t/tau; strips with grooves: polymer fraction in the Fig. 1E regions.
+
+    The selected frame (``selected_frame``, ``selected_time_s``) is the one at ``time`` [s]
+    (the nearest one, with a note, between frames; ResultsError outside the frames' time
+    range) or the last; the single-frame measures are taken there and the series hold it at
+    index ``selected_frame``."""
     if not res.frames:
         raise ResultsError(f"{res.path}: no frames (fields.pvd missing or empty)")
     info = describe(res.design)
     frames = _Frames(res)
-    sel = res.frame(time=time) if time is not None else res.frame()
+    index = res.frame_index(time)
+    sel = frames[index]
     dim = res.dim or _cells(frames[0])[0]
     notes = list(res.notes)
     out = {"results": str(res.path), "dim": dim, "frames": len(frames), "selected_time_s": sel.time,
+           "selected_frame": index, "requested_time_s": time,
            "design": {"outline": info.outline, "grooves": len(info.grooves), "side": info.side,
                       "inclined": info.inclined, "double_sided": info.double_sided},
            "measures": {}, "notes": notes}
+    if time is not None and abs(sel.time - time) > 1e-8 * max(1.0, abs(time)):
+        out["selection_note"] = f"no frame at t = {time:.6g} s: the nearest one, t = {sel.time:.6g} s"
     if res.summary and res.summary.get("status") == "failed":
         notes.append(f"simulation failed: {res.summary.get('error')}; analysing the frames written")
     meas = out["measures"]

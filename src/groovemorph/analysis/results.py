@@ -61,7 +61,8 @@ class Results:
     notes: list = field(default_factory=list)
 
     def frame(self, index: int | None = None, time: float | None = None) -> Frame:
-        """Frame by index (default: last) or the one nearest ``time`` [s]."""
+        """Frame by index (default: last) or the one nearest ``time`` [s] (clamped to the
+        frames; :meth:`frame_index` refuses a time outside them)."""
         if not self.frames:
             raise ResultsError(f"{self.path}: no frames in fields.pvd")
         if time is not None:
@@ -70,6 +71,21 @@ class Results:
             index = len(self.frames) - 1
         t, p = self.frames[index]
         return load_frame(p, t)
+
+    def frame_index(self, time: float | None = None) -> int:
+        """Index of the frame nearest ``time`` [s] (None: the last). A time outside the frames'
+        range (beyond 1e-8 of it: fields.pvd keeps 9 digits) is a ResultsError naming the
+        range: the nearest frame would silently be another time."""
+        if not self.frames:
+            raise ResultsError(f"{self.path}: no frames in fields.pvd")
+        if time is None:
+            return len(self.frames) - 1
+        t = self.times
+        slack = 1e-8 * max(1.0, float(np.abs(t).max()))
+        if not math.isfinite(time) or time < t[0] - slack or time > t[-1] + slack:
+            raise ResultsError(f"{self.path}: t = {time:.6g} s is outside the run's frames, "
+                               f"t = {t[0]:.6g} s to {t[-1]:.6g} s")
+        return int(np.argmin(np.abs(t - time)))
 
     @property
     def times(self) -> np.ndarray:

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from pathlib import Path
 
 NAME = "analyze"
@@ -14,8 +15,10 @@ DESCRIPTION = ("Compute the shape measures that apply to the design of a results
 def add_args(parser):
     parser.add_argument("results", metavar="RESULTS_DIR", help="folder written by 'groovemorph simulate'")
     parser.add_argument("--time", default=None,
-                        help="time of the frame for the single-frame measures (helix, cone, surface), "
-                             "e.g. '56 s' or '2 min' (a bare number is seconds); default: the last frame")
+                        help="time of the frame at which the per-frame measures are reported (helix, cone, surface, "
+                             "regions, disk, curvature), e.g. '56 s' or '2 min' (a bare number is seconds): "
+                             "the nearest frame (said so when between frames); outside the run's frames an "
+                             "error; default: the last frame")
     parser.add_argument("--json", action="store_true", help="print the analysis as JSON")
     parser.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
 
@@ -40,17 +43,40 @@ def _fmt(x, unit="", digits=4):
     return "n/a" if x is None else f"{x:.{digits}g}{(' ' + unit) if unit else ''}"
 
 
+def _at(series, i):
+    """Value of a per-frame series at frame i (None if absent)."""
+    return series[i] if series is not None and i is not None and -len(series) <= i < len(series) else None
+
+
+def _warnings(rep):
+    """Lines the reader must not miss (also printed to stderr with --json)."""
+    sc = rep["measures"].get("strip_curvature") or {}
+    return [sc["csv_warning"]] if sc.get("csv_warning") else []
+
+
 def _print_text(rep):
     print(f"{rep['results']}: {rep['dim']}D, {rep['frames']} frames, outline {rep['design']['outline']}, "
           f"{rep['design']['grooves']} groove group(s)")
     m = rep["measures"]
+    i = rep.get("selected_frame")
+    at = f"t = {_fmt(rep['selected_time_s'], 's')}"
+    chosen = rep.get("requested_time_s") is not None
+    if chosen:
+        print(f"  selected frame: {at} (frame {i})" + (f"; {rep['selection_note']}" if rep.get("selection_note") else ""))
     sc = m.get("strip_curvature")
     if sc:
-        print(f"  bending curvature (end tangents, > 0 = grooved face concave): peak "
+        here = (f"at {at} {_fmt(_at(sc['curvature_per_mm'], i), '1/mm')} (circle fit "
+                f"{_fmt(_at(sc['curvature_fit_per_mm'], i), '1/mm')}); ") if chosen else ""
+        print(f"  bending curvature (end tangents, > 0 = grooved face concave): {here}peak "
               f"{_fmt(sc['peak_curvature_per_mm'], '1/mm')} at {_fmt(sc['time_of_peak_s'], 's')}, final "
               f"{_fmt(sc['final_curvature_per_mm'], '1/mm')}; circle-fit peak {_fmt(sc['peak_curvature_fit_per_mm'], '1/mm')}")
         if "max_abs_diff_vs_curvature_csv_per_mm" in sc:
-            print(f"  vs curvature.csv: max |difference| {_fmt(sc['max_abs_diff_vs_curvature_csv_per_mm'], '1/mm')}")
+            ok = "agrees" if sc.get("agrees_with_curvature_csv") else "DISAGREES"
+            print(f"  vs curvature.csv: {ok}, max |difference| {_fmt(sc['max_abs_diff_vs_curvature_csv_per_mm'], '1/mm')} "
+                  f"over {sc.get('frames_compared_with_curvature_csv')} frames (tolerance "
+                  f"{_fmt(sc.get('curvature_csv_tolerance_per_mm'), '1/mm')})")
+    for w in _warnings(rep):
+        print(f"  WARNING: {w}")
     hx = m.get("helix")
     if hx:
         f = hx["fit"]
@@ -74,11 +100,12 @@ def _print_text(rep):
               f"{_fmt(None if not c['cone'] else math.degrees(c['cone']['alpha']), 'deg')}")
     dk = m.get("disk_swelling")
     if dk:
-        print(f"  disk: final R/R0 {_fmt(dk['R_over_R0'][-1])}" + (f", tau = H^2/D = {_fmt(dk['tau_s'], 's')}" if "tau_s" in dk else ""))
+        print(f"  disk: R/R0 at {at} {_fmt(_at(dk['R_over_R0'], i))}"
+              + (f" (t/tau {_fmt(_at(dk['t_over_tau'], i))}), tau = H^2/D = {_fmt(dk['tau_s'], 's')}" if "tau_s" in dk else ""))
     rg = m.get("regions")
     if rg and "polymer_fraction" in rg:
-        last = {k: v[-1] for k, v in rg["polymer_fraction"].items()}
-        print("  polymer fraction at the last frame: " + ", ".join(f"{k} {_fmt(v)}" for k, v in last.items()))
+        vals = {k: _at(v, i) for k, v in rg["polymer_fraction"].items()}
+        print(f"  polymer fraction at {at}: " + ", ".join(f"{k} {_fmt(v)}" for k, v in vals.items()))
     sf = m.get("surface")
     if sf:
         K, H = sf["gaussian_curvature_per_mm2"], sf["mean_curvature_per_mm"]
@@ -105,6 +132,8 @@ def run(args) -> int:
     (outdir / "analysis.json").write_text(json.dumps(rep, indent=2))
     if args.json:
         print(json.dumps(rep, indent=2))
+        for w in _warnings(rep):
+            print(f"warning: {w}", file=sys.stderr)
     else:
         _print_text(rep)
     return 0
