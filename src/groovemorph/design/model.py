@@ -39,8 +39,9 @@ class AnnulusSector:
 
 @dataclass(frozen=True)
 class Polygon:
-    """Closed polygon (counter-clockwise or not), points in mm; ``source`` records the file
-    it came from (SVG/DXF) if any."""
+    """Closed polygon, points in mm, counter-clockwise (design files may list them either way:
+    the readers turn them; validate() reports a clockwise one built in Python); ``source``
+    records the file it came from (SVG/DXF) if any."""
 
     points: tuple[tuple[float, float], ...]
     source: str | None = None

@@ -12,7 +12,7 @@ import numpy as np
 from ..design.model import MeshSettings, Rectangle, Sheet, Symmetry, shorten
 from . import plots
 from .base import Case, CaseResult
-from .cases_strips import _example, _failed, _fmt, _run_line, strip_3d_run
+from .cases_strips import FIG3B_3D_MESH, _example, _failed, _fmt, _run_line, strip_3d_run
 from .runner import arrays
 
 SIZE_3D, GROOVE_SIZE_3D = 1.0, 0.375
@@ -112,8 +112,10 @@ def run_fig4cd(ctx) -> CaseResult:
     from ..models.cone import predict_cone
     from .cases_disk_period import a_series, fig4b_runs
 
-    # A(t) of Eq. 6 from the Fig. 4B strips in 3D on the sector's mesh sizes (one discretization)
-    gaps, strips = fig4b_runs(ctx, mesh_3d=(SIZE_3D, GROOVE_SIZE_3D), end=CONE_END)
+    # A(t) of Eq. 6 from the Fig. 4B strips in 3D on Fig. 3B's mesh (within ~3 % there). Not on
+    # the sector's 1.0/0.375 mm: those 4-period quarter strips (4-7k dofs) bent erratically, four
+    # of six the wrong way by 150 s (measured, session 18), A(t) < 0
+    gaps, strips = fig4b_runs(ctx, mesh_3d=FIG3B_3D_MESH, end=CONE_END)
     design = cone_design()
     run = ctx.simulate3d(design, _settings(10), f"3D annulus sector {CONE_RADII[0]:g}-{CONE_RADII[1]:g} mm, "
                                                 f"{CONE_ANGLE_DEG:g} deg")
@@ -150,8 +152,9 @@ def run_fig4cd(ctx) -> CaseResult:
     more = bool(np.nanmedian(np.abs(hc[keep]) - h6[keep]) > 0) if np.any(keep) else False
     why = (f"centre height within {HEIGHT_TOL:.0%} of Eq. 6 (A(t) from the Fig. 4B strips)" if ok else
            f"the 3D sector bends {'more' if more else 'less'} than Eq. 6 with A(t) of the Fig. 4B strips (3D "
-           "quarter strips on the sector's mesh sizes); Eq. 6 takes the as-made radii, while the swelling sheet "
-           "grows")
+           f"quarter strips, bulk {FIG3B_3D_MESH[0]:g} / grooves {FIG3B_3D_MESH[1]:g} mm, the Fig. 3B row's mesh). "
+           f"The sector runs on the coarse {SIZE_3D:g} / {GROOVE_SIZE_3D:g} mm mesh, ~40 % stiff on the Fig. 3B strip "
+           "(docs/convergence.md, 'Session 18'); Eq. 6 takes the as-made radii, while the swelling sheet grows")
     why += f"; sector reduced to {CONE_RADII[0]:g}-{CONE_RADII[1]:g} mm over {CONE_ANGLE_DEG:g} deg (paper: 12-36 mm, 180 deg)"
     png = plots.points_vs_model(ctx.out, "fig4d_cone_heights.png",
                                 [("centre (3D)", t[keep], np.abs(hc[keep])), ("edge (3D)", t[keep], np.abs(he[keep]))],
