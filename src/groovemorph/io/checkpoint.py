@@ -21,24 +21,46 @@ def _meta(state: State) -> dict:
     return {f.name: getattr(state, f.name) for f in dataclasses.fields(State) if f.name != "x"}
 
 
-def save(out_dir, states: list, history: list, ndof: int, frames: list) -> None:
-    """``states``: the last accepted states, newest first (None where there is none)."""
+def save(out_dir, states: list, history: list, ndof: int, frames: list, identity: dict | None = None) -> None:
+    """``states``: the last accepted states, newest first (None where there is none);
+    ``identity``: what made the run (design, material, settings as JSON data), which a resume
+    must match (:func:`mismatch`)."""
     out = Path(out_dir)
     states = [s for s in states if s is not None]
     arrays = {f"x{i}": s.x for i, s in enumerate(states)}
     arrays["meta"] = np.array(json.dumps({"states": [_meta(s) for s in states], "history": history,
-                                          "ndof": ndof, "frames": frames}))
+                                          "ndof": ndof, "frames": frames, "identity": identity}))
     tmp = out / (FILE + ".tmp.npz")
     np.savez(tmp, **arrays)
     os.replace(tmp, out / FILE)
 
 
 def load(out_dir):
-    """(states newest first, history, ndof, frames) or None if there is no checkpoint."""
+    """(states newest first, history, ndof, frames, identity) or None if there is no
+    checkpoint; identity is None in checkpoints written before groovemorph 0.6.3."""
     path = Path(out_dir) / FILE
     if not path.exists():
         return None
     with np.load(path) as data:
         meta = json.loads(str(data["meta"]))
         states = [State(x=data[f"x{i}"].copy(), **m) for i, m in enumerate(meta["states"])]
-    return states, meta["history"], meta["ndof"], [tuple(f) for f in meta["frames"]]
+    return states, meta["history"], meta["ndof"], [tuple(f) for f in meta["frames"]], meta.get("identity")
+
+
+def mismatch(saved: dict | None, now: dict) -> list[str]:
+    """The dotted keys where a checkpoint's identity and the run's differ (leaves compared as
+    JSON data); [] when they agree or the checkpoint has none (written before 0.6.3)."""
+    if saved is None:
+        return []
+    now = json.loads(json.dumps(now, default=str))
+    out = []
+
+    def walk(a, b, path):
+        if isinstance(a, dict) and isinstance(b, dict):
+            for k in sorted(set(a) | set(b)):
+                walk(a.get(k), b.get(k), f"{path}.{k}" if path else k)
+        elif a != b:
+            out.append(path)
+
+    walk(saved, now, "")
+    return out

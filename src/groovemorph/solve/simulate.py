@@ -154,8 +154,20 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
 
     wall0 = time.perf_counter()
     out = Path(out) if out is not None else None
+    # what a resume must match: the design, its material and the settings that change results
+    identity = {"design": _design_dict(design), "material": _material_dict(design.material),
+                "settings": key_settings_dict(settings)}
+    loaded = ckpt.load(out) if (resume and out is not None) else None
+    if loaded is not None:
+        differ = ckpt.mismatch(loaded[4], identity)
+        if differ:
+            raise GroovemorphError(f"cannot resume from {out}: its checkpoint was made with a different "
+                                   f"{', '.join(differ[:6])}{' ...' if len(differ) > 6 else ''}; "
+                                   "run into a new folder (or without --resume to start this one afresh)")
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
+        if loaded is None:
+            _clear_outputs(out)     # a fresh run: no frames or checkpoint of an earlier one stay behind
         write_design(out, design)
     mesh = mesh if mesh is not None else build_mesh(design, settings)
     problem = GelProblem(mesh, design.material, settings.discretization)
@@ -168,12 +180,10 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     line = MeasureLine(problem, design.sheet.thickness, grooved_side(design), midpoints=midpoints)
 
     history, recent, frames = [], [], []
-    if resume and out is not None:
-        loaded = ckpt.load(out)
-        if loaded is not None:
-            recent, history, ndof, frames = loaded
-            if ndof != problem.ndof:
-                raise GroovemorphError(f"cannot resume from {out}: checkpoint has {ndof} dofs, the mesh now has {problem.ndof}")
+    if loaded is not None:
+        recent, history, ndof, frames, _ = loaded
+        if ndof != problem.ndof:
+            raise GroovemorphError(f"cannot resume from {out}: checkpoint has {ndof} dofs, the mesh now has {problem.ndof}")
     writer = FrameWriter(out, problem, every=end / max(settings.frames, 1), frames=frames, midpoints=midpoints) if out is not None else None
     log = CurvatureLog(history)
     bar = None
@@ -197,7 +207,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             if writer is not None:
                 writer(t, st, force=(t >= end * (1 - 1e-12)))
                 if settings.checkpoint_every and st.step % settings.checkpoint_every == 0:
-                    ckpt.save(out, recent, log.rows, problem.ndof, writer.frames)
+                    ckpt.save(out, recent, log.rows, problem.ndof, writer.frames, identity)
             if bar is not None:
                 bar.update(round(t - bar.n, 6))
                 bar.set_postfix_str(f"dt={st.dt:.3g}s newton={st.newton_iterations} kappa={k:.4f}/mm")
@@ -213,7 +223,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             bar.close()
     state = recent[0]
     if out is not None and state is not None and status == "ok":
-        ckpt.save(out, recent, log.rows, problem.ndof, writer.frames)
+        ckpt.save(out, recent, log.rows, problem.ndof, writer.frames, identity)
     from ..mesh.section2d import corner_segments
 
     radius = _corner_radius(design, problem.dim)   # None or 0: no rounded corners to segment
@@ -268,6 +278,18 @@ def _failure_hint(design, dim, exc) -> str | None:
     from ..mesh.section2d import corner_fold_hint
 
     return corner_fold_hint(design, exc.point)
+
+
+#: what a run writes into its results folder (io.results, io.frames, io.checkpoint, viz)
+OUTPUTS = ("summary.json", "curvature.csv", "curvature.png", "snapshots.png", "fields.pvd", "checkpoint.npz")
+
+
+def _clear_outputs(out: Path) -> None:
+    """Remove an earlier run's outputs from ``out`` (its frames would otherwise outlive the new
+    run's, and its checkpoint could be resumed by mistake); other files are left alone."""
+    for f in [out / n for n in OUTPUTS] + sorted(out.glob("fields_*.vtu")):
+        if f.is_file():
+            f.unlink()
 
 
 def _design_dict(design):

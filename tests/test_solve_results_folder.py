@@ -1,0 +1,63 @@
+"""A results folder belongs to one run: --resume refuses a checkpoint made by another design,
+material or solver settings (it would continue one gel's state with another's model), and a
+fresh run into an old folder leaves none of the old run's frames or checkpoint behind."""
+import dataclasses
+
+import pytest
+
+from groovemorph.errors import GroovemorphError
+from groovemorph.io import checkpoint as ckpt
+from groovemorph.materials import preset
+from groovemorph.solve.simulate import simulate
+
+from test_solve_strip import COARSE, strip
+
+SHORT = dataclasses.replace(COARSE, checkpoint_every=2, frames=4)
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run") / "pdms"
+    simulate(strip("pdms", (("swell", 10.0),)), SHORT, out=out)
+    return out
+
+
+def test_resume_with_another_material_is_refused_and_keeps_the_folder(folder):
+    design_before = (folder / "design.toml").read_text()
+    other = dataclasses.replace(strip("pdms", (("swell", 10.0),)), material=preset("pasta"))
+    with pytest.raises(GroovemorphError, match=r"cannot resume .*different .*material"):
+        simulate(other, SHORT, out=folder, resume=True)
+    assert (folder / "design.toml").read_text() == design_before, "the refused resume must not rewrite the design"
+
+
+def test_resume_with_other_settings_or_end_is_refused(folder):
+    with pytest.raises(GroovemorphError, match=r"settings\.size"):
+        simulate(strip("pdms", (("swell", 10.0),)), dataclasses.replace(SHORT, size=0.4), out=folder, resume=True)
+    with pytest.raises(GroovemorphError, match=r"design\.protocol"):
+        simulate(strip("pdms", (("swell", 12.0),)), SHORT, out=folder, resume=True)
+
+
+def test_round_off_only_settings_may_differ_on_resume(folder):
+    """threads and the linear solver change results by round-off only (ROUNDOFF_ONLY): a run
+    may be resumed on another thread count."""
+    threads = dataclasses.replace(SHORT, discretization=dataclasses.replace(SHORT.discretization, threads=2))
+    r = simulate(strip("pdms", (("swell", 10.0),)), threads, out=folder, resume=True)
+    assert r.ok and r.times[-1] == pytest.approx(10.0)
+
+
+def test_mismatch_names_the_differing_keys():
+    assert ckpt.mismatch({"a": {"b": 1, "c": 2}}, {"a": {"b": 1, "c": 3}}) == ["a.c"]
+    assert ckpt.mismatch(None, {"a": 1}) == [], "checkpoints from before 0.6.3 carry no identity"
+
+
+def test_fresh_run_clears_an_old_runs_outputs(tmp_path):
+    out = tmp_path / "reused"
+    out.mkdir()
+    for name in ("fields_00099.vtu", "checkpoint.npz", "summary.json"):
+        (out / name).write_text("stale")
+    (out / "notes.txt").write_text("mine")
+    simulate(strip("pdms", (("swell", 4.0),)), dataclasses.replace(SHORT, frames=2, checkpoint_every=0), out=out)
+    assert not (out / "fields_00099.vtu").exists(), "an old run's frame outlived the new run"
+    assert ckpt.load(out)[0][0].t == pytest.approx(4.0), "the checkpoint is the new run's last state"
+    assert (out / "summary.json").read_text() != "stale"
+    assert (out / "notes.txt").read_text() == "mine", "files that are not run outputs stay"
