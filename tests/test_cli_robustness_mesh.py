@@ -22,3 +22,11 @@ def test_small_mesh_is_quiet(tmp_path, capsys):
     assert "warning" not in cap.err
     dofs = int(next(l for l in cap.out.splitlines() if "DOFs" in l).rsplit(":", 1)[1])
     assert dofs < LARGE_DOFS
+
+
+def test_layer_growth_must_exceed_one(tmp_path, capsys):
+    """growth is a ratio of successive layer heights (no unit): 0 and 1 are refused as such."""
+    for g in ("0", "1"):
+        assert main(["mesh", "movie_s2_strip", "--out", str(tmp_path), "--growth", g]) == 2
+        err = capsys.readouterr().err
+        assert "growth" in err and "> 1" in err and " mm" not in err, err
