@@ -109,6 +109,29 @@ def _fmt(x):
     return f"{x:.6g}"
 
 
+def _clean(v):
+    """No -0 or placement noise like 4.6e-13 in a message."""
+    return 0.0 if abs(v) < 1e-9 else v
+
+
+def _where(g):
+    return "the outline within the region" if g.region is not None else "the outline"
+
+
+def _reach(what, got, have, ok, name, unit, note, at, wall, where):
+    """Where ``what`` (grooves shifted by their offset) end up, ``got``, against the interval
+    ``have`` that ``where`` spans and the interval ``ok`` that leaves walls of min_wall ``wall``
+    [mm] at the outline's edges: "... reach x = 2 to 25 mm; ... they must stay within x = ...",
+    or "... beyond the outline's x = ..." when no groove lands on it. ``name`` prefixes each
+    interval ("x = ", "angles "), ``unit`` follows it, ``at`` follows ``got``, ``note`` ends."""
+    rng = lambda iv: f"{name}{_fmt(_clean(iv[0]))} to {_fmt(_clean(iv[1]))} {unit}"
+    must = (f"with walls of at least min_wall {_fmt(wall)} mm at the outline's edges they must stay "
+            f"within {rng(ok)}")
+    if got[0] >= have[1] or got[1] <= have[0]:
+        return f"{what} reach {rng(got)}{at}, beyond {where}'s {rng(have)} ({must}){note}"
+    return f"{what} reach {rng(got)}{at}; {must} ({where} spans {rng(have)}){note}"
+
+
 # ---------------------------------------------------------------- placement
 
 
@@ -175,12 +198,15 @@ def _layout_parallel(design, i, g, area):
     span = count * period - gap
     lo, hi = mid - span / 2, mid + span / 2
     wall = design.min_wall
-    off = lo < max(smin, omin + wall) - _EPS or hi > min(smax, omax - wall) + _EPS
-    if (g.count is not None or g.offset != 0.0) and off:
-        what = f"{count} grooves" + (f" shifted by {_fmt(g.offset)} mm" if g.offset else "")
+    ok = (max(smin, omin + wall), min(smax, omax - wall))
+    off = lo < ok[0] - _EPS or hi > ok[1] + _EPS
+    if g.offset and off:
+        problems.append(f"{label(i, g)}: grooves do not fit: "
+                        + _parallel_shifted(g, count, n, (lo, hi), (smin, smax), ok, wall))
+    elif g.count is not None and off:
         where = "outline within the region" if g.region else "outline"
-        problems.append(f"{label(i, g)}: grooves do not fit: {what} span {_fmt(span)} mm across the "
-                        f"lines, the {where} offers {_fmt(across)} mm with a wall of at least "
+        problems.append(f"{label(i, g)}: grooves do not fit: {count} grooves span {_fmt(span)} mm across "
+                        f"the lines, the {where} offers {_fmt(across)} mm with a wall of at least "
                         f"min_wall {_fmt(wall)} mm at the outline's edges")
     if problems:   # do not build grooves that do not fit (count may be huge)
         return GroupLayout(grooves=(), problems=tuple(problems), **lay)
@@ -189,6 +215,21 @@ def _layout_parallel(design, i, g, area):
         s_k = mid + (k - (count - 1) / 2) * period
         grooves.append(_make(g, i, k, (s_k * n[0], s_k * n[1]), d, tmin, tmax, False, False))
     return GroupLayout(grooves=tuple(grooves), problems=tuple(problems), **lay)
+
+
+def _parallel_shifted(g, count, n, got, have, ok, wall):
+    """Where ``count`` grooves shifted by the group's offset land across the lines (``got``)
+    against the outline's extent ``have`` and the interval ``ok`` min_wall ``wall`` leaves, as
+    x or y for lines along an axis, else as s (all three intervals of s along the normal ``n``)."""
+    if abs(n[1]) < 1e-12 or abs(n[0]) < 1e-12:
+        # s runs along the normal (sin beta, -cos beta): x itself at 90 deg, -y at 0 deg
+        axis, sign = ("x", n[0]) if abs(n[1]) < 1e-12 else ("y", n[1])
+        got, have, ok = (tuple(sorted(sign * v for v in iv)) for iv in (got, have, ok))
+        name, note = f"{axis} = ", ""
+    else:
+        name, note = "s = ", "; s = x sin(angle) - y cos(angle) is the position across the lines"
+    what = f"{count} grooves shifted by {_fmt(g.offset)} mm across the lines"
+    return _reach(what, got, have, ok, name, "mm", note, "", wall, _where(g))
 
 
 def _winding(coords, c):
@@ -257,35 +298,17 @@ def _layout_radial(design, i, g, area):
                f"angular period {_fmt(math.degrees(dtheta))} deg gives r1*dtheta = "
                f"{_fmt(r1 * dtheta)} mm <= width {_fmt(g.width)} mm")
         return GroupLayout(grooves=(), problems=(msg,), **lay)
-    wall = design.min_wall / r1
     if full:
         count = g.count if g.count is not None else int(math.floor(2 * math.pi / dtheta + _EPS))
         start = math.pi / 2 + g.offset
         angles = [start + k * dtheta for k in range(count)]
-        closing = 2 * math.pi - (count - 1) * dtheta - g.width / r1
-        if count >= 1 and closing < wall - _EPS:
-            problems.append(f"{label(i, g)}: grooves do not fit: {count} grooves at "
-                            f"{_fmt(math.degrees(dtheta))} deg leave {_fmt(closing * r1)} mm between "
-                            f"the last and the first at r1 = {_fmt(r1)} mm, below min_wall "
-                            f"{_fmt(design.min_wall)} mm")
+        problems += _full_circle_misfit(design, i, g, count, dtheta, r1, (phi_lo, phi_hi))
     else:
-        span_avail = phi_hi - phi_lo
-        count = g.count if g.count is not None else int(math.floor((span_avail - gap_angle) / dtheta + _EPS))
+        count = g.count if g.count is not None else _arc_count(g, dtheta, r1, (phi_lo, phi_hi))
         mid = 0.5 * (phi_lo + phi_hi) + g.offset
         angles = [mid + (k - (count - 1) / 2) * dtheta for k in range(count)]
         if count >= 1 and (g.count is not None or g.offset != 0.0):
-            span = (count - 1) * dtheta + g.width / r1
-            lo_ok, hi_ok = phi_lo, phi_hi
-            o_full, o_lo, o_hi = _angular_extent(outline_polygon(outline, PLACEMENT_TOL), c)
-            if not o_full:   # walls against the outline's edges, not the region's (a clip only)
-                shift = 2 * math.pi * round((0.5 * (phi_lo + phi_hi) - 0.5 * (o_lo + o_hi)) / (2 * math.pi))
-                lo_ok, hi_ok = max(phi_lo, o_lo + shift + wall), min(phi_hi, o_hi + shift - wall)
-            if mid - span / 2 < lo_ok - _EPS or mid + span / 2 > hi_ok + _EPS:
-                what = f"{count} grooves" + (f" shifted by {_fmt(math.degrees(g.offset))} deg" if g.offset else "")
-                problems.append(f"{label(i, g)}: grooves do not fit: {what} span "
-                                f"{_fmt(math.degrees(span))} deg at r1 = {_fmt(r1)} mm, the outline "
-                                f"offers {_fmt(math.degrees(span_avail))} deg with min_wall "
-                                f"{_fmt(design.min_wall)} mm at the outline's edges")
+            problems += _arc_misfit(design, i, g, count, dtheta, r1, (phi_lo, phi_hi))
     if count < 1:
         msg = (f"{label(i, g)}: no groove fits: the outline spans {_fmt(math.degrees(phi_hi - phi_lo))} deg "
                f"seen from the center, one groove with its gaps needs "
@@ -297,6 +320,67 @@ def _layout_radial(design, i, g, area):
     grooves = tuple(_make(g, i, k, tuple(c), _unit(a), t_start, t_end, True, closed_end)
                     for k, a in enumerate(angles))
     return GroupLayout(grooves=grooves, problems=tuple(problems), **lay)
+
+
+def _arc_count(g, dtheta, r1, extent):
+    """How many grooves of angular period ``dtheta`` fit in the angles ``extent`` with a full
+    gap (at r1) at both ends."""
+    gap_angle = dtheta - g.width / r1
+    return int(math.floor((extent[1] - extent[0] - gap_angle) / dtheta + _EPS))
+
+
+def _arc_room(design, g, r1, extent):
+    """The angles within ``extent`` that leave min_wall (at r1) to the outline's edges (walls
+    against the outline's edges, not the region's: a clip only)."""
+    lo_ok, hi_ok = extent
+    o_full, o_lo, o_hi = _angular_extent(outline_polygon(design.sheet.outline, PLACEMENT_TOL), g.center)
+    if not o_full:
+        wall = design.min_wall / r1
+        shift = 2 * math.pi * round((0.5 * (extent[0] + extent[1]) - 0.5 * (o_lo + o_hi)) / (2 * math.pi))
+        lo_ok, hi_ok = max(extent[0], o_lo + shift + wall), min(extent[1], o_hi + shift - wall)
+    return lo_ok, hi_ok
+
+
+def _radial_shifted(design, g, count, dtheta, r1, extent):
+    """Where ``count`` grooves shifted by the group's offset, centred on the angles ``extent``,
+    land (in deg) against ``extent`` and the angles min_wall leaves (:func:`_arc_room`)."""
+    mid = 0.5 * (extent[0] + extent[1]) + g.offset
+    span = (count - 1) * dtheta + g.width / r1
+    deg = lambda iv: tuple(math.degrees(v) for v in iv)
+    what = f"{count} grooves shifted by {_fmt(math.degrees(g.offset))} deg"
+    at = f" (from the +x axis, seen from the center, at r1 = {_fmt(r1)} mm)"
+    return _reach(what, deg((mid - span / 2, mid + span / 2)), deg(extent), deg(_arc_room(design, g, r1, extent)),
+                  "angles ", "deg", "", at, design.min_wall, _where(g))
+
+
+def _arc_misfit(design, i, g, count, dtheta, r1, extent):
+    """[problem] if ``count`` grooves (>= 1) centred on the angles ``extent`` and shifted by the
+    offset leave less than min_wall to the outline's edges, else []."""
+    span = (count - 1) * dtheta + g.width / r1
+    mid = 0.5 * (extent[0] + extent[1]) + g.offset
+    lo_ok, hi_ok = _arc_room(design, g, r1, extent)
+    if not (mid - span / 2 < lo_ok - _EPS or mid + span / 2 > hi_ok + _EPS):
+        return []
+    if g.offset:
+        return [f"{label(i, g)}: grooves do not fit: " + _radial_shifted(design, g, count, dtheta, r1, extent)]
+    return [f"{label(i, g)}: grooves do not fit: {count} grooves span {_fmt(math.degrees(span))} deg at "
+            f"r1 = {_fmt(r1)} mm, the outline offers {_fmt(math.degrees(extent[1] - extent[0]))} deg with "
+            f"min_wall {_fmt(design.min_wall)} mm at the outline's edges"]
+
+
+def _full_circle_misfit(design, i, g, count, dtheta, r1, extent):
+    """[problem] if ``count`` grooves (>= 1) all round leave less than min_wall between the
+    last and the first, else []. With an offset the words are those of an arc over ``extent``
+    (its count unless the group gives one, centred on it), as validation always said."""
+    closing = 2 * math.pi - (count - 1) * dtheta - g.width / r1
+    if count < 1 or not closing < design.min_wall / r1 - _EPS:
+        return []
+    if g.offset:
+        arc = g.count if g.count is not None else _arc_count(g, dtheta, r1, extent)
+        return [f"{label(i, g)}: grooves do not fit: " + _radial_shifted(design, g, arc, dtheta, r1, extent)]
+    return [f"{label(i, g)}: grooves do not fit: {count} grooves at {_fmt(math.degrees(dtheta))} deg leave "
+            f"{_fmt(closing * r1)} mm between the last and the first at r1 = {_fmt(r1)} mm, below min_wall "
+            f"{_fmt(design.min_wall)} mm"]
 
 
 def layout(design: Design) -> list[GroupLayout]:

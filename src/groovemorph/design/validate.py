@@ -10,9 +10,7 @@ from shapely.ops import unary_union
 from shapely.validation import explain_validity
 
 from ..units import format_quantity
-from .layout import _EPS as _LAYOUT_EPS
-from .layout import (PLACEMENT_TOL, _angular_extent, _bands, _coords, _unit, footprint, label,
-                     layout_group)
+from .layout import _bands, footprint, label, layout_group
 from .model import AnnulusSector, Design, GrooveGroup, Polygon, Rectangle
 from .shapes import circle_through, outline_polygon, signed_area
 
@@ -242,8 +240,7 @@ def _layout(design, indices, good):
     for i in good:
         k = pos[i]
         lay = layout_group(design, k)
-        out += [_where_shifted(design, k, lay, p).replace(f"grooves[{k}]", f"grooves[{i}]", 1)
-                for p in lay.problems]
+        out += [p.replace(f"grooves[{k}]", f"grooves[{i}]", 1) for p in lay.problems]
         if lay.problems:
             continue
         g = design.grooves[k]
@@ -264,74 +261,6 @@ def _layout(design, indices, good):
         prints[i] = (g, lay.grooves, fps)
     out += _between_groups(design, prints)
     return out
-
-
-def _where_shifted(design, k, lay, msg):
-    """A layout's "grooves do not fit" message for a group with an ``offset``, saying where the
-    shifted grooves end up against where the outline lets them go (layout's own words, "span
-    22.5 mm ..., the outline offers 25.5 mm", read as if they fitted). Recomputes the placement
-    of ``layout._layout_parallel`` / ``_layout_radial`` (layout.py is part of the validation
-    cache's code fingerprint, so the wording is changed here); other messages pass unchanged."""
-    g = design.grooves[k]
-    if not g.offset or ": grooves do not fit: " not in msg or lay.extent is None:
-        return msg
-    head = msg.split(": grooves do not fit: ", 1)[0]
-    wall = design.min_wall
-    lo_ext, hi_ext = lay.extent
-    where = "the outline within the region" if g.region is not None else "the outline"
-    if g.pattern == "parallel":
-        count = g.count if g.count is not None else \
-            int(math.floor((hi_ext - lo_ext - g.gap) / lay.period + _LAYOUT_EPS))
-        mid = 0.5 * (lo_ext + hi_ext) + g.offset
-        span = count * lay.period - g.gap
-        d = _unit(g.angle)
-        n = (d[1], -d[0])
-        whole = [n[0] * x + n[1] * y for x, y in _coords(outline_polygon(design.sheet.outline, PLACEMENT_TOL))]
-        ok = (max(lo_ext, min(whole) + wall), min(hi_ext, max(whole) - wall))
-        got, have = (mid - span / 2, mid + span / 2), (lo_ext, hi_ext)
-        # s runs along the normal (sin beta, -cos beta): x itself at 90 deg, -y at 0 deg
-        if abs(n[1]) < 1e-12 or abs(n[0]) < 1e-12:
-            axis, sign = ("x", n[0]) if abs(n[1]) < 1e-12 else ("y", n[1])
-            conv = lambda iv: tuple(sorted(sign * v for v in iv))
-            name, note = f"{axis} = ", ""
-        else:
-            conv, name = (lambda iv: iv), "s = "
-            note = "; s = x sin(angle) - y cos(angle) is the position across the lines"
-        got, have, ok = conv(got), conv(have), conv(ok)
-        unit = "mm"
-        what = f"{count} grooves shifted by {_fmt_num(g.offset)} mm across the lines"
-        at = ""
-    else:
-        r1 = lay.inner_radius
-        dtheta = lay.period
-        gap_angle = dtheta - g.width / r1
-        count = g.count if g.count is not None else \
-            int(math.floor((hi_ext - lo_ext - gap_angle) / dtheta + _LAYOUT_EPS))
-        mid = 0.5 * (lo_ext + hi_ext) + g.offset
-        span = (count - 1) * dtheta + g.width / r1
-        ok = (lo_ext, hi_ext)
-        o_full, o_lo, o_hi = _angular_extent(outline_polygon(design.sheet.outline, PLACEMENT_TOL), g.center)
-        if not o_full:
-            shift = 2 * math.pi * round((0.5 * (lo_ext + hi_ext) - 0.5 * (o_lo + o_hi)) / (2 * math.pi))
-            ok = (max(lo_ext, o_lo + shift + wall / r1), min(hi_ext, o_hi + shift - wall / r1))
-        deg = lambda iv: tuple(math.degrees(v) for v in iv)
-        got, have, ok = deg((mid - span / 2, mid + span / 2)), deg((lo_ext, hi_ext)), deg(ok)
-        name, note, unit = "angles ", "", "deg"
-        what = f"{count} grooves shifted by {_fmt_num(math.degrees(g.offset))} deg"
-        at = f" (from the +x axis, seen from the center, at r1 = {_fmt_num(r1)} mm)"
-    clean = lambda v: 0.0 if abs(v) < 1e-9 else v   # no -0 or placement noise like 4.6e-13
-    rng = lambda iv: f"{name}{_fmt_num(clean(iv[0]))} to {_fmt_num(clean(iv[1]))} {unit}"
-    must = (f"with walls of at least min_wall {_fmt_num(wall)} mm at the outline's edges they must stay "
-            f"within {rng(ok)}")
-    if got[0] >= have[1] or got[1] <= have[0]:
-        return (f"{head}: grooves do not fit: {what} reach {rng(got)}{at}, beyond {where}'s "
-                f"{rng(have)} ({must}){note}")
-    return (f"{head}: grooves do not fit: {what} reach {rng(got)}{at}; {must} "
-            f"({where} spans {rng(have)}){note}")
-
-
-def _fmt_num(x):
-    return f"{x:.6g}"
 
 
 def _between_groups(design, prints):
