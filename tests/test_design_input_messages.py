@@ -85,3 +85,13 @@ def test_messages_without_offset_are_left_as_they_were():
     msg = one_problem(shifted(S2, "count = 9"))
     assert msg.startswith(f"{G0}: grooves do not fit: 9 grooves span 25.5 mm across the lines, "
                           f"the outline offers 25.5 mm")
+
+
+def test_full_circle_offset_only_turns_the_grooves():
+    """A full ring of grooves that does not close is told so whatever its offset: an offset
+    turns a full circle, it cannot make it fit or not."""
+    ring = SECTOR.replace('angle = "180 deg"', 'angle = "360 deg"')
+    plain = one_problem(shifted(ring, "count = 40", key='depth = "0.75 mm"'))
+    turned = one_problem(shifted(ring, 'count = 40\noffset = "10 deg"', key='depth = "0.75 mm"'))
+    assert "between the last and the first" in plain, plain
+    assert turned == plain

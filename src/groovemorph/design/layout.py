@@ -302,7 +302,7 @@ def _layout_radial(design, i, g, area):
         count = g.count if g.count is not None else int(math.floor(2 * math.pi / dtheta + _EPS))
         start = math.pi / 2 + g.offset
         angles = [start + k * dtheta for k in range(count)]
-        problems += _full_circle_misfit(design, i, g, count, dtheta, r1, (phi_lo, phi_hi))
+        problems += _full_circle_misfit(design, i, g, count, dtheta, r1)
     else:
         count = g.count if g.count is not None else _arc_count(g, dtheta, r1, (phi_lo, phi_hi))
         mid = 0.5 * (phi_lo + phi_hi) + g.offset
@@ -368,16 +368,13 @@ def _arc_misfit(design, i, g, count, dtheta, r1, extent):
             f"min_wall {_fmt(design.min_wall)} mm at the outline's edges"]
 
 
-def _full_circle_misfit(design, i, g, count, dtheta, r1, extent):
+def _full_circle_misfit(design, i, g, count, dtheta, r1):
     """[problem] if ``count`` grooves (>= 1) all round leave less than min_wall between the
-    last and the first, else []. With an offset the words are those of an arc over ``extent``
-    (its count unless the group gives one, centred on it), as validation always said."""
+    last and the first, else []. An offset only turns a full circle of grooves, so the words
+    are the same with or without one."""
     closing = 2 * math.pi - (count - 1) * dtheta - g.width / r1
     if count < 1 or not closing < design.min_wall / r1 - _EPS:
         return []
-    if g.offset:
-        arc = g.count if g.count is not None else _arc_count(g, dtheta, r1, extent)
-        return [f"{label(i, g)}: grooves do not fit: " + _radial_shifted(design, g, arc, dtheta, r1, extent)]
     return [f"{label(i, g)}: grooves do not fit: {count} grooves at {_fmt(math.degrees(dtheta))} deg leave "
             f"{_fmt(closing * r1)} mm between the last and the first at r1 = {_fmt(r1)} mm, below min_wall "
             f"{_fmt(design.min_wall)} mm"]
