@@ -361,8 +361,9 @@ def run_fig3b(ctx) -> CaseResult:
            f"{FIG3B_TOL:.0%}")
     why += (". The 2D sections bend less than the 3D strip: plane strain holds the width (F33 = 1), the free "
             "width lets it swell and bend across, and only 3D lets the solvent in through the side faces "
-            "(docs/model.md, 'Balance laws and boundary conditions'). The 3D mesh keeps sharp groove corners "
-            "(kappa_b(56 s) still rises with refinement: docs/convergence.md, 'Session 18'). The paper's 0.078 /mm "
+            "(docs/model.md, 'Balance laws and boundary conditions'). The 3D mesh keeps sharp groove corners; "
+            "kappa_b(56 s) is 0.072-0.076 /mm from 26k to 135k dofs (docs/convergence.md, 'Session 18'), 0.047 on "
+            "the other 3D rows' coarse 1.0/0.375 mm mesh. The paper's 0.078 /mm "
             "is what Eq. 1 needs for one loop of the 3D L = 80.4 mm strip, read off its Fig. 3B curve (a FEniCS "
             "run), not a measurement. Not tuned: Table S1 as given")
     png = plots.histories(ctx.out, "fig3b_kappa.png",
