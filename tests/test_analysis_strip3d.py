@@ -1,6 +1,6 @@
 """``groovemorph analyze`` on 3D strips: the curvature series is the solver's own measure
 (curvature.csv, solve/measure.py): the flat face's edge y = min seen from the side, P2 sampled
-densely, mirrored for half/quarter models. Before 0.6.2 analyze measured the x-binned mean of
+densely, mirrored for half/quarter models. Until 0.6.2 (fixed in 0.6.3) analyze measured the x-binned mean of
 the whole face projected on its least-squares plane, which on an unstructured (here: jittered)
 mesh is the face itself while the strip is nearly flat: -0.009 1/mm on a flat frame 0 with a
 sign set by round-off. Also: ``--time`` reports every per-frame quantity at the selected frame

@@ -32,10 +32,6 @@ def problems(text):
     return info.value.problems
 
 
-def test_minimum_is_one_micrometre():
-    assert MIN_FEATURE == 1e-3
-
-
 @pytest.mark.parametrize("old, new, expected", [
     ('depth = "1 mm"', 'depth = "1e-9 mm"', f"{G0}: depth 1e-09 mm is {TAIL}"),
     ('width = "1.5 mm"', 'width = "0.0005 mm"', f"{G0}: width 0.0005 mm is {TAIL}"),

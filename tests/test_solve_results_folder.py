@@ -10,7 +10,7 @@ from groovemorph.io import checkpoint as ckpt
 from groovemorph.materials import preset
 from groovemorph.solve.simulate import simulate
 
-from test_solve_strip import COARSE, strip
+from test_solve_strip import COARSE, killed_run, strip
 
 SHORT = dataclasses.replace(COARSE, checkpoint_every=2, frames=4)
 
@@ -25,7 +25,7 @@ def folder(tmp_path_factory):
 def test_resume_with_another_material_is_refused_and_keeps_the_folder(folder):
     design_before = (folder / "design.toml").read_text()
     other = dataclasses.replace(strip("pdms", (("swell", 10.0),)), material=preset("pasta"))
-    with pytest.raises(GroovemorphError, match=r"cannot resume .*different .*material"):
+    with pytest.raises(GroovemorphError, match=r"cannot resume .*different design\.material"):
         simulate(other, SHORT, out=folder, resume=True)
     assert (folder / "design.toml").read_text() == design_before, "the refused resume must not rewrite the design"
 
@@ -37,12 +37,30 @@ def test_resume_with_other_settings_or_end_is_refused(folder):
         simulate(strip("pdms", (("swell", 12.0),)), SHORT, out=folder, resume=True)
 
 
-def test_round_off_only_settings_may_differ_on_resume(folder):
-    """threads and the linear solver change results by round-off only (ROUNDOFF_ONLY): a run
-    may be resumed on another thread count."""
-    threads = dataclasses.replace(SHORT, discretization=dataclasses.replace(SHORT.discretization, threads=2))
-    r = simulate(strip("pdms", (("swell", 10.0),)), threads, out=folder, resume=True)
+def test_a_killed_run_resumes_on_other_threads_outputs_and_name(tmp_path, monkeypatch):
+    """threads change results by round-off only (ROUNDOFF_ONLY), frames and checkpoint_every
+    only what is written, the name nothing (sweeps leave it out of case ids): a killed run
+    resumes with all three changed and goes on from its checkpoint, not from the start."""
+    from groovemorph.io import results as results_mod
+
+    design = strip("pdms", (("swell", 10.0),))
+    killed_run(monkeypatch, design, SHORT, tmp_path, at_step=7)
+    orig = results_mod.CurvatureLog.append
+    saved = ckpt.load(tmp_path)[0][0]
+    assert 0 < saved.t < 10.0
+    steps = {"n": 0}
+
+    def counter(self, *a, **k):
+        steps["n"] += 1
+        return orig(self, *a, **k)
+
+    monkeypatch.setattr(results_mod.CurvatureLog, "append", counter)
+    other = dataclasses.replace(SHORT, frames=7, checkpoint_every=3,
+                                discretization=dataclasses.replace(SHORT.discretization, threads=2))
+    r = simulate(dataclasses.replace(design, name="renamed"), other, out=tmp_path, resume=True)
     assert r.ok and r.times[-1] == pytest.approx(10.0)
+    assert r.times[0] == pytest.approx(0.0), "the history before the checkpoint is kept"
+    assert steps["n"] == r.final_state.step - saved.step, "the run went on from its checkpoint, not from t = 0"
 
 
 def test_mismatch_names_the_differing_keys():

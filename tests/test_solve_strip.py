@@ -99,13 +99,9 @@ def test_newton_converges_quadratically(monkeypatch):
     assert np.median(rates) >= 1.7, f"median convergence order {np.median(rates):.2f}"
 
 
-def test_resume_after_kill_matches_uninterrupted_run(tmp_path, monkeypatch):
-    """A run killed after a checkpoint and resumed with --resume ends with the same state as an
-    uninterrupted run, to solver tolerance (same step sequence: 1e-8 relative)."""
-    design = strip("pdms", (("swell", 60.0),))
-    settings = dataclasses.replace(COARSE, checkpoint_every=5)
-    full = simulate(design, settings, out=tmp_path / "full")
-
+def killed_run(monkeypatch, design, settings, out, at_step: int):
+    """Run ``design`` into ``out`` and kill it (KeyboardInterrupt) at its ``at_step``-th
+    accepted step, as a user or a batch system would; the module is restored afterwards."""
     from groovemorph.io import results as results_mod
 
     calls = {"n": 0}
@@ -113,14 +109,23 @@ def test_resume_after_kill_matches_uninterrupted_run(tmp_path, monkeypatch):
 
     def killer(self, *a, **k):
         calls["n"] += 1
-        if calls["n"] == 13:
+        if calls["n"] == at_step:
             raise KeyboardInterrupt("killed")
         return orig_append(self, *a, **k)
 
     monkeypatch.setattr(results_mod.CurvatureLog, "append", killer)
     with pytest.raises(KeyboardInterrupt):
-        simulate(design, settings, out=tmp_path / "cut")
+        simulate(design, settings, out=out)
     monkeypatch.setattr(results_mod.CurvatureLog, "append", orig_append)
+
+
+def test_resume_after_kill_matches_uninterrupted_run(tmp_path, monkeypatch):
+    """A run killed after a checkpoint and resumed with --resume ends with the same state as an
+    uninterrupted run, to solver tolerance (same step sequence: 1e-8 relative)."""
+    design = strip("pdms", (("swell", 60.0),))
+    settings = dataclasses.replace(COARSE, checkpoint_every=5)
+    full = simulate(design, settings, out=tmp_path / "full")
+    killed_run(monkeypatch, design, settings, tmp_path / "cut", at_step=13)
     resumed = simulate(design, settings, out=tmp_path / "cut", resume=True)
     assert resumed.summary["steps"] == full.summary["steps"]
     a, b = full.final_state.x, resumed.final_state.x

@@ -57,3 +57,29 @@ def measured_outline(reference, deformed, mirror_x: float | None = None, tol: fl
     whole = 2.0 * length if mirror_x is not None else length
     p = quadratic_outline(ref, deformed, whole / SAMPLES_PER_STRIP)
     return p if mirror_x is None else mirrored_outline(p, mirror_x, tol)
+
+
+def measurement_vertices(points, face_z: float, fraction: float = 0.05):
+    """The strip's measurement line among mesh vertices (solve/measure.py's module docstring):
+    (indices into ``points`` ordered by reference x, tolerance, proxy?). ``points``: reference
+    vertex coordinates (n, 2) or (n, 3) [mm]; ``face_z``: z of the smooth face. 2D: the
+    vertices on that face; 3D: those on its edge at y = min, or -- when that edge has fewer than
+    3 vertices (no straight edge along x there) -- the ``fraction`` (at least 3) of the face's
+    vertices nearest its mean y (proxy = True: not a chain of edges). One function for the
+    solver's measure and ``analyze``'s, so the two read the same line."""
+    points = np.asarray(points, float)
+    d = points.shape[1]
+    tol = 1e-7 * max(1.0, float(np.ptp(points[:, 0])))
+    face = np.abs(points[:, d - 1] - face_z) < tol
+    sel, proxy = face.copy(), False
+    if d == 3:
+        sel &= np.abs(points[:, 1] - points[:, 1].min()) < tol
+        if np.count_nonzero(sel) < 3 and np.count_nonzero(face) >= 3:
+            idx = np.flatnonzero(face)
+            dist = np.abs(points[idx, 1] - points[idx, 1].mean())
+            keep = max(3, int(np.ceil(fraction * idx.size)))
+            sel = np.zeros(len(points), dtype=bool)
+            sel[idx[np.argsort(dist)[:keep]]] = True
+            proxy = True
+    idx = np.flatnonzero(sel)
+    return idx[np.argsort(points[idx, 0])], tol, proxy

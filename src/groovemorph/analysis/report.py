@@ -11,7 +11,7 @@ from .cone import frustum_measures, sector_polar
 from .curvature import bottom_outline_indices, circle_fit_curvature, end_tangent_measure, mirrored_outline
 from .design_info import describe
 from .helix import fit_helix, strip_centreline
-from .outline import measured_outline
+from .outline import measured_outline, measurement_vertices
 from .screw import screw_helix
 from .regions import region_averages, strip_regions
 from .results import Results, ResultsError, read_curvature_csv
@@ -107,32 +107,26 @@ def _corner_mask(frame):
 
 def _solid_outline(frame, face):
     """(outline node ids, dense?, tol) of a 3D strip: the solver's measurement line
-    (solve/measure.py), i.e. the flat face's edge at y = min, its vertices and edge midpoints
-    alternating along it when the cells are quadratic (the P2 field sampled densely, as
-    curvature.csv does), else its vertices. A face without a straight edge there (fewer than 3
-    vertices on it) falls back, as the solver does, to the face vertices nearest its mean y
-    (at least 3, 5 %), measured as a vertex polyline. Same tolerance as the solver."""
+    (analysis.outline.measurement_vertices, shared with solve/measure.py), its vertices and
+    the edge midpoints between them alternating along it when the cells are quadratic (the P2
+    field sampled densely, as curvature.csv does), else its vertices; the mid-line proxy of a
+    face without a straight edge at y = min is measured as a vertex polyline, as the solver does."""
     p = frame.points
-    corners = _corner_mask(frame)
-    tol = 1e-7 * max(1.0, float(np.ptp(p[corners, 0])))
-    z = p[:, 2]
-    zf = z[corners].min() if face == "bottom" else z[corners].max()
-    on_face = np.abs(z - zf) < tol
-    line = on_face & (np.abs(p[:, 1] - p[corners, 1].min()) < tol)
-    if np.count_nonzero(line & corners) < 3 and np.count_nonzero(on_face & corners) >= 3:
-        fidx = np.flatnonzero(on_face & corners)
-        dist = np.abs(p[fidx, 1] - p[fidx, 1].mean())
-        keep = max(3, int(np.ceil(0.05 * fidx.size)))
-        idx = fidx[np.argsort(dist)[:keep]]
-        return idx[np.argsort(p[idx, 0])], False, tol
-    idx = np.flatnonzero(line)
-    idx = idx[np.argsort(p[idx, 0])]
-    if len(idx) < 3:
-        raise ResultsError(f"{frame.path.name}: the {face} face's measurement line has {len(idx)} node(s)")
-    pattern = corners[idx]
-    if len(idx) % 2 == 1 and pattern[0::2].all() and not pattern[1::2].any() and not pattern.all():
-        return idx, True, tol
-    return idx[pattern], False, tol
+    corners = np.flatnonzero(_corner_mask(frame))
+    z = p[corners, 2]
+    vid, tol, proxy = measurement_vertices(p[corners], z.min() if face == "bottom" else z.max())
+    verts = corners[vid]
+    if len(verts) < 3:
+        raise ResultsError(f"{frame.path.name}: the {face} face's measurement line has {len(verts)} vertices")
+    if proxy:
+        return verts, False, tol
+    # the nodes on the line (vertices and midpoints), ordered along it: dense if they alternate
+    line = np.flatnonzero((np.abs(p[:, 2] - p[verts[0], 2]) < tol) & (np.abs(p[:, 1] - p[verts[0], 1]) < tol))
+    line = line[np.argsort(p[line, 0])]
+    is_vertex = np.isin(line, verts)
+    if len(line) == 2 * len(verts) - 1 and is_vertex[0::2].all() and not is_vertex[1::2].any():
+        return line, True, tol
+    return verts, False, tol
 
 
 #: cross-check of the analyze series against curvature.csv: |difference| <= this absolute

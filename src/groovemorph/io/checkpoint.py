@@ -29,7 +29,7 @@ def save(out_dir, states: list, history: list, ndof: int, frames: list, identity
     states = [s for s in states if s is not None]
     arrays = {f"x{i}": s.x for i, s in enumerate(states)}
     arrays["meta"] = np.array(json.dumps({"states": [_meta(s) for s in states], "history": history,
-                                          "ndof": ndof, "frames": frames, "identity": identity}))
+                                          "ndof": ndof, "frames": frames, "identity": identity}, default=str))
     tmp = out / (FILE + ".tmp.npz")
     np.savez(tmp, **arrays)
     os.replace(tmp, out / FILE)

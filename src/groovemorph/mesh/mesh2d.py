@@ -80,8 +80,6 @@ def mesh_2d(design: Design, size: float | None = None, min_size: float | None = 
     _check_positive(size=size, min_size=min_size)
     if not (isinstance(growth, (int, float)) and math.isfinite(growth) and growth > 1):
         raise MeshError(f"mesh: growth = {growth!r} must be a ratio > 1 (of successive layer heights; 1.35 by default)")
-    if growth <= 1:
-        raise MeshError(f"mesh: growth = {growth!r} must be > 1")
     min_size = size / DEFAULT_SIZE_RATIO if min_size is None else min_size
     face = build_section(design)
     heights = layer_heights(min_size, size, growth, LAYER_FILL * feature_size(design)) if min_size < size else []

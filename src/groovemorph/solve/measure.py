@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..analysis.curvature import circle_fit_curvature, end_tangent_curvature, mirrored_outline
-from ..analysis.outline import measured_outline
+from ..analysis.outline import measured_outline, measurement_vertices
 from .nodes import EdgeMidpoints
 
 
@@ -31,16 +31,7 @@ class MeasureLine:
     def __init__(self, problem, thickness: float, grooved_side: int = +1, midpoints: EdgeMidpoints | None = None):
         pts = problem.vertex_points()
         d = problem.dim
-        tol = 1e-7 * max(1.0, float(np.ptp(pts[:, 0])))
-        face_z = 0.0 if grooved_side > 0 else thickness
-        face = np.abs(pts[:, d - 1] - face_z) < tol
-        sel = face.copy()
-        if d == 3:
-            sel &= np.abs(pts[:, 1] - pts[:, 1].min()) < tol
-            if np.count_nonzero(sel) < 3 and np.count_nonzero(face) >= 3:
-                sel = self._mid_line(pts, face)
-        idx = np.where(sel)[0]
-        self.vertices = idx[np.argsort(pts[idx, 0])]
+        self.vertices, tol, _ = measurement_vertices(pts, 0.0 if grooved_side > 0 else thickness)
         self.reference = pts[self.vertices]
         self.side = grooved_side
         self.problem = problem
@@ -81,17 +72,6 @@ class MeasureLine:
         if np.ptp(xs) > tol or min(abs(reference[0, 0] - x), abs(reference[-1, 0] - x)) > tol:
             return None
         return x
-
-    @staticmethod
-    def _mid_line(pts, face, fraction=0.05):
-        """Smooth-face vertices within the closest ``fraction`` (at least 3) of the face's mean y."""
-        idx = np.where(face)[0]
-        dist = np.abs(pts[idx, 1] - pts[idx, 1].mean())
-        keep = max(3, int(np.ceil(fraction * idx.size)))
-        chosen = idx[np.argsort(dist)[:keep]]
-        sel = np.zeros(len(pts), dtype=bool)
-        sel[chosen] = True
-        return sel
 
     def deformed(self, x) -> np.ndarray:
         """The deformed outline, ordered along the strip; mirrored about the symmetry plane

@@ -154,9 +154,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
 
     wall0 = time.perf_counter()
     out = Path(out) if out is not None else None
-    # what a resume must match: the design, its material and the settings that change results
-    identity = {"design": _design_dict(design), "material": _material_dict(design.material),
-                "settings": key_settings_dict(settings)}
+    identity = _resume_identity(design, settings)
     loaded = ckpt.load(out) if (resume and out is not None) else None
     if loaded is not None:
         differ = ckpt.mismatch(loaded[4], identity)
@@ -280,14 +278,30 @@ def _failure_hint(design, dim, exc) -> str | None:
     return corner_fold_hint(design, exc.point)
 
 
-#: what a run writes into its results folder (io.results, io.frames, io.checkpoint, viz)
-OUTPUTS = ("summary.json", "curvature.csv", "curvature.png", "snapshots.png", "fields.pvd", "checkpoint.npz")
+def _resume_identity(design, settings) -> dict:
+    """What a resume must match: the design (with its material; not its name, which sweeps
+    leave out of their case ids too) and the settings that change results (key_settings_dict,
+    without the output cadence: frames, checkpoint_every)."""
+    d = _design_dict(design)
+    d.pop("name", None)
+    st = key_settings_dict(settings)
+    for k in ("frames", "checkpoint_every"):
+        st.pop(k, None)
+    return {"design": d, "settings": st}
+
+
+#: what a run, ``analyze`` and a sweep write into a results folder (io.results, io.frames,
+#: io.checkpoint, viz, analysis.report, sweep.runner), removed before a fresh run
+OUTPUTS = ("summary.json", "curvature.csv", "curvature.png", "snapshots.png", "fields.pvd", "checkpoint.npz",
+           "analysis.json", "analysis_surface.vtu", "sweep_measures.json")
+OUTPUT_PATTERNS = ("fields_*.vtu", "*_vs_time.png", "disk_swelling.png", "regions_polymer_fraction.png", "*.tmp")
 
 
 def _clear_outputs(out: Path) -> None:
-    """Remove an earlier run's outputs from ``out`` (its frames would otherwise outlive the new
-    run's, and its checkpoint could be resumed by mistake); other files are left alone."""
-    for f in [out / n for n in OUTPUTS] + sorted(out.glob("fields_*.vtu")):
+    """Remove an earlier run's outputs from ``out`` (its frames and analysis would otherwise
+    outlive the new run's, and its checkpoint could be resumed by mistake); other files stay."""
+    files = [out / n for n in OUTPUTS] + [f for pat in OUTPUT_PATTERNS for f in sorted(out.glob(pat))]
+    for f in files:
         if f.is_file():
             f.unlink()
 

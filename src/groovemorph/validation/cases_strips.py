@@ -293,9 +293,14 @@ FIG3B_TOL = 0.2                           # relative agreement counted as a matc
 FIG3B_3D_MESH = (0.35, 0.175)
 
 
-def fig3b_run(ctx):
+def _fig3b_design(ctx):
     end = 150.0 if ctx.quick else 250.0
-    return ctx.strip(shorten(_example("fig3_strip"), end), f"Fig. 3B PDMS strip (beta = 90 deg) 0-{end:.0f} s")
+    return shorten(_example("fig3_strip"), end), end
+
+
+def fig3b_run(ctx):
+    design, end = _fig3b_design(ctx)
+    return ctx.strip(design, f"Fig. 3B PDMS strip (beta = 90 deg) 0-{end:.0f} s")
 
 
 def strip_3d_run(ctx, design, label: str, size: float, groove_size: float, frames: int = 2):
@@ -329,8 +334,7 @@ def run_fig3b(ctx) -> CaseResult:
     model's: the 3D strip, or the free-width section in the quick mode."""
     from .trends import agreement, relative_difference
 
-    end = 150.0 if ctx.quick else 250.0
-    design = shorten(_example("fig3_strip"), end)
+    design, end = _fig3b_design(ctx)
     named = [("2D plane strain", fig3b_run(ctx)),
              ("2D free width", ctx.strip(design, f"Fig. 3B PDMS strip (beta = 90 deg) 0-{end:.0f} s, free width",
                                          width="free"))]
