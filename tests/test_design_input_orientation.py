@@ -6,6 +6,7 @@ import pytest
 
 from groovemorph.design import Design, Polygon, Sheet, loads, validate
 from groovemorph.design.shapes import counter_clockwise, signed_area
+from groovemorph.errors import DesignError
 from groovemorph.materials import preset
 
 CCW = (("0 mm", "0 mm"), ("10 mm", "0 mm"), ("10 mm", "10 mm"), ("0 mm", "10 mm"))
@@ -88,3 +89,18 @@ def test_clockwise_square_meshes_in_3d():
 
     mesh = mesh_3d(loads(square(CW, name="cw")), size=2.0, groove_size=0.5)
     assert mesh.ne > 0 and set(mesh.GetBoundaries()) == {"exposed"}
+
+
+def test_clockwise_is_told_beside_other_sheet_problems():
+    """A thickness problem must not hide the orientation one (both are the user's to fix)."""
+    pts = ((0.0, 0.0), (0.0, 10.0), (10.0, 10.0), (10.0, 0.0))
+    msgs = validate(Design(material=preset("pdms"), sheet=Sheet(Polygon(pts), -1.0)))
+    assert any("thickness" in m for m in msgs) and any("run clockwise" in m for m in msgs), msgs
+
+
+def test_repeated_point_is_a_problem():
+    """A zero-length edge (a point listed twice in a row) is named, as a 1e-9 mm one is."""
+    pts = CCW[:2] + CCW[1:2] + CCW[2:]
+    with pytest.raises(DesignError) as info:
+        loads(square(pts))
+    assert "point 2 repeats point 1 (a zero-length edge)" in str(info.value), info.value

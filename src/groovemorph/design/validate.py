@@ -147,6 +147,7 @@ def _sheet(design):
             out.append("sheet.outer_circle: the circle does not overlap the annulus sector")
     elif isinstance(o, Polygon):
         where = f"sheet ({o.source})" if o.source else "sheet.points"
+        before = len(out)    # this polygon's own problems decide whether its orientation is told
         if len(o.points) < 3:
             out.append(f"{where}: a polygon needs at least 3 points, got {len(o.points)}")
         else:
@@ -161,8 +162,11 @@ def _sheet(design):
                     pts = pts[:-1]
                 edges = [math.dist(a, b) for a, b in zip(pts, pts[1:] + pts[:1])]
                 k = min(range(len(edges)), key=edges.__getitem__)
+                if edges[k] == 0:
+                    out.append(f"{where}: point {(k + 1) % len(pts)} repeats point {k} (a zero-length edge); "
+                               "drop one of them")
                 out += _tinies(_tiny(where, f"edge {k} (from point {k})", edges[k]))
-            if not out and signed_area(o.points) < 0:
+            if len(out) == before and signed_area(o.points) < 0:
                 # design files are turned counter-clockwise on reading (io, outline_file); a
                 # Polygon built in Python is not, and its 3D solid cannot be meshed
                 out.append(f"{where}: the points run clockwise; list them counter-clockwise "
