@@ -30,3 +30,11 @@ def test_layer_growth_must_exceed_one(tmp_path, capsys):
         assert main(["mesh", "movie_s2_strip", "--out", str(tmp_path), "--growth", g]) == 2
         err = capsys.readouterr().err
         assert "growth" in err and "> 1" in err and " mm" not in err, err
+
+
+def test_geometric_order_is_checked(tmp_path, capsys):
+    """--order is the 3D mesh's geometric order: 0 is refused, and so is anything but 1 in 2D
+    (where it used to be accepted and ignored)."""
+    for argv in (["--order", "0", "--dim", "3"], ["--order", "2", "--dim", "2"]):
+        assert main(["mesh", "movie_s2_strip", "--out", str(tmp_path), *argv]) == 2
+        assert "--order" in capsys.readouterr().err

@@ -57,6 +57,9 @@ def run(args) -> int:
     dim = args.dim or (2 if has_section(design) else 3)
     if dim == 2 and groove_size is not None:
         raise MeshError("--groove-size is for --dim 3 (in 2D, --min-size grades toward every exposed face)")
+    if args.order < 1 or (dim == 2 and args.order != 1):
+        raise MeshError(f"--order {args.order}: the geometric order of a 3D mesh, 1 or more (2D sections "
+                        "are straight-sided: 1)")
     t0 = time.perf_counter()
     if dim == 2:
         mesh = mesh_2d(design, size=size, min_size=min_size, growth=growth)
