@@ -9,30 +9,14 @@ import dataclasses
 import json
 import math
 
-import meshio
 import numpy as np
 import pytest
 
 from _meshes import grid_tets
+from test_analysis_cli import STRIP_TOML, write_results
 from groovemorph.cli import main
 
 L, W, T = 20.0, 5.0, 2.0
-STRIP_TOML = """
-[material]
-name = "pdms"
-[sheet]
-outline = "rectangle"
-length = "20 mm"
-width = "5 mm"
-thickness = "2 mm"
-[[grooves]]
-pattern = "parallel"
-side = "top"
-width = "1 mm"
-gap = "1 mm"
-depth = "1 mm"
-angle = "90 deg"
-"""
 TIMES = (0.0, 50.0, 100.0)
 KAPPAS = (0.0, 1e-3, 0.02)     # flat, nearly flat (the failing case), clearly bent [1/mm]
 
@@ -64,19 +48,10 @@ def bend(pts, kappa):
 
 
 def write_folder(d, pts, tets, csv_kappas):
-    d.mkdir(parents=True, exist_ok=True)
-    entries = []
-    for n, (t, k) in enumerate(zip(TIMES, KAPPAS)):
-        name = f"fields_{n:05d}.vtu"
-        data = {"displacement": bend(pts, k), "polymer_fraction": np.full(len(pts), 0.9 + 0.01 * n)}
-        meshio.write(d / name, meshio.Mesh(pts, [("tetra", tets)], point_data=data))
-        entries.append(f'    <DataSet timestep="{t:.9g}" part="0" file="{name}"/>')
-    (d / "fields.pvd").write_text('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
-                                  "  <Collection>\n" + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
-    (d / "summary.json").write_text(json.dumps({"status": "ok", "error": None, "dim": 3}))
-    (d / "design.toml").write_text(STRIP_TOML)
-    rows = ["time_s,curvature_per_mm,curvature_fit_per_mm"] + [f"{t:.9g},{k:.9g},{k:.9g}" for t, k in zip(TIMES, csv_kappas)]
-    (d / "curvature.csv").write_text("\n".join(rows) + "\n")
+    frames = [(t, bend(pts, k), {"polymer_fraction": np.full(len(pts), 0.9 + 0.01 * n)})
+              for n, (t, k) in enumerate(zip(TIMES, KAPPAS))]
+    write_results(d, pts, "tetra", tets, frames, dim=3, design=STRIP_TOML.format(angle="90 deg"),
+                  curvature=list(zip(TIMES, csv_kappas)))
 
 
 @pytest.fixture

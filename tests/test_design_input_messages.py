@@ -4,37 +4,11 @@ outline offers 25.5 mm") read as if 22.5 mm fitted into 25.5 mm."""
 import re
 from pathlib import Path
 
-import pytest
-
-from groovemorph.design import loads
-from groovemorph.errors import DesignError
 from groovemorph.examples import example_path
 
+from test_design_validate import G0, R0, SECTOR, one_problem
+
 S2 = Path(example_path("movie_s2_strip")).read_text()
-G0 = "grooves[0] (top, parallel)"
-R0 = "grooves[0] (top, radial)"
-SECTOR = """
-[material]
-name = "pdms"
-[sheet]
-outline = "annulus_sector"
-inner_radius = "12 mm"
-outer_radius = "36 mm"
-angle = "180 deg"
-thickness = "1.5 mm"
-[[grooves]]
-pattern = "radial"
-width = "1 mm"
-gap = "1.5 mm"
-depth = "0.75 mm"
-"""
-
-
-def one_problem(text):
-    with pytest.raises(DesignError) as info:
-        loads(text)
-    (msg,) = info.value.problems
-    return msg
 
 
 def shifted(text, extra, key='depth = "1 mm"'):

@@ -6,30 +6,11 @@ import pytest
 
 from groovemorph.cli import main
 from groovemorph.design import loads, validate
-from groovemorph.design.validate import MIN_FEATURE
-from groovemorph.errors import DesignError
 
-BASE = """min_wall = "0 mm"
-[material]
-name = "pdms"
-[sheet]
-length = "25.5 mm"
-width = "5 mm"
-thickness = "2 mm"
-[[grooves]]
-pattern = "parallel"
-width = "1.5 mm"
-gap = "1.5 mm"
-depth = "1 mm"
-"""
-G0 = "grooves[0] (top, parallel)"
+from test_design_validate import BASE as VALIDATE_BASE, G0, problems
+
+BASE = 'min_wall = "0 mm"\n' + VALIDATE_BASE
 TAIL = "below the smallest feature size 0.001 mm (1 um) that the geometry kernel builds reliably"
-
-
-def problems(text):
-    with pytest.raises(DesignError) as info:
-        loads(text)
-    return info.value.problems
 
 
 @pytest.mark.parametrize("old, new, expected", [
@@ -75,8 +56,7 @@ def test_one_micrometre_itself_is_accepted():
 
 def test_check_mesh_and_mould_refuse_a_near_zero_depth(tmp_path, capsys):
     f = tmp_path / "thin.toml"
-    f.write_text(BASE.replace('depth = "1 mm"', 'depth = "1e-9 mm"')
-                 + '[protocol]\nstages = [ { kind = "swell", duration = "600 s" } ]\n')
+    f.write_text(BASE.replace('depth = "1 mm"', 'depth = "1e-9 mm"'))   # BASE has its protocol
     for args in (["check", str(f)], ["mesh", str(f), "--dim", "3", "--out", str(tmp_path / "m")],
                  ["mould", str(f), "--kind", "cast", "--out", str(tmp_path / "c.stl")]):
         assert main(args) == 2, args

@@ -31,6 +31,11 @@ def parse_positive(text, kind: str, flag: str) -> float:
     return x
 
 
+def optional_length(text, flag: str):
+    """A positive length option (:func:`parse_positive`), or None when it was not given."""
+    return None if text is None else parse_positive(text, "length", flag)
+
+
 def resolve_design(name) -> "Path":
     """The design file ``name`` as given if it exists, else the built-in example of that bare
     name ("pasta_strip", or "pasta_strip.toml"), else the path (loading it then reports 'no such file')."""

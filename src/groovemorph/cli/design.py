@@ -18,7 +18,7 @@ import json
 from pathlib import Path
 
 from ..errors import GroovemorphError
-from ._common import add_kinds, parse_positive, run_kind
+from ._common import add_kinds, optional_length as _length, parse_positive, run_kind
 from ..units import parse
 
 NAME = "design"
@@ -70,10 +70,6 @@ def _add_common(p, design=True):
     from ._common import add_run_options, free_cores
 
     add_run_options(p, default_threads=free_cores())  # of the verification runs
-
-
-def _length(text, flag):
-    return None if text is None else parse_positive(text, "length", flag)
 
 
 def _corner_radius(text):

@@ -36,18 +36,12 @@ def add_args(parser):
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
 
 
-def _length(value, flag):
-    from ._common import parse_positive
-
-    return None if value is None else parse_positive(value, "length", flag)
-
-
 def run(args) -> int:
     from ..errors import DesignError, MeshError
     from ..mesh import dof_count, has_section, mesh_2d, mesh_3d, mesh_summary, write_vtu
     from ..units import parse
     from ..viz.design_plot import plot_design
-    from ._common import load_design
+    from ._common import load_design, optional_length as _length
 
     size = _length(args.size, "--size")
     min_size = _length(args.min_size, "--min-size")

@@ -26,9 +26,9 @@ def add_args(parser):
 
 
 def run(args) -> int:
-    from ._common import parse_positive
+    from ._common import optional_length
 
-    width = None if args.width is None else parse_positive(args.width, "length", "--width")
+    width = optional_length(args.width, "--width")
     res = pack_results(args.results, frame=args.frame, width=width)
     if args.json:
         print(json.dumps(res.to_dict(), indent=2))

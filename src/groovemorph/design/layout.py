@@ -204,9 +204,8 @@ def _layout_parallel(design, i, g, area):
         problems.append(f"{label(i, g)}: grooves do not fit: "
                         + _parallel_shifted(g, count, n, (lo, hi), (smin, smax), ok, wall))
     elif g.count is not None and off:
-        where = "outline within the region" if g.region else "outline"
         problems.append(f"{label(i, g)}: grooves do not fit: {count} grooves span {_fmt(span)} mm across "
-                        f"the lines, the {where} offers {_fmt(across)} mm with a wall of at least "
+                        f"the lines, {_where(g)} offers {_fmt(across)} mm with a wall of at least "
                         f"min_wall {_fmt(wall)} mm at the outline's edges")
     if problems:   # do not build grooves that do not fit (count may be huge)
         return GroupLayout(grooves=(), problems=tuple(problems), **lay)
@@ -341,16 +340,13 @@ def _arc_room(design, g, r1, extent):
     return lo_ok, hi_ok
 
 
-def _radial_shifted(design, g, count, dtheta, r1, extent):
-    """Where ``count`` grooves shifted by the group's offset, centred on the angles ``extent``,
-    land (in deg) against ``extent`` and the angles min_wall leaves (:func:`_arc_room`)."""
-    mid = 0.5 * (extent[0] + extent[1]) + g.offset
-    span = (count - 1) * dtheta + g.width / r1
+def _radial_shifted(design, g, count, r1, got, extent, room):
+    """Where ``count`` grooves shifted by the group's offset land (the angles ``got``, in deg)
+    against ``extent`` and the angles min_wall leaves, ``room`` (:func:`_arc_room`)."""
     deg = lambda iv: tuple(math.degrees(v) for v in iv)
     what = f"{count} grooves shifted by {_fmt(math.degrees(g.offset))} deg"
     at = f" (from the +x axis, seen from the center, at r1 = {_fmt(r1)} mm)"
-    return _reach(what, deg((mid - span / 2, mid + span / 2)), deg(extent), deg(_arc_room(design, g, r1, extent)),
-                  "angles ", "deg", "", at, design.min_wall, _where(g))
+    return _reach(what, deg(got), deg(extent), deg(room), "angles ", "deg", "", at, design.min_wall, _where(g))
 
 
 def _arc_misfit(design, i, g, count, dtheta, r1, extent):
@@ -358,11 +354,12 @@ def _arc_misfit(design, i, g, count, dtheta, r1, extent):
     offset leave less than min_wall to the outline's edges, else []."""
     span = (count - 1) * dtheta + g.width / r1
     mid = 0.5 * (extent[0] + extent[1]) + g.offset
-    lo_ok, hi_ok = _arc_room(design, g, r1, extent)
-    if not (mid - span / 2 < lo_ok - _EPS or mid + span / 2 > hi_ok + _EPS):
+    got = (mid - span / 2, mid + span / 2)
+    room = _arc_room(design, g, r1, extent)
+    if not (got[0] < room[0] - _EPS or got[1] > room[1] + _EPS):
         return []
     if g.offset:
-        return [f"{label(i, g)}: grooves do not fit: " + _radial_shifted(design, g, count, dtheta, r1, extent)]
+        return [f"{label(i, g)}: grooves do not fit: " + _radial_shifted(design, g, count, r1, got, extent, room)]
     return [f"{label(i, g)}: grooves do not fit: {count} grooves span {_fmt(math.degrees(span))} deg at "
             f"r1 = {_fmt(r1)} mm, the outline offers {_fmt(math.degrees(extent[1] - extent[0]))} deg with "
             f"min_wall {_fmt(design.min_wall)} mm at the outline's edges"]

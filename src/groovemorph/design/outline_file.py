@@ -21,6 +21,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from ..errors import GroovemorphError
+from .shapes import counter_clockwise, signed_area
 
 
 class OutlineFileError(GroovemorphError):
@@ -48,17 +49,11 @@ def read_outline(path, scale: float = 1.0) -> tuple[tuple[float, float], ...]:
     else:
         raise OutlineFileError(f"{path}: unknown outline file type {suffix!r} (use .svg or .dxf)")
     rings = [_clean(r) for r in rings]
-    rings = [r for r in rings if len(r) >= 3 and abs(_area(r)) > 0]
+    rings = [r for r in rings if len(r) >= 3 and abs(signed_area(r)) > 0]
     if not rings:
         raise OutlineFileError(f"{path}: no closed path, polygon or polyline found")
-    best = max(rings, key=lambda r: abs(_area(r)))
-    from .shapes import counter_clockwise
-
+    best = max(rings, key=lambda r: abs(signed_area(r)))
     return counter_clockwise((x * scale, y * scale) for x, y in best)
-
-
-def _area(r):
-    return 0.5 * sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(r, r[1:] + r[:1]))
 
 
 def _clean(ring):
