@@ -17,7 +17,10 @@ triangular solve each) while they contract (``chord_contraction``): 17 % (PDMS) 
 saved 20-22 % (docs/model.md, "Newton's stopping test"). The update is damped by
 backtracking whenever the residual is not finite or grows by more than ``growth_allowed``.
 The residual the line search computed at the accepted iterate is the right-hand side of the
-next iteration (one residual evaluation per iteration instead of two).
+next iteration (one residual evaluation per iteration instead of two). After a lagged GMRES
+increment (3D) the simplified correction is estimated with the kept factorization of an older
+Jacobian and accepted only below a fraction of ``tol`` (``lagged_check_margin``), without
+chord steps after it.
 
 The increment comes from ``problem.newton_increment``: a fresh factorization, or on large
 problems GMRES preconditioned with a kept (lagged) factorization
@@ -87,6 +90,15 @@ class NewtonSettings:
     #: rank-one factors on the kept factorization); False = plain chord steps x - J(x_k)^-1 R(x)
     #: (session 12's, judged by theta instead of its ratio of maximum norms)
     broyden: bool = True
+    #: after a lagged GMRES increment (3D: the kept factorization P is of an older Jacobian, in
+    #: single precision), the simplified correction is estimated with P, P^-1 R(x_k+1) (one
+    #: triangular solve, no GMRES), and accepted only below this fraction of ``tol``: P^-1
+    #: differs from J(x_k)^-1 by the factor that GMRES's few iterations (at most
+    #: REUSE_REFRESH[_LARGE]) correct; no chord steps follow it (steps on P: 173 instead of 161
+    #: iterations on the 24k-dof quarter strip, 2 rejected steps). 0 = no check after lagged
+    #: increments (before 0.6.4). Measured (benchmarks/README.md, "Session 19"): 0.25, 0.5 and
+    #: 1 gave the same 161 instead of 171 iterations there
+    lagged_check_margin: float = 0.25
 
 
 @dataclass(frozen=True)
@@ -193,8 +205,12 @@ def _newton(problem, x, scales, settings):
         stagnated = r_new <= floor and r_new > 0.5 * history[-2]
         if alpha == 1.0 and (inc < settings.tol or r_new <= settings.rtol * r0 or stagnated):
             return x, report(True, it)
-        if alpha == 1.0 and settings.simplified_check and simplified is not None:
-            x, steps, done = _chord_steps(x, dx, res, scales, free, settings, simplified, residual_norm, history)
+        exact = getattr(problem, "simplified_exact", True)   # else estimated with a lagged factorization
+        if (alpha == 1.0 and settings.simplified_check and simplified is not None
+                and (exact or settings.lagged_check_margin > 0)):
+            x, steps, done = _chord_steps(x, dx, res, scales, free, settings, simplified, residual_norm, history,
+                                          margin=1.0 if exact else settings.lagged_check_margin,
+                                          budget=MAX_CHORD_STEPS if exact else 0)
             chords += steps
             if done:
                 return x, report(True, it, simplified=True)
@@ -202,7 +218,8 @@ def _newton(problem, x, scales, settings):
                      f"no convergence in {settings.max_iterations} iterations (residual {history[-1]:.3g}, started {r0:.3g})")
 
 
-def _chord_steps(x, dx, res, scales, free, settings, simplified, residual_norm, history):
+def _chord_steps(x, dx, res, scales, free, settings, simplified, residual_norm, history, margin=1.0,
+                 budget=MAX_CHORD_STEPS):
     """Quasi-Newton steps after the full Newton step x = x_k - dx, on the factorization of
     J(x_k) (``simplified``: R -> J(x_k)^-1 R, one triangular solve; ``res`` holds R(x)).
 
@@ -215,8 +232,10 @@ def _chord_steps(x, dx, res, scales, free, settings, simplified, residual_norm, 
     is v (plain chord steps). The first v is the simplified Newton correction: a step below
     ``tol`` (1 - theta) there or later is added and accepted (``done``: the error left is about
     |d| / (1 - theta), as for a contraction with rate theta); the steps stop when theta reaches
-    ``chord_contraction`` or after MAX_CHORD_STEPS. Returns (x, steps taken, done); ``res``
-    holds R(x) on return."""
+    ``chord_contraction`` or after ``budget`` steps. ``margin`` < 1 tightens the acceptance
+    where ``simplified`` only estimates J(x_k)^-1 (a lagged factorization:
+    NewtonSettings.lagged_check_margin). Returns (x, steps taken, done); ``res`` holds R(x) on
+    return."""
     weight = free / (scales * scales)
 
     def dot(a, b):
@@ -237,9 +256,9 @@ def _chord_steps(x, dx, res, scales, free, settings, simplified, residual_norm, 
         else:
             d = v
         theta = np.sqrt(dot(v, v) / norms[-1])
-        if np.max(np.abs(d) / scales) < settings.tol * (1.0 - theta):  # the error left ~ |d| / (1 - theta)
+        if np.max(np.abs(d) / scales) < settings.tol * (1.0 - theta) * margin:  # the error left ~ |d| / (1 - theta)
             return x + d, taken, True
-        if not (theta < settings.chord_contraction and taken < MAX_CHORD_STEPS):
+        if not (theta < settings.chord_contraction and taken < budget):
             return x, taken, False
         r_new = residual_norm(x + d)
         taken += 1

@@ -360,14 +360,21 @@ class GelProblem:
 
     def simplified_increment(self, rhs) -> np.ndarray | None:
         """J(x_k)^-1 rhs by the factorization the last Newton increment was made with, when
-        that was the Jacobian at that iterate x_k (a fresh factorization, not a lagged GMRES
-        preconditioner); else None. With rhs = R(x_k+1) this is the simplified Newton
-        correction (Deuflhard, Newton Methods for Nonlinear Problems, 2004, Sec. 2.1): one
-        triangular solve that estimates the next Newton increment without assembling and
-        factorizing the Jacobian at x_k+1."""
-        if not self._exact or self._inverse is None:
+        that was the Jacobian at that iterate x_k (a fresh factorization); after a lagged GMRES
+        increment, P^-1 rhs by the kept factorization P of an older Jacobian, an estimate
+        (``simplified_exact`` False; None where GMRES found P stale). With rhs = R(x_k+1) this
+        is the simplified Newton correction (Deuflhard, Newton Methods for Nonlinear Problems,
+        2004, Sec. 2.1): one triangular solve that estimates the next Newton increment without
+        assembling and factorizing the Jacobian at x_k+1."""
+        if self._inverse is None or not (self._exact or not self._stale):
             return None
         return (self._inverse * rhs).Evaluate().FV().NumPy().copy()
+
+    @property
+    def simplified_exact(self) -> bool:
+        """True when ``simplified_increment`` solves with J(x_k) itself, False when it
+        estimates with a lagged factorization (NewtonSettings.lagged_check_margin)."""
+        return self._exact
 
     def _assemble(self):
         """The Jacobian at ``gf.vec`` into ``form.mat``."""

@@ -104,7 +104,7 @@ ADDED_LATER = {"quadrature_degree": None, "width": "plane_strain"}
 
 #: NewtonSettings fields that change results within Newton's tolerance only (measured:
 #: docs/model.md, "Newton's stopping test")
-NEWTON_ROUNDOFF_ONLY = ("simplified_check", "chord_contraction", "broyden")
+NEWTON_ROUNDOFF_ONLY = ("simplified_check", "chord_contraction", "broyden", "lagged_check_margin")
 
 
 def without_roundoff(d: dict) -> dict:
