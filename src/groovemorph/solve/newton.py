@@ -96,8 +96,8 @@ class NewtonSettings:
     #: differs from J(x_k)^-1 by the factor that GMRES's few iterations (at most
     #: REUSE_REFRESH[_LARGE]) correct; no chord steps follow it (steps on P: 173 instead of 161
     #: iterations on the 24k-dof quarter strip, 2 rejected steps). 0 = no check after lagged
-    #: increments (before 0.6.4). Measured (benchmarks/README.md, "Session 19"): 0.25, 0.5 and
-    #: 1 gave the same 161 instead of 171 iterations there
+    #: increments (before 0.6.4). Measured (benchmarks/README.md, "Session 19"): 164 instead of
+    #: 171 iterations there; 0.25, 0.5 and 1 gave the same counts (161 when stale P were used too)
     lagged_check_margin: float = 0.25
 
 

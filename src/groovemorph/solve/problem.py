@@ -366,7 +366,7 @@ class GelProblem:
         is the simplified Newton correction (Deuflhard, Newton Methods for Nonlinear Problems,
         2004, Sec. 2.1): one triangular solve that estimates the next Newton increment without
         assembling and factorizing the Jacobian at x_k+1."""
-        if self._inverse is None or not (self._exact or not self._stale):
+        if self._inverse is None or (self._stale and not self._exact):
             return None
         return (self._inverse * rhs).Evaluate().FV().NumPy().copy()
 
