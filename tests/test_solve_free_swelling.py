@@ -43,6 +43,11 @@ def test_block_reaches_free_swelling_equilibrium(cube, name, end, scheme, mixed)
         # Newton to 1e-10 (the default 1e-7 leaves up to ~2e-8 of a BDF2 step's uptake here):
         # the balance tests the forms' consistency, not Newton's stopping test
         settings = dataclasses.replace(settings, newton=NewtonSettings(tol=1e-10, rtol=1e-10))
+    else:
+        # Newton's stop on the estimate of a lagged factorization (3D, lagged_check_margin) leaves
+        # up to ~3e-8 of a step's uptake here (test_lagged_stop_keeps_the_balance_at_newtons_level):
+        # off, where the balance tests the forms' consistency
+        settings = dataclasses.replace(settings, newton=NewtonSettings(lagged_check_margin=0.0))
     for _, st in run(prob, bc, end, settings, thickness=1.0):
         if prev is not None:
             two = st.order == 2
@@ -73,6 +78,30 @@ def test_block_reaches_free_swelling_equilibrium(cube, name, end, scheme, mixed)
         p = st.x[prob.range_p.start:prob.range_p.stop]
         p_exact = -mat.shear_modulus * (eq.stretch ** 2 - 1)
         assert np.abs(p - p_exact).max() < 1e-6 * mat.shear_modulus
+
+
+def test_lagged_stop_keeps_the_balance_at_newtons_level(cube):
+    """With Newton's defaults in 3D, where it may stop on the simplified correction estimated
+    with a lagged factorization (NewtonSettings.lagged_check_margin, since 0.6.4), every step
+    still conserves solvent to Newton's level: uptake = dt * consistent boundary inflow to 1e-7
+    of the step's uptake (the bound BDF2's steps meet at the default tolerance) and to 1e-9 of
+    the total on the nearly saturated steps (measured 3.2e-8 and 3.5e-10; without that stop
+    7.9e-10 and 4e-15), and the block reaches the analytic free swelling to 1e-6."""
+    mat = PRESETS["pdms"]
+    prob = GelProblem(cube, mat, Discretization())
+    end = 2e5
+    bc = boundary_potential(mat, Protocol((Stage("swell", end),)))
+    prev, balance = None, []
+    for _, st in run(prob, bc, end, StepSettings(dt_max=end / 10, scheme="euler"), thickness=1.0):
+        if prev is not None:
+            balance.append(step_balance(prob, prev.x, st.x, st.dt, None, None))
+        prev = st
+    uptake, inflow = np.array(balance).T
+    total = uptake.sum()
+    big = np.abs(uptake) > 1e-4 * total
+    assert np.max(np.abs(uptake - inflow)[big] / np.abs(uptake[big])) < 1e-7
+    assert np.all(np.abs(uptake - inflow)[~big] < 1e-9 * total)
+    assert np.abs(prob.swelling_ratio(st.x) / free_swelling(mat).swelling_ratio - 1).max() < 1e-6
 
 
 def test_full_ring_swells_freely():
