@@ -26,6 +26,21 @@ def cube():
 SCHEMES = [("euler", False), ("euler", True), ("bdf2", False)]
 
 
+def _swell_with_balance(prob, mat, end, settings):
+    """Swell ``prob`` from as made for ``end`` seconds; (uptake, inflow) per step (step_balance,
+    the scheme each step took) and the last state."""
+    bc = boundary_potential(mat, Protocol((Stage("swell", end),)))
+    prev = prev2 = None
+    balance = []
+    for _, st in run(prob, bc, end, settings, thickness=1.0):
+        if prev is not None:
+            two = st.order == 2
+            balance.append(step_balance(prob, prev.x, st.x, st.dt, prev2.x if two else None, prev.dt if two else None))
+        prev2, prev = prev, st
+    uptake, inflow = np.array(balance).T
+    return uptake, inflow, st
+
+
 @pytest.mark.parametrize("scheme,mixed", SCHEMES, ids=["u-mu-w", "mixed-pressure", "u-mu-w-bdf2"])
 @pytest.mark.parametrize("name,end", [("pdms", 2e5), ("pasta", 2e6)])
 def test_block_reaches_free_swelling_equilibrium(cube, name, end, scheme, mixed):
@@ -35,9 +50,6 @@ def test_block_reaches_free_swelling_equilibrium(cube, name, end, scheme, mixed)
     step's uptake is the scheme's rate times dt, solve/balance.py)."""
     mat = PRESETS[name]
     prob = GelProblem(cube, mat, Discretization(mixed=mixed))
-    bc = boundary_potential(mat, Protocol((Stage("swell", end),)))
-    prev = prev2 = None
-    balance = []
     settings = StepSettings(dt_max=end / 10, scheme=scheme)
     if scheme == "bdf2":
         # Newton to 1e-10 (the default 1e-7 leaves up to ~2e-8 of a BDF2 step's uptake here):
@@ -48,13 +60,8 @@ def test_block_reaches_free_swelling_equilibrium(cube, name, end, scheme, mixed)
         # up to ~3e-8 of a step's uptake here (test_lagged_stop_keeps_the_balance_at_newtons_level):
         # off, where the balance tests the forms' consistency
         settings = dataclasses.replace(settings, newton=NewtonSettings(lagged_check_margin=0.0))
-    for _, st in run(prob, bc, end, settings, thickness=1.0):
-        if prev is not None:
-            two = st.order == 2
-            balance.append(step_balance(prob, prev.x, st.x, st.dt, prev2.x if two else None, prev.dt if two else None))
-        prev2, prev = prev, st
+    uptake, inflow, st = _swell_with_balance(prob, mat, end, settings)
     assert (st.order == 2) == (scheme == "bdf2")
-    uptake, inflow = np.array(balance).T
     total = uptake.sum()
     # per step, relative to the step's uptake; steps taking < 1e-4 of the total (late, nearly
     # saturated) are held to 1e-12 of the total instead (Euler: their uptake is near
@@ -90,13 +97,7 @@ def test_lagged_stop_keeps_the_balance_at_newtons_level(cube):
     mat = PRESETS["pdms"]
     prob = GelProblem(cube, mat, Discretization())
     end = 2e5
-    bc = boundary_potential(mat, Protocol((Stage("swell", end),)))
-    prev, balance = None, []
-    for _, st in run(prob, bc, end, StepSettings(dt_max=end / 10, scheme="euler"), thickness=1.0):
-        if prev is not None:
-            balance.append(step_balance(prob, prev.x, st.x, st.dt, None, None))
-        prev = st
-    uptake, inflow = np.array(balance).T
+    uptake, inflow, st = _swell_with_balance(prob, mat, end, StepSettings(dt_max=end / 10, scheme="euler"))
     total = uptake.sum()
     big = np.abs(uptake) > 1e-4 * total
     assert np.max(np.abs(uptake - inflow)[big] / np.abs(uptake[big])) < 1e-7

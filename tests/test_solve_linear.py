@@ -234,10 +234,11 @@ def test_cache_keys_of_euler_runs_made_before_the_time_scheme_existed():
     assert settings_dict(SolverSettings(dim=3))["stepping"]["scheme"] == "bdf2"
 
 
-def _run_with_exact_increments(design, monkeypatch, which):
-    """simulate(design, SETTINGS), and the exact Newton increment (a Jacobian assembled and
-    factorized there; max over the dofs, in their scales) at every accepted Newton state whose
-    report satisfies ``which``."""
+def _run_with_exact_increments(design, monkeypatch, which, settings=SETTINGS):
+    """simulate(design, settings), and the exact Newton increment (the Jacobian assembled there
+    and factorized afresh, apart from the run's own kept factorizations; max over the dofs, in
+    their scales) at every accepted Newton state whose report satisfies ``which(report,
+    problem)``."""
     from groovemorph.solve import stepping
 
     orig = stepping.newton
@@ -245,16 +246,18 @@ def _run_with_exact_increments(design, monkeypatch, which):
 
     def spy(problem, x, scales, settings):
         x_new, rep = orig(problem, x, scales, settings)
-        if which(rep):
+        if which(rep, problem):
             g = problem.gf.vec
             g.FV().NumPy()[:] = x_new
             res = g.CreateVector()
             problem.form.Apply(g, res)
-            exact.append(np.max(np.abs(problem.newton_increment(x_new, res, scales)) / scales))
+            problem.form.AssembleLinearization(g)   # form.mat is assembled afresh before every use
+            inv = problem.form.mat.Inverse(problem.freedofs, inverse=problem.linear_solver)
+            exact.append(np.max(np.abs((inv * res).Evaluate().FV().NumPy()) / scales))
         return x_new, rep
 
     monkeypatch.setattr(stepping, "newton", spy)
-    result = simulate(design, SETTINGS)
+    result = simulate(design, settings)
     monkeypatch.undo()
     return result, exact
 
@@ -271,7 +274,7 @@ def test_simplified_newton_stop_leaves_converged_states(design, monkeypatch):
     from groovemorph.solve.newton import NewtonSettings
     from groovemorph.solve.stepping import StepSettings
 
-    fast, exact = _run_with_exact_increments(design, monkeypatch, lambda rep: rep.simplified)
+    fast, exact = _run_with_exact_increments(design, monkeypatch, lambda rep, _: rep.simplified)
     full = simulate(design, dataclasses.replace(SETTINGS, stepping=StepSettings(newton=NewtonSettings(simplified_check=False))))
     assert fast.ok and full.ok
     assert len(exact) >= 5 and max(exact) < 2 * NewtonSettings().tol
@@ -292,7 +295,7 @@ def test_chord_steps_leave_converged_states(design, monkeypatch):
     from groovemorph.solve.simulate import key_settings_dict
     from groovemorph.solve.stepping import StepSettings
 
-    chord, exact = _run_with_exact_increments(design, monkeypatch, lambda rep: rep.converged and rep.chord_iterations)
+    chord, exact = _run_with_exact_increments(design, monkeypatch, lambda rep, _: rep.converged and rep.chord_iterations)
     plain_settings = dataclasses.replace(SETTINGS, stepping=StepSettings(newton=NewtonSettings(chord_contraction=0.0)))
     plain = simulate(design, plain_settings)
     assert chord.ok and plain.ok

@@ -176,36 +176,22 @@ def test_lagged_simplified_stop_leaves_converged_states(monkeypatch):
     older Jacobian, not found stale), Newton estimates the simplified correction by
     P^-1 R(x_k+1) and stops on it when it is below NewtonSettings.lagged_check_margin * tol.
     Reference: at every state so accepted the exact Newton increment (the Jacobian assembled
-    there and factorized afresh in double precision, apart from the run's own factorizations)
-    is below twice the tolerance, as for the exact simplified stop (tests/test_solve_linear.py);
+    there and factorized afresh in double precision, apart from the run's own factorizations:
+    test_solve_linear._run_with_exact_increments) is below twice the tolerance, as for the exact simplified stop (tests/test_solve_linear.py);
     and the run without the lagged check (margin 0) takes the same steps and more Newton
     iterations, with a curvature history equal to 1e-7 of its peak. The quarter strip's swell
     stage (0-360 s, the benchmark's run): its lagged stops come late, at 89, 140-150, 195, 276
     and 285 s (measured; a shorter run takes other steps and met one)."""
-    from groovemorph.solve import stepping
+    from test_solve_linear import _run_with_exact_increments
+
     from groovemorph.solve.newton import NewtonSettings
     from groovemorph.solve.stepping import StepSettings
 
     d = load(example_path("movie_s2_strip"))
     strip = shorten(dataclasses.replace(d, symmetry=Symmetry(x=True, y=True)), 360.0)
-    orig = stepping.newton
-    exact = []
-
-    def spy(problem, x, scales, settings):
-        x_new, rep = orig(problem, x, scales, settings)
-        if rep.simplified and not problem.simplified_exact:
-            g = problem.gf.vec
-            g.FV().NumPy()[:] = x_new
-            res = g.CreateVector()
-            problem.form.Apply(g, res)
-            problem.form.AssembleLinearization(g)   # form.mat is assembled afresh before every use
-            inv = problem.form.mat.Inverse(problem.freedofs, inverse="umfpack")
-            exact.append(np.max(np.abs((inv * res).Evaluate().FV().NumPy()) / scales))
-        return x_new, rep
-
-    monkeypatch.setattr(stepping, "newton", spy)
-    lagged = simulate(strip, SETTINGS_3D)
-    monkeypatch.undo()
+    lagged, exact = _run_with_exact_increments(strip, monkeypatch,
+                                               lambda rep, problem: rep.simplified and not problem.simplified_exact,
+                                               SETTINGS_3D)
     off = simulate(strip, dataclasses.replace(
         SETTINGS_3D, stepping=StepSettings(scheme="bdf2", newton=NewtonSettings(lagged_check_margin=0.0))))
     assert lagged.ok and off.ok
