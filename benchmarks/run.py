@@ -93,7 +93,8 @@ def _instrument_linear_solves():
     (forward/back substitution) by wrapping BaseMatrix.Inverse: the returned inverse is a
     Python BaseMatrix that times its Mult and its Update (refactorization); and the factor and
     solve of groovemorph's own single-precision Pardiso (solve/pardiso.py). Also times
-    BilinearForm.AssembleLinearization (Jacobian assembly) and BilinearForm.Apply (residuals)."""
+    BilinearForm.AssembleLinearization (Jacobian assembly) and BilinearForm.Apply (residuals),
+    and the same two of solve/assembly.py's KernelForm (numba)."""
     import ngsolve as ngs
 
     timer = _Timer()
@@ -148,6 +149,11 @@ def _instrument_linear_solves():
     bf = ngs.comp.BilinearForm
     bf.AssembleLinearization = timed(bf.AssembleLinearization, "linearize_s")
     bf.Apply = timed(bf.Apply, "apply_s", "applies")
+    from groovemorph.solve import assembly   # the numba assembly (since 0.7)
+
+    kf = assembly.KernelForm
+    kf.AssembleLinearization = timed(kf.AssembleLinearization, "linearize_s")
+    kf.Apply = timed(kf.Apply, "apply_s", "applies")
     return timer
 
 
@@ -230,7 +236,7 @@ def child(spec_path: str, out_path: str) -> int:
     from groovemorph.solve.stepping import StepSettings
 
     disc = Discretization(threads=spec.get("ours_threads", 1), compile=spec.get("ours_compile", True),
-                          precision=spec.get("precision", "auto"))
+                          precision=spec.get("precision", "auto"), assembly=spec.get("ours_assembly", "auto"))
     stepping = StepSettings(scheme=spec.get("time_scheme", StepSettings().scheme)).resolved(case.dim)
     if spec.get("tol_factor"):  # tighter (or looser) time-error tolerances, e.g. for a reference run
         u_tol, js_tol = stepping.tolerances(design.sheet.thickness)
@@ -249,6 +255,7 @@ def child(spec_path: str, out_path: str) -> int:
                                  "wall_time_s", "peak_curvature_per_mm", "time_of_peak_s", "reached_time_s",
                                  "vertices", "elements", "krylov_iterations", "precision_fallbacks")}
     out["precision"] = s["solver"]["precision_used"]
+    out["assembly"] = s["solver"]["assembly_used"]
     out.update(mesh_s=mesh_s, linear_s=timer.factor_s + timer.solve_s, factor_s=timer.factor_s,
                solve_s=timer.solve_s, factorizations=timer.factorizations, solves=timer.solves,
                linearize_s=timer.linearize_s, apply_s=timer.apply_s, applies=timer.applies,
@@ -308,6 +315,7 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
     spec.write_text(json.dumps({"case": asdict(case), "work": str(work), "ours_threads": args.ours_threads,
                                 "time_scheme": args.time_scheme, "tol_factor": getattr(args, "tol_factor", None),
                                 "precision": getattr(args, "precision", "auto"),
+                                "ours_assembly": getattr(args, "ours_assembly", "auto"),
                                 "ours_compile": {"true": True}.get(args.ours_compile, args.ours_compile)}))
     res_path = work / "ours.json"
     rc, rss, cpu = _spawn([sys.executable, str(Path(__file__).resolve()), "--child", str(spec), str(res_path)],
@@ -318,6 +326,7 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
         return [_row(label, rss_mib=rss, note=f"FAILED (exit {rc}): {tail[0][:120]}")]
     o = json.loads(res_path.read_text())
     note = [] if o["status"] == "ok" else [f"failed at {o['reached_time_s']:.1f} s: {o['error'][:80]}"]
+    note.append(f"{o.get('assembly', 'ngsolve')} assembly")
     if o.get("precision") == "single":
         note.append(f"single-precision factorizations ({o.get('precision_fallbacks') or 0} redone in double), "
                     f"{o.get('krylov_iterations') or 0} GMRES its")
@@ -433,13 +442,14 @@ def table_markdown(rows) -> str:
     return "\n".join(out)
 
 
-def machine_line(threads, ours_threads=1, ours_compile="auto", time_scheme="auto", precision="auto") -> str:
+def machine_line(threads, ours_threads=1, ours_compile="auto", time_scheme="auto", precision="auto",
+                 assembly="auto") -> str:
     import ngsolve
 
     return (f"{platform.node()} {platform.machine()}, {os.cpu_count()} cores (shared), "
             f"python {platform.python_version()}, NGSolve {ngsolve.__version__}, "
             f"threads per process {threads or 'default'} (ours: task manager {ours_threads}, compile {ours_compile}, "
-            f"time scheme {time_scheme}, precision {precision}), "
+            f"time scheme {time_scheme}, precision {precision}, assembly {assembly}), "
             f"load average {os.getloadavg()[0]:.2f} at start")
 
 
@@ -471,6 +481,9 @@ def main(argv=None) -> int:
     ap.add_argument("--precision", choices=("auto", "single", "double"), default="auto",
                     help="precision of our factorizations (default auto, the package's since 0.6: single in 3D, "
                          "where they precondition GMRES on the double Jacobian; double in 2D)")
+    ap.add_argument("--ours-assembly", choices=("auto", "numba", "ngsolve"), default="auto",
+                    help="who assembles our residuals and Jacobians (default auto, the package's since 0.7: the "
+                         "compiled element loop of solve/assembly.py where it applies, else NGSolve's forms)")
     ap.add_argument("--peer-predictor", action="store_true",
                     help="the peer starts Newton from the linear extrapolation, as ours (default: last state)")
     ap.add_argument("--out", help="folder for table.csv, table.md, table.txt and the per-case files")
@@ -482,7 +495,8 @@ def main(argv=None) -> int:
     env = _env(args.threads)
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="groovemorph-bench-"))
     out.mkdir(parents=True, exist_ok=True)
-    machine = machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme, args.precision)
+    machine = machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme, args.precision,
+                           args.ours_assembly)
     print(f"machine: {machine}", flush=True)
     peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else peer_available(env)
     print(f"peer: {peer_msg}" if peer_ok else f"peer skipped: {peer_msg}", flush=True)

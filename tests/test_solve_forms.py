@@ -1,7 +1,8 @@
-"""The step equations built from the closed-form P and mu~ (physics.gel.piola_from,
-mixing_potential, elastic_potential; the default) against the ones NGSolve derives by
-symbolic differentiation of the free energy: two independent computations of the same
-residual and Jacobian. Reference: agreement to round-off (1e-12 relative) at a perturbed,
+"""NGSolve's step equations (forms.py; Discretization(assembly="ngsolve"), the default before
+0.7, tests/test_solve_assembly.py for the compiled loops) built from the closed-form P and mu~
+(physics.gel.piola_from, mixing_potential, elastic_potential; the default) against the ones
+NGSolve derives by symbolic differentiation of the free energy: two independent computations
+of the same residual and Jacobian. Reference: agreement to round-off (1e-12 relative) at a perturbed,
 swollen state, in plane strain and 3D, with both placements of the elastic coupling."""
 import shutil
 from pathlib import Path
@@ -42,6 +43,16 @@ def _csr(m):
     return sp.csr_matrix((np.array(vals), (np.array(rows), np.array(cols))), shape=(m.height, m.width))
 
 
+def residual_and_jacobian(pb, x):
+    """pb's step residual (numpy) and Jacobian (scipy CSR) at the state ``x``."""
+    g = pb.gf.vec
+    g.FV().NumPy()[:] = x
+    r = g.CreateVector()
+    pb.form.Apply(g, r)
+    pb.form.AssembleLinearization(g)
+    return r.FV().NumPy().copy(), _csr(pb.form.mat)
+
+
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("lumped", [True, False])
 def test_closed_form_equals_symbolic_derivative(dim, lumped):
@@ -75,7 +86,7 @@ def test_quadrature_degree_option(dim):
     mesh = _mesh(dim)
     res = {}
     for q in (None, 4, 2):
-        pb = GelProblem(mesh, mat, Discretization(quadrature_degree=q))
+        pb = GelProblem(mesh, mat, Discretization(quadrature_degree=q, assembly="ngsolve"))
         x = _perturbed(pb, 3, 1e-2)
         g = pb.gf.vec
         g.FV().NumPy()[:] = x
@@ -94,16 +105,11 @@ def test_real_compiled_forms_equal_the_interpreted_ones():
     mesh = _mesh(2)
     res, mats = [], []
     for comp in (True, "real"):
-        pb = GelProblem(mesh, mat, Discretization(compile=comp))
+        pb = GelProblem(mesh, mat, Discretization(compile=comp, assembly="ngsolve"))
         assert pb.compile == comp
-        x = _perturbed(pb, 5, 1e-2)
-        g = pb.gf.vec
-        g.FV().NumPy()[:] = x
-        r = g.CreateVector()
-        pb.form.Apply(g, r)
-        res.append(r.FV().NumPy().copy())
-        pb.form.AssembleLinearization(g)
-        mats.append(_csr(pb.form.mat))
+        r, m = residual_and_jacobian(pb, _perturbed(pb, 5, 1e-2))
+        res.append(r)
+        mats.append(m)
     assert np.linalg.norm(res[1] - res[0]) <= 1e-12 * np.linalg.norm(res[0])
     assert sp.linalg.norm(mats[1] - mats[0]) <= 1e-12 * sp.linalg.norm(mats[0])
 
@@ -141,9 +147,9 @@ def test_compile_auto_falls_back_when_the_compiler_fails(monkeypatch):
     monkeypatch.setattr(gp, "COMPILE_REAL_DOFS", 0)
     monkeypatch.setattr(shutil, "which", lambda name: f"/usr/bin/{name}")
     mesh = _mesh(3)
-    assert GelProblem(mesh, preset("pdms"), Discretization(compile="auto")).compile is True
+    assert GelProblem(mesh, preset("pdms"), Discretization(compile="auto", assembly="ngsolve")).compile is True
     with pytest.raises(RuntimeError, match="compiler failed"):
-        GelProblem(mesh, preset("pdms"), Discretization(compile="real"))
+        GelProblem(mesh, preset("pdms"), Discretization(compile="real", assembly="ngsolve"))
 
 
 def _compiled_libraries():
@@ -163,28 +169,20 @@ def test_background_compilation_switches_to_the_cxx_forms():
 
     mat = preset("pdms")
     mesh = _mesh(2)
-    ref = GelProblem(mesh, mat, Discretization(compile=True))
+    ref = GelProblem(mesh, mat, Discretization(compile=True, assembly="ngsolve"))
     before = _compiled_libraries()
-    bg = GelProblem(mesh, mat, Discretization(compile="background"))
+    bg = GelProblem(mesh, mat, Discretization(compile="background", assembly="ngsolve"))
     assert bg.compile == "background"
     x = _perturbed(ref, 5, 1e-2)
     assert np.array_equal(_perturbed(bg, 5, 1e-2), x)
 
-    def evaluate(pb):
-        g = pb.gf.vec
-        g.FV().NumPy()[:] = x
-        r = g.CreateVector()
-        pb.form.Apply(g, r)
-        pb.form.AssembleLinearization(g)
-        return r.FV().NumPy().copy(), _csr(pb.form.mat)
-
-    r0, m0 = evaluate(ref)
-    results = [evaluate(bg)]
+    r0, m0 = residual_and_jacobian(ref, x)
+    results = [residual_and_jacobian(bg, x)]
     deadline = time.monotonic() + 120
     while len(_compiled_libraries() - before) < 3 and time.monotonic() < deadline:
         time.sleep(0.5)
     assert len(_compiled_libraries() - before) >= 3, "the C++ forms were not loaded within 120 s"
-    results.append(evaluate(bg))
+    results.append(residual_and_jacobian(bg, x))
     for r, m in results:
         assert np.linalg.norm(r - r0) <= 1e-12 * np.linalg.norm(r0)
         assert sp.linalg.norm(m - m0) <= 1e-12 * sp.linalg.norm(m0)

@@ -88,9 +88,10 @@ def free_cores(cap: int = 4) -> int:
 
 
 def add_threads_option(p, default: int = 1, scope: str = "a single run may use every free core") -> None:
-    """--threads: NGSolve task-manager threads for assembly (results agree to round-off)."""
+    """--threads: NGSolve task-manager threads (results agree to round-off)."""
     p.add_argument("--threads", type=threads_arg, default=default,
-                   help=f"threads for assembly (default {default}; {scope})")
+                   help=f"threads of NGSolve's task manager: its assembly (--assembly ngsolve) and the "
+                        f"factorizations (default {default}; {scope})")
 
 
 def add_run_options(p, default_threads: int = 1) -> None:
@@ -105,12 +106,16 @@ def add_run_options(p, default_threads: int = 1) -> None:
                    help="precision of the factorizations: single (MKL Pardiso; preconditions GMRES on the "
                         "double-precision Jacobian: about half the time and memory), double, or auto (default: "
                         "single in 3D, where factorizations are reused, when MKL is installed; docs/model.md)")
+    p.add_argument("--assembly", choices=("auto", "numba", "ngsolve"), default="auto",
+                   help="who assembles residuals and Jacobians: the compiled element loops (numba; default auto: "
+                        "where they apply, plane strain and 3D) or NGSolve's forms; equal to round-off")
 
 
 def run_options(args) -> dict:
     """The Discretization fields that add_run_options' arguments set (threads, linear_solver,
-    reuse_factorization: --reuse-factorization on/off/auto -> True/False/"auto", precision)."""
+    reuse_factorization: --reuse-factorization on/off/auto -> True/False/"auto", precision, assembly)."""
     return {"threads": args.threads, "linear_solver": args.linear_solver, "precision": args.precision,
+            "assembly": args.assembly,
             "reuse_factorization": {"on": True, "off": False}.get(args.reuse_factorization, args.reuse_factorization)}
 
 

@@ -8,9 +8,11 @@ from ._common import print_json
 
 
 def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=False, quiet=False, stepping=None,
-               threads=1, linear_solver="auto", reuse_factorization="auto", precision="auto", width="plane_strain"):
+               threads=1, linear_solver="auto", reuse_factorization="auto", precision="auto", width="plane_strain",
+               assembly="auto"):
     """``stepping``: StepSettings (None = the defaults); ``threads``, ``linear_solver``,
-    ``reuse_factorization``, ``precision``, ``width``: see :class:`~groovemorph.solve.problem.Discretization`."""
+    ``reuse_factorization``, ``precision``, ``width``, ``assembly``: see
+    :class:`~groovemorph.solve.problem.Discretization`."""
     from ..physics.protocol import boundary_potential
     from ..solve.problem import Discretization
     from ..solve.simulate import SolverSettings, simulate
@@ -22,7 +24,8 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
     settings = SolverSettings(dim=dim, size=size, min_size=min_size, stepping=stepping or StepSettings(),
                               discretization=Discretization(threads=threads, linear_solver=linear_solver,
                                                             reuse_factorization=reuse_factorization,
-                                                            precision=precision, width=width))
+                                                            precision=precision, width=width,
+                                                            assembly=assembly))
     result = simulate(design, settings, out=out, resume=resume, quiet=quiet)
     starts = boundary_potential(design.material, design.protocol).stage_starts()[1:]
     plot_curvature(result.times, result.curvature, result.curvature_fit, path=f"{out}/curvature.png",

@@ -93,10 +93,23 @@ class Discretization:
     #: width, a free strip away from its side faces; docs/model.md, "Balance laws and boundary
     #: conditions"). Not with mixed = True, axisymmetric problems or 3D meshes
     width: str = "plane_strain"
+    #: what evaluates the residual and Jacobian of the plain step: "numba" (solve/assembly.py:
+    #: one compiled loop over the elements, the same equations, rules, dofs and element maps;
+    #: one thread. On the 16k-dof half strip a Jacobian 13 instead of 83-140 ms, a residual 2.8
+    #: instead of 15-28 ms; the 252k-dof 3D quarter strip 0-360 s 1,432 instead of 1,984 s:
+    #: benchmarks/README.md, "Session 20"), "ngsolve" (forms.py through NGSolve); "auto" = numba
+    #: where it applies (plane strain or 3D, not axisymmetric, mixed or free-width, P2 u, the
+    #: default quadrature and lumped coupling, triangles or tetrahedra) and numba imports, else
+    #: ngsolve. Results equal to round-off (tests/test_solve_assembly.py)
+    assembly: str = "auto"
 
 
 #: what Discretization.width may be
 WIDTHS = ("plane_strain", "free")
+#: what Discretization.assembly may be
+ASSEMBLIES = ("auto", "numba", "ngsolve")
+#: mesh dimensions where assembly="auto" picks numba
+AUTO_NUMBA_DIMS = (2, 3)
 
 
 #: GMRES stops at this residual reduction (preconditioned); 1e-6 changed the 252k-dof state by
@@ -192,6 +205,31 @@ def resolve_compile(value, ndof: int, dim: int):
 
 
 @functools.cache
+def numba_available() -> bool:
+    """True when numba (the compiler of solve/kernel2d.py and kernel3d.py) can be imported."""
+    import importlib.util
+
+    return importlib.util.find_spec("numba") is not None
+
+
+def resolve_assembly(disc: Discretization, dim: int, axisymmetric: bool) -> str:
+    """What Discretization.assembly stands for on this problem: "numba" or "ngsolve"."""
+    if disc.assembly not in ASSEMBLIES:
+        raise GroovemorphError(f"discretization.assembly = {disc.assembly!r}: expected one of {', '.join(ASSEMBLIES)}")
+    applies = (not axisymmetric and not disc.mixed and disc.width == "plane_strain"
+               and disc.order == 2 and disc.lumped_coupling and disc.quadrature_degree in (None, 4))
+    if disc.assembly == "ngsolve" or (disc.assembly == "auto" and not (applies and dim in AUTO_NUMBA_DIMS
+                                                                       and numba_available())):
+        return "ngsolve"
+    if not applies:
+        raise GroovemorphError('discretization.assembly = "numba" is for the plain problem (plane strain or 3D, '
+                               'P2 u, the default quadrature and lumped coupling); use "auto" or "ngsolve"')
+    if not numba_available():
+        raise GroovemorphError('discretization.assembly = "numba" needs numba (pip install numba)')
+    return "numba"
+
+
+@functools.cache
 def pardiso_available() -> bool:
     """True when NGSolve can load MKL Pardiso (probed on a 1 x 1 matrix)."""
     m = ngs.la.SparseMatrixd.CreateFromCOO([0], [0], [1.0], 1, 1)
@@ -250,7 +288,12 @@ class GelProblem:
         self.rate_c0, self.rate_c2 = ngs.Parameter(1.0), ngs.Parameter(0.0)  #: forms.bdf2_coefficients
         self.damping_value = self._damping(disc.stabilization)
         self.damping = ngs.Parameter(self.damping_value)  #: the damped form's coefficient
-        self.compile = resolve_compile(disc.compile, self.X.ndof, self.dim)  #: what compile resolved to
+        #: what assembles the plain step equations: "numba" (assembly.py) or "ngsolve"
+        self.assembly = resolve_assembly(disc, self.dim, axisymmetric)
+        #: what compile resolved to (with numba assembly NGSolve's forms serve only the retries'
+        #: damped steps: no C++ compilation for them unless asked)
+        self.compile = (True if self.assembly == "numba" and disc.compile == "auto"
+                        else resolve_compile(disc.compile, self.X.ndof, self.dim))
 
         def forms(compile_cf, damping=None):
             return gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=compile_cf,
@@ -259,23 +302,15 @@ class GelProblem:
                              free_width=self.free_width,
                              history=(self.gf_old2, self.rate_c0, self.rate_c2))
         self._forms = forms
-        try:
-            self.form = forms(self.compile)
-        except Exception:
-            if not (disc.compile == "auto" and self.compile == "background"):
-                raise
-            # "auto" chose C++ but setting it up failed: NGSolve's Compile instead (a compiler
-            # that fails later, in the background, leaves NGSolve's Compile in place by itself)
-            self.compile = True
-            self.form = forms(True)
+        self.freedofs = self._freedofs(sym)
+        self.free_mask = np.array(self.freedofs, dtype=bool)  #: freedofs as a numpy mask
+        self.masses = vertex_masses(self.X, axisymmetric)
+        self.form = self._kernel_form(disc) if self.assembly == "numba" else self._ngsolve_form(disc)
         #: the step equations without and with the viscous stabilization (``stabilize``): two
         #: forms, so that ordinary steps do not assemble a damping term multiplied by zero (it
         #: cost 5 of 43 ms of a Jacobian and 8 of 14.5 ms of a residual on the 16k-dof half
         #: strip: benchmarks/README.md, "Session 12"); the damped one is built on first use
         self._plain_form, self._damped_form = self.form, None
-        self.freedofs = self._freedofs(sym)
-        self.free_mask = np.array(self.freedofs, dtype=bool)  #: freedofs as a numpy mask
-        self.masses = vertex_masses(self.X, axisymmetric)
         self.nv = mesh.nv
         self.range_u, self.range_mu, self.range_w = (self.X.Range(i) for i in range(3))
         self.range_p = self.X.Range(3) if disc.mixed else None
@@ -295,6 +330,32 @@ class GelProblem:
         self.factorizations = 0     #: numeric factorizations so far
         self.krylov_iterations = 0  #: GMRES iterations so far (with reuse)
         self.assemblies = 0         #: Jacobian assemblies so far
+
+    def _ngsolve_form(self, disc: Discretization):
+        """The plain step equations as NGSolve's BilinearForm (forms.py), compiled as resolved."""
+        try:
+            return self._forms(self.compile)
+        except Exception:
+            if not (disc.compile == "auto" and self.compile == "background"):
+                raise
+            # "auto" chose C++ but setting it up failed: NGSolve's Compile instead (a compiler
+            # that fails later, in the background, leaves NGSolve's Compile in place by itself)
+            self.compile = True
+            return self._forms(True)
+
+    def _kernel_form(self, disc: Discretization):
+        """The plain step equations by assembly.py; NGSolve's form where the mesh does not
+        fit it (a quadrilateral, a degenerate element) and ``assembly`` is "auto"."""
+        from .assembly import AssemblyError, KernelForm
+
+        try:
+            return KernelForm(self)
+        except AssemblyError as exc:
+            if disc.assembly == "numba":
+                raise GroovemorphError(f'discretization.assembly = "numba": {exc}; use "auto" or "ngsolve"') from None
+            self.assembly = "ngsolve"
+            self.compile = resolve_compile(disc.compile, self.X.ndof, self.dim)
+            return self._ngsolve_form(disc)
 
     def _free_width(self, disc: Discretization, axisymmetric: bool) -> bool:
         """True for Discretization.width = "free"; GroovemorphError where it does not apply."""

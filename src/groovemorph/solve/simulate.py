@@ -92,8 +92,9 @@ def settings_dict(settings: SolverSettings) -> dict:
 #: Discretization fields that change results by round-off or linear-solver tolerance only
 #: (tests/test_solve_linear.py: 1e-8 for threads and the direct solver, 1e-7 for reusing
 #: factorizations as GMRES preconditioners; tests/test_solve_pardiso.py: 1e-7 for
-#: single-precision factorizations, which precondition GMRES on the double-precision Jacobian)
-ROUNDOFF_ONLY = ("threads", "linear_solver", "reuse_factorization", "jacobian_products", "precision")
+#: single-precision factorizations, which precondition GMRES on the double-precision Jacobian;
+#: tests/test_solve_assembly.py: the numba and NGSolve assemblies)
+ROUNDOFF_ONLY = ("threads", "linear_solver", "reuse_factorization", "jacobian_products", "precision", "assembly")
 
 
 #: Discretization fields added after results and caches were made, with the value that
@@ -111,7 +112,7 @@ def without_roundoff(d: dict) -> dict:
     """A copy of a settings dict (``settings_dict``, or the ``solver`` block of summary.json)
     without the round-off-only Discretization fields, the solver-used record and later-added
     fields at their old behaviour (ADDED_LATER)."""
-    d = {k: v for k, v in d.items() if k not in ("linear_solver_used", "compile_used", "precision_used")}
+    d = {k: v for k, v in d.items() if k not in ("linear_solver_used", "compile_used", "precision_used", "assembly_used")}
     d["discretization"] = {k: v for k, v in (d.get("discretization") or {}).items()
                            if k not in ROUNDOFF_ONLY and not (k in ADDED_LATER and v == ADDED_LATER[k])}
     if "compile" in d["discretization"]:   # compiled or not, the same forms: round-off only
@@ -243,7 +244,8 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "design": _design_dict(design),
         "material": _material_dict(design.material),
         "solver": {**settings_dict(settings), "linear_solver_used": problem.linear_solver,
-                   "compile_used": problem.compile, "precision_used": problem.precision},
+                   "compile_used": problem.compile, "precision_used": problem.precision,
+                   "assembly_used": problem.assembly},
         "version": __version__,
         "provenance": {"python": platform.python_version(), "ngsolve": _ngsolve_version(), "machine": platform.machine(),
                        "node": platform.node()},
