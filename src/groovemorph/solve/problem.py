@@ -37,10 +37,11 @@ class Discretization:
     #: refactorization (see GelProblem.factorize) the demo took 39 s with Pardiso, 57 s with
     #: UMFPACK (2 threads; identical steps and curvatures to 1e-12)
     linear_solver: str = "auto"
-    #: threads of NGSolve's task manager during Newton (assembly and residuals run in parallel;
-    #: UMFPACK factorizes on one thread either way). On the 2-core machine 2 threads halved the
-    #: demo's assembly (0.086 -> 0.044 s); 1 (default) is right when processes share the cores
-    #: (tests, sweeps, benchmarks)
+    #: threads of NGSolve's task manager during Newton (its assembly, with ``assembly`` =
+    #: "ngsolve", and vector operations; UMFPACK factorizes on one thread either way; the
+    #: compiled element loops of assembly = "numba" run on one: benchmarks/README.md, "Session
+    #: 20"). On the 2-core machine 2 threads halved the demo's NGSolve assembly (0.086 -> 0.044
+    #: s); 1 (default) is right when processes share the cores (tests, sweeps, benchmarks)
     threads: int = 1
     #: evaluate the elastic part of Eq. 5, -K ln(J^e)/J^s, at the vertices with the mixing part
     #: (True, default) or at Gauss points (False: less mesh-dependent -- on the pasta strip the
