@@ -138,7 +138,7 @@ def test_cli_simulate_writes_results_folder(tmp_path, capsys):
     --reuse-factorization on is stored and factorizes less often than Newton iterates; the
     CLI's time scheme is the package's default (StepSettings.scheme "auto": Euler in 2D),
     recorded as the scheme it ran; the precision of the factorizations ("auto": double in 2D)
-    likewise."""
+    and the assembly ("auto": the compiled element loops) likewise."""
     out = tmp_path / "run"
     rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
                "--end", "30s", "--quiet", "--json", "--reuse-factorization", "on"])
@@ -151,6 +151,7 @@ def test_cli_simulate_writes_results_folder(tmp_path, capsys):
         assert key in s
     assert s["solver"]["discretization"]["reuse_factorization"] is True
     assert s["solver"]["discretization"]["precision"] == "auto" and s["solver"]["precision_used"] == "double"
+    assert s["solver"]["discretization"]["assembly"] == "auto" and s["solver"]["assembly_used"] == "numba"
     assert s["precision_fallbacks"] == 0
     assert StepSettings().scheme == "auto" and s["solver"]["stepping"]["scheme"] == "euler"
     assert 0 < s["factorizations"] < s["newton_iterations"]
@@ -164,16 +165,21 @@ def test_cli_simulate_writes_results_folder(tmp_path, capsys):
 
 def test_cli_simulate_free_width(tmp_path, capsys):
     """simulate --width free (generalized plane strain) stores the choice in summary.json and its
-    frames analyze like the solver's own measure (cross-check to 1e-9 /mm); --dim 3 --width free
-    is refused with one line (rc 2), not a traceback."""
+    frames analyze like the solver's own measure (cross-check to 1e-9 /mm), assembled by NGSolve's
+    forms; --dim 3 --width free and --width free --assembly numba are refused with one line (rc
+    2), not a traceback."""
     out = tmp_path / "free"
     rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
                "--end", "30s", "--quiet", "--width", "free"])
     assert rc == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["status"] == "ok" and s["solver"]["discretization"]["width"] == "free"
+    assert s["solver"]["assembly_used"] == "ngsolve"   # "auto": the compiled loops are plane strain's
     _assert_analyze_reproduces_curvature_csv(out, capsys)
     capsys.readouterr()
+    rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(tmp_path / "y"), "--width", "free",
+               "--assembly", "numba", "--end", "1s", "--quiet"])
+    assert rc == 2 and 'assembly = "numba" is for the plain problem' in capsys.readouterr().err
     rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(tmp_path / "x"), "--dim", "3",
                "--width", "free", "--end", "1s", "--quiet"])
     assert rc == 2 and "2D plane sections" in capsys.readouterr().err

@@ -84,6 +84,9 @@ class ElementAssembly:
         if dofs.shape[1] != dim * nu + 2 * n_p:
             raise AssemblyError(f"{dofs.shape[1]} dofs per element, expected {dim * nu + 2 * n_p}")
         self.dofs = dofs
+        # NGSolve's second-order H1 basis is the same on every element in its local vertex order
+        # (vertex functions lambda_i, edge functions -lambda_i lambda_j / 2: symmetric, so no
+        # edge orientation enters), so one element's reference shapes serve all
         first = ngs.ElementId(ngs.VOL, 0)
         fe2, fe1 = U.components[0].GetFE(first), X.components[1].GetFE(first)
         rule = ngs.IntegrationRule(etype, 4)

@@ -97,7 +97,7 @@ class Discretization:
     #: what evaluates the residual and Jacobian of the plain step: "numba" (solve/assembly.py:
     #: one compiled loop over the elements, the same equations, rules, dofs and element maps;
     #: one thread. On the 16k-dof half strip a Jacobian 13 instead of 83-140 ms, a residual 2.8
-    #: instead of 15-28 ms; the 252k-dof 3D quarter strip 0-360 s 1,432 instead of 1,984 s:
+    #: instead of 15-28 ms; the 252k-dof 3D quarter strip 0-360 s 1,386 instead of 1,984 s:
     #: benchmarks/README.md, "Session 20"), "ngsolve" (forms.py through NGSolve); "auto" = numba
     #: where it applies (plane strain or 3D, not axisymmetric, mixed or free-width, P2 u, the
     #: default quadrature and lumped coupling, triangles or tetrahedra) and numba imports, else
