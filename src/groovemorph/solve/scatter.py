@@ -1,5 +1,4 @@
 """Where element matrices go in a CSR matrix (assembly.py), compiled by numba."""
-import numpy as np
 from numba import njit
 
 
