@@ -5,7 +5,7 @@ import pytest
 from groovemorph.materials import PRESETS
 from groovemorph.physics.gel import (as_made_potential, cauchy_stress, chemical_potential, elastic_energy,
                                      elastic_potential, first_piola, free_energy, free_energy_F, free_swelling,
-                                     mixing_energy, mixing_potential)
+                                     mixing_energy, mixing_potential, mixing_potential_slope)
 
 MATERIALS = list(PRESETS.values())
 
@@ -58,6 +58,16 @@ def test_potential_parts_are_derivatives_of_their_energies(mat):
         fd_el = (elastic_energy(mat, I1, J, js + h) - elastic_energy(mat, I1, J, js - h)) / (2 * h)
         assert abs(mixing_potential(mat, js) - fd_mix) <= 1e-7 * max(1.0, abs(fd_mix))
         assert abs(elastic_potential(mat, J, js) - fd_el) <= 1e-7 * max(1.0, abs(fd_el))
+
+
+@pytest.mark.parametrize("mat", MATERIALS, ids=lambda m: m.name)
+def test_mixing_potential_slope_is_its_derivative(mat):
+    """d mu_mix / d J^s (the compiled Jacobian's vertex term); reference: central differences of
+    mixing_potential, tolerance 1e-7 relative, from near the dry state to well swollen."""
+    for js in (1.0005, 1.01, 1.3, 2.0, 3.0):
+        h = 1e-6 * (js - mat.phi0)
+        fd = (mixing_potential(mat, js + h) - mixing_potential(mat, js - h)) / (2 * h)
+        assert abs(mixing_potential_slope(mat, js) - fd) <= 1e-7 * max(1.0, abs(fd))
 
 
 @pytest.mark.parametrize("mat", MATERIALS, ids=lambda m: m.name)

@@ -116,7 +116,7 @@ def test_assembly_setting_resolution():
     assert GelProblem(_mesh(3), mat).assembly == "numba"                   # and on a 3D mesh
     assert GelProblem(mesh, mat, Discretization(width="free")).assembly == "ngsolve"
     assert GelProblem(mesh, mat, Discretization(quadrature_degree=2)).assembly == "ngsolve"
-    assert resolve_assembly(Discretization(), 2, axisymmetric=True) == "ngsolve"      # disks: NGSolve's forms
+    assert resolve_assembly(Discretization(), axisymmetric=True) == "ngsolve"      # disks: NGSolve's forms
     with pytest.raises(GroovemorphError, match="the plain problem"):
         GelProblem(mesh, mat, Discretization(assembly="numba", mixed=True))
     with pytest.raises(GroovemorphError, match="expected one of"):

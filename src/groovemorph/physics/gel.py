@@ -78,6 +78,13 @@ def mixing_potential(mat: Material, js, log=np.log):
     return mat.rt_over_omega * (log(1.0 - phi) + phi + mat.chi * phi * phi)
 
 
+def mixing_potential_slope(mat: Material, js):
+    """d mu_mix / d J^s [MPa]: (R theta/Omega)(-1/(1 - phi) + 1 + 2 chi phi)(-phi / J^s), the
+    vertex term of the compiled Jacobian (solve/assembly.py)."""
+    phi = mat.phi0 / js
+    return mat.rt_over_omega * (-1.0 / (1.0 - phi) + 1.0 + 2.0 * mat.chi * phi) * (-phi / js)
+
+
 def elastic_potential(mat: Material, J, js, log=np.log):
     """Elastic part of mu~: -K ln(J^e)/J^s [MPa]."""
     return -mat.bulk_modulus * log(J / js) / js

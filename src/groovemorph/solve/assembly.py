@@ -33,12 +33,16 @@ import ngsolve as ngs
 import numpy as np
 
 from ..materials import Material
-from ..physics.gel import mixing_potential
+from ..physics.gel import mixing_potential, mixing_potential_slope
 
 #: per dimension: element type, P2 and P1 shape functions per element, the vertex (lumped)
 #: rule's points and weight (forms.lumped)
 _ELEMENT = {2: (ngs.ET.TRIG, 6, 3, ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 0.0)), 1 / 6),
             3: (ngs.ET.TET, 10, 4, ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), (0.0, 0.0, 0.0)), 1 / 24)}
+
+
+#: the element loop's ``vals`` when only the residual is asked for (never written)
+_NO_VALUES = np.empty(0)
 
 
 class AssemblyError(RuntimeError):
@@ -108,6 +112,11 @@ class ElementAssembly:
         self.w_dofs = np.arange(w_range.start, w_range.stop)
         self.ndof = X.ndof
         self._positions(matrix)
+        if dim == 2:
+            from .kernel2d import element_loop
+        else:
+            from .kernel3d import element_loop
+        self._loop = element_loop
 
     def _positions(self, matrix):
         """Where each element matrix entry and each vertex entry goes in the CSR values of
@@ -131,21 +140,19 @@ class ElementAssembly:
             raise AssemblyError("an element coupling is missing from the matrix pattern")
         self.nze = len(cols)
 
-    def evaluate(self, x, x_old, x_old2, dt, c0, c2, jacobian: bool):
-        """The residual (numpy, all dofs) and, with ``jacobian``, the CSR values of the
-        Jacobian in the matrix's pattern, at the state ``x`` of one step from ``x_old``
+    def evaluate(self, x, x_old, x_old2, dt, c0, c2, r, vals=None):
+        """Into ``r`` (numpy, all dofs) the residual and, given ``vals`` (the CSR values of the
+        matrix, written in place), the Jacobian, at the state ``x`` of one step from ``x_old``
         (and ``x_old2``) over ``dt`` with rate coefficients c0, c2 (forms.py)."""
-        if self.dim == 2:
-            from .kernel2d import element_loop
-        else:
-            from .kernel3d import element_loop
-
         mat = self.material
-        r = np.zeros(self.ndof)
-        vals = np.zeros(self.nze if jacobian else 1)
-        element_loop(self.dofs, x, self.grad_u, self.lam, self.grad_p, self.grad_u_vertex, self.weights,
+        jacobian = vals is not None
+        r[:] = 0.0
+        if jacobian:
+            vals[:] = 0.0
+        self._loop(self.dofs, x, self.grad_u, self.lam, self.grad_p, self.grad_u_vertex, self.weights,
                      self.vertex_weights, mat.shear_modulus, mat.bulk_modulus, mat.phi0,
-                     mat.diffusivity / mat.rt_over_omega, self.element_positions, r, vals, jacobian)
+                     mat.diffusivity / mat.rt_over_omega, self.element_positions, r,
+                     vals if jacobian else _NO_VALUES, jacobian)
         # vertex terms: storage (mu~ rows, Eq. 4) and the mixing part of Eq. 5 (w rows); a trial
         # state of the line search may be unphysical (J^s -> phi0): inf/nan then, as NGSolve's
         # forms give, which Newton's line search rejects
@@ -160,14 +167,7 @@ class ElementAssembly:
             r[self.w_dofs] += m * (x[self.mu_dofs] - mixing_potential(mat, js))
             if jacobian:
                 vals += np.bincount(self.vertex_positions, minlength=self.nze,
-                                    weights=np.concatenate([m * c0 * ew / dt, m, -m * _mixing_slope(mat, js) * ew]))
-        return r, (vals if jacobian else None)
-
-
-def _mixing_slope(mat: Material, js):
-    """d mu_mix / d J^s [MPa]: (R theta/Omega) (-1/(1 - phi) + 1 + 2 chi phi) (-phi / J^s)."""
-    phi = mat.phi0 / js
-    return mat.rt_over_omega * (-1.0 / (1.0 - phi) + 1.0 + 2.0 * mat.chi * phi) * (-phi / js)
+                                    weights=np.concatenate([m * c0 * ew / dt, m, -m * mixing_potential_slope(mat, js) * ew]))
 
 
 class KernelForm:
@@ -187,17 +187,18 @@ class KernelForm:
         pattern.Assemble()
         self.mat = pattern.mat
         self.assembly = ElementAssembly(X, problem.material, problem.masses, self.mat)
-        self._values = np.asarray(self.mat.CSR()[0])
+        self._values = np.asarray(self.mat.CSR()[0])   # a view: the Jacobian is written into mat
+        self._residual = np.empty(X.ndof)              # AssembleLinearization's by-product
 
-    def _evaluate(self, vec, jacobian):
+    def _evaluate(self, vec, r, vals=None):
         p = self.problem
-        return self.assembly.evaluate(vec.FV().NumPy(), p.gf_old.vec.FV().NumPy(), p.gf_old2.vec.FV().NumPy(),
-                                      p.dt.Get(), p.rate_c0.Get(), p.rate_c2.Get(), jacobian)
+        self.assembly.evaluate(vec.FV().NumPy(), p.gf_old.vec.FV().NumPy(), p.gf_old2.vec.FV().NumPy(),
+                               p.dt.Get(), p.rate_c0.Get(), p.rate_c2.Get(), r, vals)
 
     def Apply(self, vec, res):  # noqa: N802 (NGSolve's name)
         """R(vec) into ``res`` (NGSolve vectors)."""
-        res.FV().NumPy()[:] = self._evaluate(vec, False)[0]
+        self._evaluate(vec, res.FV().NumPy())
 
     def AssembleLinearization(self, vec):  # noqa: N802
-        """The Jacobian at ``vec`` into ``mat``."""
-        self._values[:] = self._evaluate(vec, True)[1]
+        """The Jacobian at ``vec`` into ``mat``, in place (the residual there is dropped)."""
+        self._evaluate(vec, self._residual, self._values)

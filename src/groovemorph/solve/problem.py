@@ -109,8 +109,6 @@ class Discretization:
 WIDTHS = ("plane_strain", "free")
 #: what Discretization.assembly may be
 ASSEMBLIES = ("auto", "numba", "ngsolve")
-#: mesh dimensions where assembly="auto" picks numba
-AUTO_NUMBA_DIMS = (2, 3)
 
 
 #: GMRES stops at this residual reduction (preconditioned); 1e-6 changed the 252k-dof state by
@@ -213,14 +211,13 @@ def numba_available() -> bool:
     return importlib.util.find_spec("numba") is not None
 
 
-def resolve_assembly(disc: Discretization, dim: int, axisymmetric: bool) -> str:
+def resolve_assembly(disc: Discretization, axisymmetric: bool) -> str:
     """What Discretization.assembly stands for on this problem: "numba" or "ngsolve"."""
     if disc.assembly not in ASSEMBLIES:
         raise GroovemorphError(f"discretization.assembly = {disc.assembly!r}: expected one of {', '.join(ASSEMBLIES)}")
     applies = (not axisymmetric and not disc.mixed and disc.width == "plane_strain"
                and disc.order == 2 and disc.lumped_coupling and disc.quadrature_degree in (None, 4))
-    if disc.assembly == "ngsolve" or (disc.assembly == "auto" and not (applies and dim in AUTO_NUMBA_DIMS
-                                                                       and numba_available())):
+    if disc.assembly == "ngsolve" or (disc.assembly == "auto" and not (applies and numba_available())):
         return "ngsolve"
     if not applies:
         raise GroovemorphError('discretization.assembly = "numba" is for the plain problem (plane strain or 3D, '
@@ -290,7 +287,7 @@ class GelProblem:
         self.damping_value = self._damping(disc.stabilization)
         self.damping = ngs.Parameter(self.damping_value)  #: the damped form's coefficient
         #: what assembles the plain step equations: "numba" (assembly.py) or "ngsolve"
-        self.assembly = resolve_assembly(disc, self.dim, axisymmetric)
+        self.assembly = resolve_assembly(disc, axisymmetric)
         #: what compile resolved to (with numba assembly NGSolve's forms serve only the retries'
         #: damped steps: no C++ compilation for them unless asked)
         self.compile = (True if self.assembly == "numba" and disc.compile == "auto"
