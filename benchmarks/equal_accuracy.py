@@ -20,7 +20,7 @@ Both codes run in this invocation on this machine (the ratio holds on a noisy ma
 Run with the venv python:
 
     /work/venv/bin/python benchmarks/equal_accuracy.py [--material pdms|pasta] [--steps 25,50,100]
-        [--ours-threads 1|2] [--ours-mesh 0.5:1/64] [--peer-meshes 0.5:1/128,0.125:1/128]
+        [--ours-threads 1|2] [--peer-threads 1|2] [--peer-ranks 1|2] [--ours-mesh 0.5:1/64] [--peer-meshes 0.5:1/128,0.125:1/128]
         [--reference] [--quick] [--out DIR]
 
 Columns: benchmarks/README.md, "Equal accuracy".
@@ -28,7 +28,6 @@ Columns: benchmarks/README.md, "Equal accuracy".
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import tempfile
 import time
@@ -98,9 +97,9 @@ def _peer_case(material, end, steps, work, mesh):
     return case, folder, fake.problem.X.ndof
 
 
-def _peer(material, end, steps, work, env, mesh):
+def _peer(material, end, steps, work, env, mesh, ranks=1):
     case, folder, dofs = _peer_case(material, end, steps, work, mesh)
-    cmd = [bench.SYSTEM_PYTHON, str(bench.PEER), "--case", str(folder / "case.npz"), "--out", str(folder / "peer.npz")]
+    cmd = bench.peer_command(ranks, "--case", folder / "case.npz", "--out", folder / "peer.npz")
     row, p, _ = bench.run_peer(f"dolfinx {case.name}", folder, cmd, env)
     if p is None:
         row["dofs"] = dofs
@@ -138,6 +137,11 @@ def main(argv=None) -> int:
     ap.add_argument("--steps", default="25,50,100", help="the peer's ladder of equal-step counts (default 25,50,100)")
     ap.add_argument("--ours-threads", type=int, default=1, help="NGSolve threads of our run (default 1, like the peer)")
     ap.add_argument("--threads", type=int, default=1, help="OMP/MKL threads per process (default 1)")
+    ap.add_argument("--peer-threads", type=int,
+                    help="OMP/OpenBLAS threads of the peer's processes (default: --threads)")
+    ap.add_argument("--peer-ranks", type=int, default=1,
+                    help="MPI ranks of the peer (default 1; --ours-threads 2 --peer-ranks 2: both codes on both "
+                         "cores, each its own way)")
     ap.add_argument("--reference", action="store_true", help="recompute the converged peak in this invocation")
     ap.add_argument("--no-peer", action="store_true", help="ours (and the reference) only")
     ap.add_argument("--ours-mesh", type=_mesh_arg, help="our half model's mesh 'BULK:FACE' in mm, e.g. 0.5:1/64 "
@@ -150,6 +154,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", help="folder for table.txt, table.md and the per-case files")
     args = ap.parse_args(argv)
     env = bench._env(args.threads)
+    peer_threads = args.peer_threads or args.threads
+    peer_env = bench._env(peer_threads)
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="groovemorph-equal-"))
     out.mkdir(parents=True, exist_ok=True)
     ref = dict(REFERENCE[args.material])
@@ -160,9 +166,12 @@ def main(argv=None) -> int:
         args.steps = "5,10" if args.steps == ap.get_default("steps") else args.steps
     meshes["ours"] = args.ours_mesh or meshes["ours"]
     meshes["peer"] = args.peer_meshes or meshes["peer"]
-    machine = bench.machine_line(args.threads, args.ours_threads, "auto", "bdf2 (ours), euler (peer)")
+    machine = bench.machine_line(args.threads, args.ours_threads, "auto", "bdf2 (ours), euler (peer)",
+                                 peer_ranks=args.peer_ranks)
+    if peer_threads != args.threads:
+        machine += f"; the peer's processes {peer_threads} OMP/BLAS threads"
     print(f"machine: {machine}", flush=True)
-    peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else bench.peer_available(env)
+    peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else bench.peer_available(peer_env, args.peer_ranks)
     print(f"peer: {peer_msg}" if peer_ok else f"peer skipped: {peer_msg}", flush=True)
     rows = []
     if args.reference or ref["peak"] is None:
@@ -185,7 +194,7 @@ def main(argv=None) -> int:
     if peer_ok:
         for mesh, n in ((m, n) for m in meshes["peer"] for n in sorted(int(s) for s in args.steps.split(","))):
             t0 = time.perf_counter()
-            peers.append(_peer(args.material, ref["end"], n, out, env, mesh))
+            peers.append(_peer(args.material, ref["end"], n, out, peer_env, mesh, args.peer_ranks))
             print(f"  peer {n} steps done in {time.perf_counter() - t0:.0f} s: wall "
                   f"{bench._fmt(peers[-1]['wall_s'], 's')} s, kappa {bench._fmt(peers[-1]['peak_curvature'], 'k')}",
                   flush=True)

@@ -21,6 +21,7 @@ import json
 import math
 import os
 import platform
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -284,22 +285,38 @@ def _env(threads: int):
             env[k] = str(threads)
     venv_bin = str(Path(sys.executable).parent)
     env["PATH"] = venv_bin + os.pathsep + env.get("PATH", "")  # NGSolve's compiler wrapper lives there
+    # Open MPI (the peer under mpirun, --peer-ranks) refuses root without these; no effect otherwise
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     return env
 
 
-def peer_available(env) -> tuple[bool, str]:
+def peer_command(ranks: int, *args) -> list[str]:
+    """The peer's command line: the system python on PEER with ``args``, under ``mpirun -n
+    ranks`` when ranks > 1 (DOLFINx's way to use several cores)."""
+    cmd = [SYSTEM_PYTHON, str(PEER), *map(str, args)]
+    return ["mpirun", "-n", str(ranks), *cmd] if ranks > 1 else cmd
+
+
+def peer_available(env, ranks: int = 1) -> tuple[bool, str]:
     if not Path(SYSTEM_PYTHON).exists():
         return False, f"{SYSTEM_PYTHON} not found"
+    if ranks > 1 and shutil.which("mpirun") is None:
+        return False, "mpirun not found (--peer-ranks > 1): apt-get install openmpi-bin"
     try:
-        out = subprocess.run([SYSTEM_PYTHON, str(PEER), "--check"], capture_output=True, text=True, timeout=600,
+        out = subprocess.run(peer_command(ranks, "--check"), capture_output=True, text=True, timeout=600,
                              env=env)
     except (OSError, subprocess.TimeoutExpired) as exc:
         return False, str(exc)
     if out.returncode != 0:
         last = (out.stderr.strip().splitlines() or ["?"])[-1]
         return False, f"{SYSTEM_PYTHON} cannot run the DOLFINx peer ({last}); apt-get install python3-dolfinx"
-    info = json.loads(out.stdout.strip().splitlines()[-1])
-    return True, f"DOLFINx {info['dolfinx']}, PETSc {'.'.join(map(str, info['petsc']))}, MUMPS {info['mumps']}"
+    try:
+        info = json.loads([ln for ln in out.stdout.splitlines() if ln.startswith("{")][-1])
+    except (IndexError, ValueError):
+        return False, f"the DOLFINx peer's check printed no result: {out.stdout.strip()[-120:]!r}"
+    ranks = f", {info['ranks']} MPI ranks" if info.get("ranks", 1) > 1 else ""
+    return True, f"DOLFINx {info['dolfinx']}, PETSc {'.'.join(map(str, info['petsc']))}, MUMPS {info['mumps']}{ranks}"
 
 
 def _row(problem, **kw):
@@ -338,8 +355,8 @@ def run_case(case: Case, work: Path, env, peer_ok: bool, args) -> list[dict]:
     rows = [ours]
     if not (case.dim == 2 and case.peer and peer_ok and (work / "case.npz").exists()):
         return rows
-    peer_cmd = [SYSTEM_PYTHON, str(PEER), "--case", str(work / "case.npz"), "--times", str(work / "curvature.csv"),
-                "--out", str(work / "peer.npz")]
+    peer_cmd = peer_command(getattr(args, "peer_ranks", 1), "--case", work / "case.npz", "--times",
+                            work / "curvature.csv", "--out", work / "peer.npz")
     if args.peer_predictor:
         peer_cmd.append("--predictor")
     prow, p, dk = run_peer(f"dolfinx {case.name}", work, peer_cmd, env)
@@ -443,13 +460,14 @@ def table_markdown(rows) -> str:
 
 
 def machine_line(threads, ours_threads=1, ours_compile="auto", time_scheme="auto", precision="auto",
-                 assembly="auto") -> str:
+                 assembly="auto", peer_ranks=1) -> str:
     import ngsolve
 
+    peer = f", the peer on {peer_ranks} MPI ranks" if peer_ranks > 1 else ""
     return (f"{platform.node()} {platform.machine()}, {os.cpu_count()} cores (shared), "
             f"python {platform.python_version()}, NGSolve {ngsolve.__version__}, "
             f"threads per process {threads or 'default'} (ours: task manager {ours_threads}, compile {ours_compile}, "
-            f"time scheme {time_scheme}, precision {precision}, assembly {assembly}), "
+            f"time scheme {time_scheme}, precision {precision}, assembly {assembly}){peer}, "
             f"load average {os.getloadavg()[0]:.2f} at start")
 
 
@@ -470,6 +488,8 @@ def main(argv=None) -> int:
     ap.add_argument("--ours-threads", type=int, default=1,
                     help="NGSolve task-manager threads of our runs (default 1, like the single-process peer; "
                          "2 = ours on both cores of the issue's 2-core machine)")
+    ap.add_argument("--peer-ranks", type=int, default=1,
+                    help="MPI ranks of the peer (default 1; 2 = the peer on both cores, under mpirun)")
     ap.add_argument("--ours-compile", choices=("auto", "true", "real", "background"), default="auto",
                     help="our coefficient-function compilation: the package's default 'auto' (C++ compiled in the "
                          "background from 10k dofs when a compiler is found), NGSolve Compile ('true'), C++ "
@@ -496,9 +516,9 @@ def main(argv=None) -> int:
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="groovemorph-bench-"))
     out.mkdir(parents=True, exist_ok=True)
     machine = machine_line(args.threads, args.ours_threads, args.ours_compile, args.time_scheme, args.precision,
-                           args.ours_assembly)
+                           args.ours_assembly, args.peer_ranks)
     print(f"machine: {machine}", flush=True)
-    peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else peer_available(env)
+    peer_ok, peer_msg = (False, "--no-peer") if args.no_peer else peer_available(env, args.peer_ranks)
     print(f"peer: {peer_msg}" if peer_ok else f"peer skipped: {peer_msg}", flush=True)
     rows = []
     from groovemorph.mesh import dof_count

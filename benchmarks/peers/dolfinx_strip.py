@@ -3,7 +3,9 @@
 
 Runs under the SYSTEM python with Debian's python3-dolfinx (0.5.x); it cannot import
 groovemorph and copies nothing from it: it re-implements the model of docs/model.md from the
-equations, on a mesh and a list of step times written by benchmarks/run.py.
+equations, on a mesh and a list of step times written by benchmarks/run.py. Serially or under
+``mpirun -n N`` (DOLFINx's way to use N cores: rank 0 reads the mesh, DOLFINx partitions it,
+MUMPS factorizes in parallel, rank 0 gathers the outline and writes the result).
 
 Model (reference configuration, plane strain F33 = 1; units mm, s, MPa):
   unknowns u (P2 vector), mu~ = (mu - mu0)/Omega (P1), w = ln(J^s - phi0) (P1)
@@ -72,34 +74,41 @@ def parse_args(argv=None):
 
 
 def build_mesh(points, triangles):
+    """The DOLFINx mesh of ``points``/``triangles`` (rank 0's input, partitioned over the
+    ranks of MPI.COMM_WORLD) and, per local vertex (ghosts included), its input vertex id."""
     import ufl
     from dolfinx import mesh as dmesh
     from mpi4py import MPI
 
+    comm = MPI.COMM_WORLD
     cell = ufl.Cell("triangle", geometric_dimension=2)
     domain = ufl.Mesh(ufl.VectorElement("Lagrange", cell, 1))
-    msh = dmesh.create_mesh(MPI.COMM_WORLD, triangles.astype(np.int64), points, domain)
-    # map dolfinx topology vertices -> input vertex ids (serial run)
+    if comm.rank != 0:   # rank 0 holds the whole input; create_mesh distributes it
+        triangles, points = np.zeros((0, 3), dtype=np.int64), np.zeros((0, 2))
+    msh = dmesh.create_mesh(comm, triangles.astype(np.int64), points, domain)
     tdim = msh.topology.dim
     msh.topology.create_connectivity(tdim, 0)
     c2v = msh.topology.connectivity(tdim, 0)
     geo = msh.geometry.dofmap
     inp = np.asarray(msh.geometry.input_global_indices, dtype=np.int64)
-    nverts = msh.topology.index_map(0).size_local
-    v2input = np.full(nverts, -1, dtype=np.int64)
-    for c in range(msh.topology.index_map(tdim).size_local):
+    vmap = msh.topology.index_map(0)
+    v2input = np.full(vmap.size_local + vmap.num_ghosts, -1, dtype=np.int64)
+    cmap = msh.topology.index_map(tdim)
+    for c in range(cmap.size_local + cmap.num_ghosts):
         v2input[c2v.links(c)] = inp[geo.links(c)]
     return msh, v2input
 
 
 def exposed_facets(msh, v2input, exposed_edges):
+    """Local facets (owned) that are exposed edges of the input; all of them over the ranks."""
     msh.topology.create_connectivity(1, 0)
     f2v = msh.topology.connectivity(1, 0)
     nf = msh.topology.index_map(1).size_local
     wanted = {tuple(sorted(e)) for e in np.asarray(exposed_edges).tolist()}
     out = [f for f in range(nf) if tuple(sorted(v2input[f2v.links(f)].tolist())) in wanted]
-    if len(out) != len(wanted):
-        raise RuntimeError(f"found {len(out)} of {len(wanted)} exposed edges in the DOLFINx mesh")
+    found = msh.comm.allreduce(len(out))
+    if found != len(wanted):
+        raise RuntimeError(f"found {found} of {len(wanted)} exposed edges in the DOLFINx mesh")
     return np.array(out, dtype=np.int32)
 
 
@@ -162,7 +171,7 @@ class Gel:
             for k in comps:
                 Vk, _ = W.sub(0).sub(k).collapse()
                 d = fem.locate_dofs_geometrical((W.sub(0).sub(k), Vk), at)
-                if len(d[0]) != 1:
+                if len(d[0]) > 1 or msh.comm.allreduce(len(d[0])) < 1:   # a shared vertex: on 2 ranks
                     raise RuntimeError(f"support at {pt}: {len(d[0])} dofs found")
                 bcs.append(fem.dirichletbc(zero, d[0], W.sub(0).sub(k)))
         self.bcs = bcs
@@ -170,8 +179,6 @@ class Gel:
 
     def initial(self, mu0):
         """As-made state: u = 0, mu~ = mu0 (as-made value), w = ln(1 - phi0)."""
-        from dolfinx import fem
-
         self.x.x.array[:] = 0.0
         for k, val in ((1, mu0), (2, np.log(1.0 - self.prm["phi0"]))):
             _, dofs = self.W.sub(k).collapse()
@@ -180,25 +187,38 @@ class Gel:
         self.x_old.x.array[:] = self.x.x.array
 
     def outline_dofs(self, xy):
-        """W dofs of (u_x, u_z) at the P2 nodes at the points ``xy`` (vertices or edge
-        midpoints; in the given order)."""
-        out = []
+        """Where the P2 nodes at the points ``xy`` (vertices or edge midpoints, in the given
+        order) are on this rank: (indices into xy, the W dofs of (u_x, u_z) there, (n, 2))."""
+        key = np.round(xy, 10)
+        cols = []
         for k in range(2):
             Vk, dofs = self.W.sub(0).sub(k).collapse()
             xyz = Vk.tabulate_dof_coordinates()[:, :2]
-            lookup = {}
-            for i, p in enumerate(np.round(xyz, 10)):
-                lookup[tuple(p)] = dofs[i]
-            try:
-                out.append([lookup[tuple(p)] for p in np.round(xy, 10)])
-            except KeyError as exc:
-                raise RuntimeError(f"no P2 displacement node at {exc.args[0]}") from None
-        return np.array(out).T  # (p, 2)
+            lookup = {tuple(p): dofs[i] for i, p in enumerate(np.round(xyz, 10))}
+            cols.append([lookup.get(tuple(p), -1) for p in key])
+        d = np.array(cols, dtype=np.int64).T  # (p, 2); -1: not on this rank
+        here = np.where((d >= 0).all(axis=1))[0]
+        have = np.zeros(len(xy), dtype=np.int64)
+        have[here] = 1
+        missing = np.where(self.msh.comm.allreduce(have) == 0)[0]
+        if len(missing):
+            raise RuntimeError(f"no P2 displacement node at {tuple(xy[missing[0]])}")
+        return here, d[here]
+
+    def outline(self, ref, found):
+        """The deformed outline (ref + u at its points) on rank 0 (None on the others)."""
+        here, d = found
+        parts = self.msh.comm.gather((here, self.x.x.array[d]), root=0)
+        if parts is None:
+            return None
+        out = np.array(ref, dtype=float, copy=True)
+        for idx, u in parts:
+            out[idx] = ref[idx] + u
+        return out
 
 
 def make_solver(gel, args, timers):
     from dolfinx import fem, nls
-    from petsc4py import PETSc
     import dolfinx.fem.petsc  # noqa: F401
     import dolfinx.nls.petsc  # noqa: F401
 
@@ -249,9 +269,10 @@ def main(argv=None) -> int:
         make_solver(gel, args, {"assemble_residual": 0.0, "assemble_jacobian": 0.0})
         import dolfinx
 
-        print(json.dumps({"ok": True, "dolfinx": dolfinx.__version__, "petsc": PETSc.Sys.getVersion(),
-                          "mumps": bool(PETSc.Sys.hasExternalPackage("mumps")),
-                          "seconds": time.perf_counter() - wall0}))
+        if msh.comm.rank == 0:   # one line, however many ranks
+            print(json.dumps({"ok": True, "dolfinx": dolfinx.__version__, "petsc": PETSc.Sys.getVersion(),
+                              "mumps": bool(PETSc.Sys.hasExternalPackage("mumps")), "ranks": msh.comm.size,
+                              "seconds": time.perf_counter() - wall0}))
         return 0
     case = np.load(args.case)
     points, triangles = case["points"][:, :2].astype(float), case["triangles"]
@@ -270,16 +291,18 @@ def main(argv=None) -> int:
     timers = {"assemble_residual": 0.0, "assemble_jacobian": 0.0}
     solver = make_solver(gel, args, timers)
     gel.initial(prm["mu0"])
-    odofs = gel.outline_dofs(ref)
+    found = gel.outline_dofs(ref)
+    comm = msh.comm
     ndofs = gel.W.dofmap.index_map.size_global * gel.W.dofmap.index_map_bs
     setup = time.perf_counter() - wall0
 
     events = {name: PETSc.Log.Event(name) for name in LINEAR_EVENTS}
     t_loop = time.perf_counter()
-    xs = gel.x.x.array
     prev = None  # previous state, for the predictor
     outline_xz = np.empty((len(times), len(ref), 2))
-    outline_xz[0] = ref + xs[odofs]
+    xz = gel.outline(ref, found)   # collective: every rank sends its part
+    if comm.rank == 0:
+        outline_xz[0] = xz
     newton_its = np.zeros(len(times) - 1, dtype=int)
     substeps = np.zeros(len(times) - 1, dtype=int)
     failed_at = None
@@ -312,7 +335,7 @@ def main(argv=None) -> int:
             n, ok = solver.solve(gel.x)
         except RuntimeError:
             n, ok = args.max_it, False
-        if ok and np.all(np.isfinite(gel.x.x.array)):
+        if ok and comm.allreduce(int(not np.all(np.isfinite(gel.x.x.array)))) == 0:
             prev = state
             return n, 1
         if depth >= 6:
@@ -338,10 +361,14 @@ def main(argv=None) -> int:
             failed_at = (float(times[k - 1]), str(exc))
             outline_xz = outline_xz[:k]
             break
-        outline_xz[k] = ref + gel.x.x.array[odofs]
+        xz = gel.outline(ref, found)
+        if comm.rank == 0:
+            outline_xz[k] = xz
     loop = time.perf_counter() - t_loop
     perf = {name: ev.getPerfInfo() for name, ev in events.items()}
     reached = len(outline_xz)
+    if comm.rank != 0:
+        return 0
     np.savez(args.out, times=times[:reached], outline_xz=outline_xz, newton=newton_its[:reached - 1],
              substeps=substeps[:reached - 1])
     import dolfinx
