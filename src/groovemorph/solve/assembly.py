@@ -73,7 +73,7 @@ class ElementAssembly:
 
     def __init__(self, X: ngs.FESpace, material: Material, masses: np.ndarray, matrix):
         mesh = X.mesh
-        dim = self.dim = mesh.dim
+        dim = mesh.dim
         if dim not in _ELEMENT:
             raise AssemblyError(f"a {dim}D mesh")
         etype, nu, n_p, vertex_points, vertex_weight = _ELEMENT[dim]
@@ -110,7 +110,6 @@ class ElementAssembly:
         mu_range, w_range = X.Range(1), X.Range(2)
         self.mu_dofs = np.arange(mu_range.start, mu_range.stop)
         self.w_dofs = np.arange(w_range.start, w_range.stop)
-        self.ndof = X.ndof
         self._positions(matrix)
         if dim == 2:
             from .kernel2d import element_loop
@@ -138,7 +137,9 @@ class ElementAssembly:
         self.vertex_positions = found[:, 0, 1]
         if self.element_positions.min() < 0 or self.vertex_positions.min() < 0:
             raise AssemblyError("an element coupling is missing from the matrix pattern")
-        self.nze = len(cols)
+        # one entry per vertex pair (mu~ and w are different dofs): evaluate adds them by index
+        if len(np.unique(self.vertex_positions)) != len(self.vertex_positions):
+            raise AssemblyError("two vertex entries share a matrix position")
 
     def evaluate(self, x, x_old, x_old2, dt, c0, c2, r, vals=None):
         """Into ``r`` (numpy, all dofs) the residual and, given ``vals`` (the CSR values of the
@@ -165,9 +166,9 @@ class ElementAssembly:
                 rate -= c2 * (js_n - (mat.phi0 + np.exp(x_old2[self.w_dofs])))
             r[self.mu_dofs] += m * rate / dt
             r[self.w_dofs] += m * (x[self.mu_dofs] - mixing_potential(mat, js))
-            if jacobian:
-                vals += np.bincount(self.vertex_positions, minlength=self.nze,
-                                    weights=np.concatenate([m * c0 * ew / dt, m, -m * mixing_potential_slope(mat, js) * ew]))
+            if jacobian:   # positions distinct (_positions): a plain indexed add
+                vals[self.vertex_positions] += np.concatenate([m * c0 * ew / dt, m,
+                                                               -m * mixing_potential_slope(mat, js) * ew])
 
 
 class KernelForm:
