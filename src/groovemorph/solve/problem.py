@@ -288,10 +288,6 @@ class GelProblem:
         self.damping = ngs.Parameter(self.damping_value)  #: the damped form's coefficient
         #: what assembles the plain step equations: "numba" (assembly.py) or "ngsolve"
         self.assembly = resolve_assembly(disc, axisymmetric)
-        #: what compile resolved to (with numba assembly NGSolve's forms serve only the retries'
-        #: damped steps: no C++ compilation for them unless asked)
-        self.compile = (True if self.assembly == "numba" and disc.compile == "auto"
-                        else resolve_compile(disc.compile, self.X.ndof, self.dim))
 
         def forms(compile_cf, damping=None):
             return gel_forms(self.X, material, self.gf_old, self.dt, self.dim, compile_cf=compile_cf,
@@ -303,7 +299,12 @@ class GelProblem:
         self.freedofs = self._freedofs(sym)
         self.free_mask = np.array(self.freedofs, dtype=bool)  #: freedofs as a numpy mask
         self.masses = vertex_masses(self.X, axisymmetric)
-        self.form = self._kernel_form(disc) if self.assembly == "numba" else self._ngsolve_form(disc)
+        kernel = self._kernel_form(disc) if self.assembly == "numba" else None   # may fall back to "ngsolve"
+        #: what compile resolved to (with numba assembly NGSolve's forms serve only the retries'
+        #: damped steps: no C++ compilation for them unless asked)
+        self.compile = (True if self.assembly == "numba" and disc.compile == "auto"
+                        else resolve_compile(disc.compile, self.X.ndof, self.dim))
+        self.form = kernel if kernel is not None else self._ngsolve_form(disc)
         #: the step equations without and with the viscous stabilization (``stabilize``): two
         #: forms, so that ordinary steps do not assemble a damping term multiplied by zero (it
         #: cost 5 of 43 ms of a Jacobian and 8 of 14.5 ms of a residual on the 16k-dof half
@@ -342,8 +343,9 @@ class GelProblem:
             return self._forms(True)
 
     def _kernel_form(self, disc: Discretization):
-        """The plain step equations by assembly.py; NGSolve's form where the mesh does not
-        fit it (a quadrilateral, a degenerate element) and ``assembly`` is "auto"."""
+        """The plain step equations by assembly.py; None, with ``assembly`` set to "ngsolve",
+        where the mesh does not fit it (a quadrilateral, a degenerate element) and
+        Discretization.assembly is "auto"."""
         from .assembly import AssemblyError, KernelForm
 
         try:
@@ -352,8 +354,7 @@ class GelProblem:
             if disc.assembly == "numba":
                 raise GroovemorphError(f'discretization.assembly = "numba": {exc}; use "auto" or "ngsolve"') from None
             self.assembly = "ngsolve"
-            self.compile = resolve_compile(disc.compile, self.X.ndof, self.dim)
-            return self._ngsolve_form(disc)
+            return None
 
     def _free_width(self, disc: Discretization, axisymmetric: bool) -> bool:
         """True for Discretization.width = "free"; GroovemorphError where it does not apply."""
