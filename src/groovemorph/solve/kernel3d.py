@@ -46,7 +46,7 @@ def _inverse_transpose(F, J, H):  # pragma: no cover
 
 @njit(cache=True, error_model="numpy")
 def _element(e, dofs, x, grad_u, lam, grad_p, grad_v, wq, vw, G, K, phi0, mob, pos, r, vals, jac,
-             ke, re, u, mu, w, F, H, hu, hq, a, gm):  # pragma: no cover
+             ke, re, u, mu, w, F, H, P, hu, hq, a, gm):  # pragma: no cover
     """Element e's residual into ``r`` and (``jac``) Jacobian into ``vals``; the arrays after
     ``jac`` are scratch (``_scratch``). A function per element: its Jacobians 17-33 % faster
     than the same body inline in the loop (measured at 24k and 45k dofs)."""
@@ -72,15 +72,17 @@ def _element(e, dofs, x, grad_u, lam, grad_p, grad_v, wq, vw, G, K, phi0, mob, p
         js = phi0 + ew
         lnje = math.log(J / js)
         wt = wq[e, q]
+        for i in range(3):   # the stress P = G (F - H) + K ln J^e H, once per point
+            for j in range(3):
+                P[i, j] = G * (F[i, j] - H[i, j]) + K * lnje * H[i, j]
         for b in range(NU):
             for i in range(3):
                 s = 0.0
-                t = 0.0
                 for j in range(3):
-                    s += (G * (F[i, j] - H[i, j]) + K * lnje * H[i, j]) * g[b, j]
-                    t += H[i, j] * g[b, j]
+                    s += P[i, j] * g[b, j]
                 re[NU * i + b] += wt * s
-                hu[b, i] = t
+                if jac:
+                    hu[b, i] = H[i, 0] * g[b, 0] + H[i, 1] * g[b, 1] + H[i, 2] * g[b, 2]
         for k in range(3):
             s = 0.0
             for b in range(NP):
@@ -152,9 +154,9 @@ def _element(e, dofs, x, grad_u, lam, grad_p, grad_v, wq, vw, G, K, phi0, mob, p
 
 @njit(cache=True, error_model="numpy")
 def _scratch():  # pragma: no cover
-    """ke, re, u, mu, w, F, H, hu, hq, a, gm of ``_element``."""
+    """ke, re, u, mu, w, F, H, P, hu, hq, a, gm of ``_element``."""
     return (np.zeros((NE, NE)), np.zeros(NE), np.empty((3, NU)), np.empty(NP), np.empty(NP), np.empty((3, 3)),
-            np.empty((3, 3)), np.empty((NU, 3)), np.empty((NP, 3)), np.empty(3), np.empty(3))
+            np.empty((3, 3)), np.empty((3, 3)), np.empty((NU, 3)), np.empty((NP, 3)), np.empty(3), np.empty(3))
 
 
 @njit(cache=True, error_model="numpy")
@@ -165,7 +167,7 @@ def element_loop(dofs, x, grad_u, lam, grad_p, grad_v, wq, vw, G, K, phi0, mob, 
     P2 shapes at the points, of the P1 shapes there, of the P2 shapes at the vertices; lam
     (Q, 4): P1 values at the points; wq (E, Q), vw (E, 4): point and vertex weights; mob = D /
     (R theta / Omega) (M = mob e^w)."""
-    ke, re, u, mu, w, F, H, hu, hq, a, gm = _scratch()
+    ke, re, u, mu, w, F, H, P, hu, hq, a, gm = _scratch()
     for e in range(dofs.shape[0]):
         _element(e, dofs, x, grad_u, lam, grad_p, grad_v, wq, vw, G, K, phi0, mob, pos, r, vals, jac,
-                 ke, re, u, mu, w, F, H, hu, hq, a, gm)
+                 ke, re, u, mu, w, F, H, P, hu, hq, a, gm)
