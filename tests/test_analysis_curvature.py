@@ -10,6 +10,12 @@ from groovemorph.analysis.curvature import (bottom_outline, bottom_outline_indic
                                             end_tangent_curvature, end_tangent_measure, strip_curvatures)
 
 
+def mean_k(points, **kw):
+    """The end-tangent measure's mean curvature between the window lines' tangent points
+    (exact on circular arcs; the paper's angle / length reads (1 - end_fraction) of it there)."""
+    return end_tangent_measure(points, **kw).mean_curvature
+
+
 def arc(kappa, span, n=400, start=(0.0, 0.0), theta=None):
     """Points (x, z) of a circular arc of signed curvature kappa starting at ``start`` with
     tangent +x and turning angle ``span`` (counter-clockwise if kappa > 0)."""
@@ -23,15 +29,23 @@ def arc(kappa, span, n=400, start=(0.0, 0.0), theta=None):
 @pytest.mark.parametrize("kappa", [0.2, -0.2])
 @pytest.mark.parametrize("span", [0.5, 3.0, 4.5, 8.0])   # partial, < pi, > pi, > 2 pi
 def test_circular_arcs_both_measures(kappa, span):
-    # Reference: exact circle of curvature kappa, 400 points. End tangents: rel 1e-5 (lengths
-    # from 64 chords with the circular-arc correction; a plain polyline would be short by
-    # (d theta)^2 / 24); circle fit: rel 1e-9.
+    # Reference: exact circle of curvature kappa, 400 points. End tangents: the mean curvature
+    # between the window lines' tangent points is kappa, rel 1e-5 (lengths from 64 chords with
+    # the circular-arc correction; a plain polyline would be short by (d theta)^2 / 24); the
+    # paper's angle / length is the turning between the end windows' lines over the whole
+    # length, kappa x window_distance / length here (the lines are the tangents at the windows'
+    # centres: ~0.95, by the whole points in the 5 % windows), rel 1e-5; circle fit: rel 1e-9.
     p = arc(kappa, span)
-    assert end_tangent_curvature(p) == pytest.approx(kappa, rel=1e-5)
-    assert circle_fit_curvature(p) == pytest.approx(kappa, rel=1e-9)
-    # the unwrapped bending angle equals the turning of the arc (> pi and > 2 pi included)
     m = end_tangent_measure(p)
-    assert m.bending_angle == pytest.approx(math.copysign(span, kappa), rel=1e-9)
+    assert m.mean_curvature == pytest.approx(kappa, rel=1e-5)
+    assert m.curvature == pytest.approx(m.bending_angle / m.length, rel=1e-12)
+    assert m.length == pytest.approx(span / abs(kappa), rel=1e-5)
+    assert m.curvature == pytest.approx(kappa * m.window_distance / m.length, rel=1e-5)
+    assert m.window_distance / m.length == pytest.approx(0.95, abs=2.0 / len(p))
+    assert end_tangent_curvature(p) == m.curvature
+    assert circle_fit_curvature(p) == pytest.approx(kappa, rel=1e-9)
+    # the unwrapped bending angle is the turning between the windows (> pi and > 2 pi included)
+    assert m.bending_angle == pytest.approx(math.copysign(span * m.window_distance / m.length, kappa), rel=1e-5)
 
 
 @pytest.mark.parametrize("kappa", [0.2, -0.2])
@@ -50,27 +64,30 @@ def test_sign_is_intrinsic_to_the_walking_direction_not_to_position():
     a = 1.1
     rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
     q = p @ rot.T + [3.0, -7.0]
-    assert end_tangent_curvature(q) == pytest.approx(0.15, rel=1e-4)
+    assert mean_k(q) == pytest.approx(0.15, rel=1e-4)
     assert circle_fit_curvature(q) == pytest.approx(0.15, rel=1e-9)
     # walking the other way (reversed order) turns the other way: sign flips
-    assert end_tangent_curvature(p[::-1]) == pytest.approx(-0.15, rel=1e-4)
+    assert mean_k(p[::-1]) == pytest.approx(-0.15, rel=1e-4)
 
 
 def test_end_tangent_is_exact_for_a_circle_whatever_the_end_window():
-    # LS tangent of a symmetric window is the tangent at the window centre: exact for circles
+    # LS tangent of a symmetric window is the tangent at the window centre: the mean curvature
+    # is exact for circles whatever the window, the paper's angle / length (1 - f) of it
     p = arc(0.3, 2.0, n=600)
     for f in (0.02, 0.05, 0.2):
-        assert end_tangent_curvature(p, end_fraction=f) == pytest.approx(0.3, rel=1e-4)
+        assert mean_k(p, end_fraction=f) == pytest.approx(0.3, rel=1e-4)
+        assert end_tangent_curvature(p, end_fraction=f) == pytest.approx(0.3 * (1 - f), abs=0.3 * 2.0 / len(p))
 
 
 def test_noisy_arc():
     # kappa = 0.2 /mm over 10 mm (2 rad), Gaussian noise sigma = 5 um (0.1 % of R), 500 points.
-    # Tolerances: end tangents 2 % (end windows of 0.5 mm, ~25 points; the noise would inflate
-    # a fine polyline's length by ~5 %, the coarse chords by < 0.1 %), circle fit 0.5 %.
+    # Tolerances: end tangents (the mean curvature between the window lines) 2 % (end windows
+    # of 0.5 mm, ~25 points; the noise would inflate a fine polyline's length by ~5 %, the
+    # coarse chords by < 0.1 %), circle fit 0.5 %.
     for seed in range(4):
         rng = np.random.default_rng(seed)
         p = arc(0.2, 2.0, n=500) + rng.normal(scale=0.005, size=(500, 2))
-        assert end_tangent_curvature(p) == pytest.approx(0.2, rel=0.02)
+        assert mean_k(p) == pytest.approx(0.2, rel=0.02)
         assert circle_fit_curvature(p) == pytest.approx(0.2, rel=0.005)
 
 
@@ -80,14 +97,14 @@ def test_uneven_spacing():
     rng = np.random.default_rng(3)
     th = np.sort(np.concatenate([[0, 2.2], rng.uniform(0, 2.2, 150)]))
     p = arc(-0.25, 2.2, theta=th)
-    assert end_tangent_curvature(p) == pytest.approx(-0.25, rel=2e-4)
+    assert mean_k(p) == pytest.approx(-0.25, rel=2e-4)
     assert circle_fit_curvature(p) == pytest.approx(-0.25, rel=1e-9)
 
 
-def test_clothoid_gives_angle_over_length():
-    # Paper: bending curvature = angle between the end tangents / length. For a clothoid with
-    # kappa(s) = a + b s on [0, L] that is a + b L / 2, which our window-centre estimate
-    # reproduces exactly by symmetry (rel 1e-4, polyline resolution).
+def test_clothoid_mean_curvature():
+    # A clothoid with kappa(s) = a + b s on [0, L]: the turning between the window lines'
+    # tangent points over their distance is the mean curvature there, a + b L / 2 by symmetry,
+    # = the whole turning / L (rel 1e-4, polyline resolution).
     a, b, L, n = 0.05, 0.02, 12.0, 4001
     s = np.linspace(0, L, n)
     ang = a * s + 0.5 * b * s * s
@@ -96,13 +113,13 @@ def test_clothoid_gives_angle_over_length():
     mid = a * (s[:-1] + ds / 2) + 0.5 * b * (s[:-1] + ds / 2) ** 2
     p = np.vstack([[0, 0], np.cumsum(np.column_stack([np.cos(mid), np.sin(mid)]) * ds, axis=0)])
     expected = ang[-1] / L
-    assert end_tangent_curvature(p) == pytest.approx(expected, rel=1e-4)
+    assert mean_k(p) == pytest.approx(expected, rel=1e-4)
 
 
 def test_coarse_outline_of_almost_a_full_loop():
     # 12 nodes over 0.9 of a loop (a coarse mesh): both measures exact to 1e-9 for a circle
     p = arc(0.3, 2 * math.pi * 0.9, n=12)
-    assert end_tangent_curvature(p) == pytest.approx(0.3, rel=1e-9)
+    assert mean_k(p) == pytest.approx(0.3, rel=1e-9)
     assert circle_fit_curvature(p) == pytest.approx(0.3, rel=1e-9)
 
 
@@ -127,13 +144,13 @@ def test_3d_outlines_plane_fit_and_xz():
     p2 = arc(0.2, 2.0)
     p3 = np.column_stack([p2[:, 0], np.full(len(p2), 2.0), p2[:, 1]])
     for plane in ("fit", "xz"):
-        assert end_tangent_curvature(p3, plane=plane) == pytest.approx(0.2, rel=1e-4)
+        assert mean_k(p3, plane=plane) == pytest.approx(0.2, rel=1e-4)
         assert circle_fit_curvature(p3, plane=plane) == pytest.approx(0.2, rel=1e-9)
     # bending plane tilted 30 deg about x: "fit" still measures the curvature, same sign
     a = math.radians(30)
     rot = np.array([[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
     q = p3 @ rot.T
-    assert end_tangent_curvature(q) == pytest.approx(0.2, rel=1e-4)
+    assert mean_k(q) == pytest.approx(0.2, rel=1e-4)
     assert circle_fit_curvature(q) == pytest.approx(0.2, rel=1e-9)
 
 
@@ -164,7 +181,9 @@ def _bend(points, kappa, L):
 
 def test_bottom_outline_of_a_bent_section():
     # section nodes shuffled; the outline is the z = 0 row sorted by x; bent exactly to
-    # kappa = 0.1: end tangents rel 1e-6 (41 evenly spaced nodes), circle fit 1e-9
+    # kappa = 0.1: end tangents rel 1e-6 (41 evenly spaced nodes: the mean curvature between the
+    # windows' 3-node lines; the paper's angle / length 38/40 of it, the lines being the
+    # tangents 1/40 of the length from each end), circle fit 1e-9
     rng = np.random.default_rng(0)
     pts = _section_mesh()
     perm = rng.permutation(len(pts))
@@ -175,7 +194,8 @@ def test_bottom_outline_of_a_bent_section():
     line = bottom_outline(pts, u)
     assert line.shape == (41, 2)
     k_end, k_fit = strip_curvatures(line, side=+1)
-    assert k_end == pytest.approx(0.1, rel=1e-6)
+    assert mean_k(line) == pytest.approx(0.1, rel=1e-6)
+    assert k_end == pytest.approx(0.1 * 38 / 40, rel=1e-6)
     assert k_fit == pytest.approx(0.1, rel=1e-9)
     # the top face (the flat face of a bottom-grooved strip) is an arc of curvature 1/(R - T)
     top = bottom_outline(pts, u, face="top")
@@ -213,9 +233,9 @@ def _bent_strip(n=403, length=25.5, straight=1.5, kappa=0.06):
 def test_half_outline_mirrored_measures_the_whole_strip():
     """Reference: the whole strip's outline (straight ends, an arc between). The half from a
     free end to the symmetry plane, mirrored (mirrored_outline), gives the same end-tangent
-    and circle-fit curvatures to 1e-9 relative, from either end and in either order; the half
-    measured as it is (groovemorph before 0.3) reads the ends' straight part into its windows
-    and is more than 1 % off on this strip."""
+    and circle-fit curvatures to 1e-9 relative, from either end and in either order; the
+    half measured as it is (groovemorph before 0.3) reads the ends' straight part into its
+    windows and is more than 1 % off on this strip."""
     full = _bent_strip()
     mid = len(full) // 2
     plane = full[mid, 0]
@@ -230,3 +250,24 @@ def test_half_outline_mirrored_measures_the_whole_strip():
         assert abs(end_tangent_curvature(whole) - k_full) <= 1e-9 * abs(k_full)
         assert abs(circle_fit_curvature(whole) - fit_full) <= 1e-9 * abs(fit_full)
     assert abs(end_tangent_curvature(left) / k_full - 1) > 0.01
+
+
+@pytest.mark.parametrize("straight", [1.5, 3.0])
+def test_straight_ends_and_an_arc_give_the_paper_angle_over_length(straight):
+    """Reference: the paper's measure (Supplementary Text), the angle between the tangents at
+    the two ends over the deformed length, on an outline like a grooved strip's: straight ends
+    of length ``straight`` (the ungrooved gaps, longer than the 5 % end windows, 1.275 mm) and
+    a uniform arc of curvature 0.06 /mm between them; the exact angle is the outline's own
+    turning (its construction's trapezoidal sum of the curvature), ~0.06 (L - 2 straight);
+    rel 1e-5. Until 0.7 the turning was divided by the distance of the windows' centres,
+    0.95 L (``mean_curvature``), and read 1/0.95 = 5.3 % high."""
+    length, kappa = 25.5, 0.06
+    p = _bent_strip(length=length, straight=straight, kappa=kappa)
+    s = np.linspace(0.0, length, len(p))        # _bent_strip's turning: the trapezoidal sum
+    k = np.where((s > straight) & (s < length - straight), kappa, 0.0)
+    exact = float((0.5 * (k[1:] + k[:-1]) * np.diff(s)).sum())
+    m = end_tangent_measure(p)
+    assert m.length == pytest.approx(length, rel=1e-6)
+    assert m.bending_angle == pytest.approx(exact, rel=1e-5)
+    assert m.curvature == pytest.approx(exact / length, rel=1e-5)
+    assert m.mean_curvature == pytest.approx(exact / m.window_distance, rel=1e-5)

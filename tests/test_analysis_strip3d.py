@@ -47,6 +47,23 @@ def bend(pts, kappa):
     return np.column_stack([X - x, np.zeros(len(x)), Z - z])
 
 
+def paper_measure(pts, kappa):
+    """The end-tangent measure (the paper's angle over the length, analysis.curvature) of the
+    exactly bent measurement line, the bottom face's edge y = 0, z = 0: what the solver writes
+    to curvature.csv for these frames (on an arc, kappa times the window lines' tangent-point
+    distance over the length)."""
+    from groovemorph.analysis.curvature import end_tangent_measure
+
+    u = bend(pts, kappa)
+    edge = np.flatnonzero((np.abs(pts[:, 1]) < 1e-12) & (np.abs(pts[:, 2]) < 1e-12))
+    edge = edge[np.argsort(pts[edge, 0])]
+    return end_tangent_measure((pts[edge] + u[edge])[:, [0, 2]])
+
+
+def measured_kappas(pts):
+    return tuple(paper_measure(pts, k).curvature for k in KAPPAS)
+
+
 def write_folder(d, pts, tets, csv_kappas):
     frames = [(t, bend(pts, k), {"polymer_fraction": np.full(len(pts), 0.9 + 0.01 * n)})
               for n, (t, k) in enumerate(zip(TIMES, KAPPAS))]
@@ -58,25 +75,31 @@ def write_folder(d, pts, tets, csv_kappas):
 def strip3d(tmp_path):
     pts, tets = jittered_box()
     d = tmp_path / "strip3d"
-    write_folder(d, pts, tets, KAPPAS)
+    write_folder(d, pts, tets, measured_kappas(pts))
     return d, pts, tets
 
 
 def test_3d_strip_series_is_the_solvers_measure(strip3d, capsys):
     # The measured line (bottom face, y = 0) lies exactly on circles of curvature 0, 1e-3 and
-    # 0.02 1/mm; the end-tangent and circle-fit measures are exact for a circular arc (vertex
-    # polyline here: linear cells) up to the O(a^4) arc correction of the end-tangent length
-    # (3.4e-8 relative at a = 0.4 rad): rel 1e-7, and the flat frame 0 reads 0 with bending
-    # angle 0. (The old measure: -0.00027 1/mm on all three frames.)
-    d, _, _ = strip3d
+    # 0.02 1/mm; the mean curvature between the end lines and the circle fit are exact for a
+    # circular arc (vertex polyline here: linear cells) up to the O(a^4) arc correction of the
+    # end-tangent length (3.4e-8 relative at a = 0.4 rad): rel 1e-7; the paper's angle over
+    # the length is that times the lines' tangent-point distance over the length (the same
+    # measure of the exact line, rel 1e-7); the flat frame 0 reads 0 with bending angle 0.
+    # (The measure before 0.6.2: -0.00027 1/mm on all three frames.)
+    d, pts, _ = strip3d
     assert main(["analyze", str(d), "--no-plots"]) == 0
     text = capsys.readouterr().out
     sc = json.loads((d / "analysis.json").read_text())["measures"]["strip_curvature"]
     assert sc["curvature_per_mm"][0] == 0.0 and sc["bending_angle_rad"][0] == 0.0
-    assert np.allclose(sc["curvature_per_mm"], KAPPAS, rtol=1e-7, atol=1e-15)
+    assert np.allclose(sc["mean_curvature_per_mm"], KAPPAS, rtol=1e-7, atol=1e-15)
+    assert np.allclose(sc["curvature_per_mm"], measured_kappas(pts), rtol=1e-7, atol=1e-15)
     assert np.allclose(sc["curvature_fit_per_mm"], KAPPAS, rtol=1e-7, atol=1e-15)
-    assert sc["bending_angle_rad"][2] == pytest.approx(0.02 * L, rel=1e-7)   # the arc keeps its length
-    assert sc["peak_curvature_per_mm"] == pytest.approx(0.02, rel=1e-7) and sc["time_of_peak_s"] == 100.0
+    m = paper_measure(pts, 0.02)
+    assert 0.9 < m.window_distance / m.length < 1.0 and m.length == pytest.approx(L, rel=1e-7)   # the arc keeps its length
+    assert sc["bending_angle_rad"][2] == pytest.approx(0.02 * m.window_distance, rel=1e-7)
+    assert sc["peak_curvature_per_mm"] == pytest.approx(0.02 * m.window_distance / L, rel=1e-7)
+    assert sc["time_of_peak_s"] == 100.0
     assert sc["agrees_with_curvature_csv"] and sc["frames_compared_with_curvature_csv"] == 3
     assert sc["max_abs_diff_vs_curvature_csv_per_mm"] < sc["curvature_csv_tolerance_per_mm"]
     assert "vs curvature.csv: agrees" in text and "WARNING" not in text
@@ -87,7 +110,8 @@ def test_disagreement_with_curvature_csv_is_a_warning(tmp_path, capsys):
     # line in the text, agrees_with_curvature_csv false in the JSON, and a stderr line with --json.
     pts, tets = jittered_box()
     d = tmp_path / "off"
-    write_folder(d, pts, tets, (0.0, 1e-3 + 1e-5, 0.02))
+    k = measured_kappas(pts)
+    write_folder(d, pts, tets, (k[0], k[1] + 1e-5, k[2]))
     assert main(["analyze", str(d), "--no-plots"]) == 0
     text = capsys.readouterr().out
     assert "vs curvature.csv: DISAGREES" in text
@@ -103,11 +127,11 @@ def test_disagreement_with_curvature_csv_is_a_warning(tmp_path, capsys):
 def test_time_selects_the_frame_of_every_per_frame_quantity(strip3d, capsys):
     # frames at 0, 50, 100 s with polymer fraction 0.90, 0.91, 0.92: '0.7 min' = 42 s picks the
     # nearest frame, 50 s, says so, and reports the curvature and the regions there
-    d, _, _ = strip3d
+    d, pts, _ = strip3d
     assert main(["analyze", str(d), "--no-plots", "--time", "0.7 min"]) == 0
     text = capsys.readouterr().out
     assert "selected frame: t = 50 s (frame 1); no frame at t = 42 s: the nearest one, t = 50 s" in text
-    assert "at t = 50 s 0.001 1/mm" in text
+    assert f"at t = 50 s {paper_measure(pts, 1e-3).curvature:.4g} 1/mm" in text
     assert "polymer fraction at t = 50 s: top 0.91, bottom 0.91" in text
     assert "mid-surface (z = 0.5 mm) at t = 50 s" in text and "last frame" not in text
     rep = json.loads((d / "analysis.json").read_text())

@@ -10,6 +10,7 @@ import pytest
 from groovemorph.cli import main
 from groovemorph.design import Design, GrooveGroup, Rectangle, Sheet, Symmetry
 from groovemorph.design.io import dumps
+from groovemorph.errors import GroovemorphError
 from groovemorph.materials import preset
 from groovemorph.fabricate.pack import pack_results, pack_saving, packing_volumes
 
@@ -51,6 +52,23 @@ def test_half_cylinder_saving():
     assert res.saving["aabb"] == pytest.approx(1 - L * W * H / AABB_ROLLED, rel=1e-9)
     assert res.saving["hull"] == pytest.approx(1 - L * W * H / HULL_ROLLED, rel=1e-9)
     assert 0.59 < res.saving["aabb"] < 0.86
+    assert res.volume_ratio is None and res.saving_equal_volume == {}
+
+
+def test_swelling_alone_saves_nothing_at_equal_volume():
+    # a plate swollen uniformly by lambda = 1.75 (PDMS's free swelling) without morphing: its
+    # boxes and hull grow by J = lambda^3, so the plain saving is 1 - 1/J = 81 % -- all swelling --
+    # and the saving at equal volume is 0 (both to 1e-9); rolled after swelling, the equal-volume
+    # saving is the unswollen half cylinder's
+    lam = 1.75
+    res = pack_saving(plate_points(), lam * plate_points(), volume_ratio=lam ** 3)
+    for m in ("aabb", "obb", "hull"):
+        assert res.saving[m] == pytest.approx(1 - lam ** -3, rel=1e-9)
+        assert res.saving_equal_volume[m] == pytest.approx(0.0, abs=1e-9)
+    rolled = pack_saving(plate_points(), lam * half_cylinder_points(), volume_ratio=lam ** 3)
+    assert rolled.saving_equal_volume["aabb"] == pytest.approx(1 - L * W * H / AABB_ROLLED, rel=1e-9)
+    with pytest.raises(GroovemorphError, match="volume ratio"):
+        pack_saving(plate_points(), plate_points(), volume_ratio=float("nan"))
 
 
 def test_oriented_box_of_a_rotated_box():
@@ -107,6 +125,10 @@ def test_results_folder_2d_section(tmp_path, symmetric):
     assert res.morphed.hull == pytest.approx(HULL_ROLLED, rel=1e-9)
     assert res.source["morphed_time_s"] == 600.0 and res.source["mirrored"]["x"] is symmetric
     assert res.source["width_mm"] == W
+    # material volume: the rolled section's straight-sided cells cover N sin(pi/N)/pi of L x H
+    ratio = N * math.sin(math.pi / N) / math.pi
+    assert res.volume_ratio == pytest.approx(ratio, rel=1e-9)
+    assert res.saving_equal_volume["aabb"] == pytest.approx(1 - L * W * H * ratio / AABB_ROLLED, rel=1e-9)
     peak = pack_results(out, frame="peak", width=W)          # nearest frame to 290 s is the 300 s one
     assert peak.source["morphed_frame"] == "fields_00001.vtu"
     assert 0 < peak.saving["aabb"] < res.saving["aabb"]

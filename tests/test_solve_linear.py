@@ -311,13 +311,14 @@ def test_chord_steps_leave_converged_states(design, monkeypatch):
 
 def test_cache_keys_of_runs_with_the_old_curvature_measure_do_not_match():
     """Half and quarter models measure the whole strip's mirrored outline since 0.3, the P2
-    field sampled densely since 0.4 (solve/measure.py): a solver block written before (no
-    ``curvature_measure``, or 2) must key differently, so cached curvatures of an old measure
+    field sampled densely since 0.4 (solve/measure.py), the paper's angle over the whole length
+    since 0.8 (analysis/curvature.py): a solver block written before (no ``curvature_measure``,
+    or 3) must key differently, so cached curvatures of an old measure
     are never reused."""
     from groovemorph.solve.simulate import CURVATURE_MEASURE, key_settings_dict, settings_dict, without_roundoff
 
     old = settings_dict(SolverSettings())
-    assert old["curvature_measure"] == CURVATURE_MEASURE == 3
-    assert without_roundoff({**old, "curvature_measure": 2}) != key_settings_dict(SolverSettings())
+    assert old["curvature_measure"] == CURVATURE_MEASURE == 4
+    assert without_roundoff({**old, "curvature_measure": 3}) != key_settings_dict(SolverSettings())
     del old["curvature_measure"]
     assert without_roundoff(old) != key_settings_dict(SolverSettings())

@@ -120,17 +120,97 @@ def killed_run(monkeypatch, design, settings, out, at_step: int):
 
 
 def test_resume_after_kill_matches_uninterrupted_run(tmp_path, monkeypatch):
-    """A run killed after a checkpoint and resumed with --resume ends with the same state as an
-    uninterrupted run, to solver tolerance (same step sequence: 1e-8 relative)."""
+    """A run killed after a checkpoint keeps its history and a summary (status "interrupted");
+    resumed with --resume it ends with the same state as an uninterrupted run, to solver
+    tolerance (same step sequence: 1e-8 relative)."""
     design = strip("pdms", (("swell", 60.0),))
     settings = dataclasses.replace(COARSE, checkpoint_every=5)
     full = simulate(design, settings, out=tmp_path / "full")
     killed_run(monkeypatch, design, settings, tmp_path / "cut", at_step=13)
+    # the interrupted run wrote what it had: 11 accepted steps and t = 0 (the 13th row was to be
+    # step 12's) in curvature.csv and
+    # a summary that says so, equal to the uninterrupted run's first rows (same steps; the CSV's digits: 1e-8)
+    cut = json.loads((tmp_path / "cut" / "summary.json").read_text())
+    rows = np.loadtxt(tmp_path / "cut" / "curvature.csv", delimiter=",", skiprows=1, ndmin=2)
+    assert cut["status"] == "interrupted" and cut["steps"] == 11 and "interrupted after t =" in cut["error"]
+    assert len(rows) == 12 and cut["reached_time_s"] == pytest.approx(rows[-1, 0], rel=1e-12)
+    assert np.allclose(rows[:, 1], full.curvature[:12], rtol=1e-8, atol=1e-15)
     resumed = simulate(design, settings, out=tmp_path / "cut", resume=True)
     assert resumed.summary["steps"] == full.summary["steps"]
     a, b = full.final_state.x, resumed.final_state.x
     assert np.linalg.norm(a - b) <= 1e-8 * np.linalg.norm(a)
     assert np.allclose(resumed.curvature, full.curvature, rtol=1e-8, atol=1e-12)
+
+
+def test_cli_simulate_stopped_by_sigterm_keeps_its_results(tmp_path, monkeypatch, capsys):
+    """SIGTERM (a batch system's or `timeout`'s stop) during `simulate`: exit 130, one line on
+    stderr naming where it stopped, and the folder holds the run so far -- summary.json with
+    status "interrupted", curvature.csv with its rows (5: t = 0 and 4 steps), a checkpoint that
+    --resume continues to the end."""
+    import os
+    import signal
+
+    from groovemorph.io import results as results_mod
+
+    calls = {"n": 0}
+    orig_append = results_mod.CurvatureLog.append
+
+    def stop_at_the_sixth_row(self, *a, **k):
+        calls["n"] += 1
+        if calls["n"] == 6:
+            os.kill(os.getpid(), signal.SIGTERM)   # handled in the main thread: KeyboardInterrupt
+        return orig_append(self, *a, **k)
+
+    monkeypatch.setattr(results_mod.CurvatureLog, "append", stop_at_the_sixth_row)
+    out = tmp_path / "run"
+    argv = ["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
+            "--end", "20s", "--quiet"]
+    assert main(argv) == 130
+    err = capsys.readouterr().err
+    assert err.startswith("interrupted: interrupted after t =") and "--resume" in err
+    s = json.loads((out / "summary.json").read_text())
+    rows = (out / "curvature.csv").read_text().splitlines()[1:]
+    assert s["status"] == "interrupted" and s["steps"] == 4 and len(rows) == 5
+    import groovemorph.cli as cli_mod
+
+    assert signal.getsignal(signal.SIGTERM) is not cli_mod._raise_interrupt   # main() restored the handler
+    monkeypatch.setattr(results_mod.CurvatureLog, "append", orig_append)
+    assert main(argv + ["--resume"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "ok" and s["reached_time_s"] == pytest.approx(20.0)
+
+
+def test_cli_simulate_settings_from_reproduces_a_run(tmp_path, capsys):
+    """`simulate DIR/design.toml --settings-from DIR` reruns a run with its own solver settings
+    (here a coarse mesh, BDF2 and a loosened tolerance that design.toml does not hold): the same
+    settings (cache-key dicts equal), steps and curvature history (same steps: 1e-10); a solver
+    option given beside it, a folder without summary.json, or unknown settings are one-line
+    errors (rc 2)."""
+    from groovemorph.design.model import shorten
+    from groovemorph.solve.simulate import key_settings_dict, settings_dict, settings_from_dict
+
+    first = tmp_path / "first"
+    settings = SolverSettings(size=0.5, min_size=0.5, stepping=StepSettings(scheme="bdf2", js_tol=0.02))
+    simulate(shorten(load(example_path("movie_s2_strip")), 15.0), settings, out=first)
+    again = tmp_path / "again"
+    assert main(["simulate", str(first / "design.toml"), "--out", str(again), "--settings-from", str(first), "--quiet"]) == 0
+    a, b = (json.loads((d / "summary.json").read_text()) for d in (first, again))
+    assert key_settings_dict(settings_from_dict(b["solver"])) == key_settings_dict(settings)
+    assert settings_from_dict(json.loads(json.dumps(settings_dict(settings)))).stepping.js_tol == 0.02
+    assert b["steps"] == a["steps"]
+    ka, kb = (np.loadtxt(d / "curvature.csv", delimiter=",", skiprows=1)[:, 1] for d in (first, again))
+    assert np.allclose(kb, ka, rtol=1e-10, atol=1e-15)
+    capsys.readouterr()
+    assert main(["simulate", str(first / "design.toml"), "--out", str(tmp_path / "x"), "--settings-from", str(first),
+                 "--size", "0.25mm"]) == 2
+    assert "do not also give --size" in capsys.readouterr().err
+    assert main(["simulate", str(first / "design.toml"), "--out", str(tmp_path / "x"), "--settings-from",
+                 str(tmp_path / "nowhere")]) == 2
+    assert "not found" in capsys.readouterr().err
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"solver": {**a["solver"], "tolerance_typo": 1}}))
+    assert main(["simulate", str(first / "design.toml"), "--out", str(tmp_path / "x"), "--settings-from", str(bad)]) == 2
+    assert "unknown setting(s) tolerance_typo" in capsys.readouterr().err
 
 
 def test_cli_simulate_writes_results_folder(tmp_path, capsys):
@@ -226,13 +306,14 @@ def test_demo_swells_then_reverses_on_drying(tmp_path, capsys):
     grooved face, drying in air bends it the other way by a sizeable fraction of the swelling
     peak (measured 0.31 of it), then it flattens again; the results folder is complete.
     Reference for the peak: the default-settings run of the same 0.2 mm-corner strip (half
-    model, default mesh and stepping), 0.0545 /mm with the P2 field sampled densely (0.4;
-    measured 2026-12-18, the demo 0.0542: -0.6 %), within 3 %."""
+    model, default mesh and stepping), 0.0517 /mm by the paper's angle over the length (0.8;
+    measured 2026-12-24, the demo 0.0514: -0.6 %; 0.0545 and 0.0542 by 0.4-0.7's measure),
+    within 3 %."""
     out = tmp_path / "demo"
     assert main(["demo", "--out", str(out), "--quiet", "--json"]) == 0
     s = json.loads(capsys.readouterr().out)
     assert s["status"] == "ok" and s["reached_time_s"] == pytest.approx(600.0)
-    assert s["peak_curvature_per_mm"] == pytest.approx(0.0545, rel=0.03)
+    assert s["peak_curvature_per_mm"] == pytest.approx(0.0517, rel=0.03)
     assert 100 < s["time_of_peak_s"] < 170
     data = np.loadtxt(out / "curvature.csv", delimiter=",", skiprows=1)
     t, k = data[:, 0], data[:, 1]

@@ -29,15 +29,25 @@ _TWO_PI = 2.0 * math.pi
 class EndTangentMeasure:
     """Result of :func:`end_tangent_measure`.
 
-    ``curvature`` [1/mm] = ``turning`` / ``window_distance``; ``bending_angle`` [rad] =
-    ``curvature * length``, the end-tangent angle extrapolated to the very ends of the
-    outline; ``length`` [mm] is the deformed length of the outline."""
+    ``curvature`` [1/mm] = ``bending_angle`` / ``length``, the paper's measure; ``bending_angle``
+    [rad] is the angle between the end tangents (the end windows' least-squares lines);
+    ``length`` [mm] is the deformed length of the outline; ``turning`` [rad] is the same
+    signed angle (its name before 0.8, when ``bending_angle`` was extrapolated); the window
+    lines are parallel to the tangents at points ``window_distance`` [mm] apart, so
+    ``mean_curvature`` = bending_angle / window_distance is the mean curvature between them
+    (exact for a circular arc; the measure before groovemorph 0.8, 1/0.95 = 5.3 % above the
+    paper's angle over the length)."""
 
     curvature: float
     bending_angle: float
     turning: float
     window_distance: float
     length: float
+
+    @property
+    def mean_curvature(self) -> float:
+        """Signed mean curvature between the window lines' tangent points [1/mm]."""
+        return self.bending_angle / self.window_distance if self.window_distance > 0 else 0.0
 
 
 def planar_coordinates(points, plane: str = "fit") -> np.ndarray:
@@ -135,14 +145,19 @@ def end_tangent_measure(points, side: int = +1, end_fraction: float = 0.05,
     """The paper's bending measure: angle between the end tangents of the deformed outline
     divided by its deformed length (Supplementary Text), signed (module docstring).
 
-    Each end tangent is the least-squares line through the points of the first/last
-    ``end_fraction`` of the arc length (at least 2 points). That line is parallel to the
-    tangent near the centre of its window, so the turning angle is divided by the arc length
-    between the two window centres: exact for a circular arc, and for a non-uniform
-    curvature the mean curvature between the window centres (= the paper's angle / length
-    up to O(end_fraction); exactly so for a linearly varying curvature). Lengths are those
-    of the smooth curve through the points (coarse chords with a circular-arc correction:
-    robust to point noise, no polyline shortening). The angle is unwrapped (cumulative
+    The paper outlines side-view photographs with Bezier curves and measures "the angle between
+    the tangential vectors at both ends"; here each end tangent is the least-squares line
+    through the points of the first/last ``end_fraction`` of the arc length (at least 2
+    points), the direction of the outline's end portion -- on the grooved strips, their
+    ungrooved ends. Its angle to the other end's line, divided by the whole deformed length,
+    is the paper's curvature where the ends are straight. The lines are the tangents near the
+    windows' centres, so on a uniform arc the measure reads (1 - end_fraction) of the
+    curvature (``mean_curvature``, the turning over the distance of the windows' tangent
+    points, is exact there). Why not the tangent at the very last point: on the Movie S2
+    strip the swollen end face curls the outline's last ~0.5 mm by a few degrees, differently
+    on different meshes (the demo's and the default mesh's peaks then differ by 6 %; with the
+    5 % lines by 0.7 %). Lengths are those of the smooth curve through the points (coarse
+    chords with a circular-arc correction: robust to point noise, no polyline shortening). The angle is unwrapped (cumulative
     turning, may exceed pi and 2 pi for a planar curve that coils, e.g. a ring closing on
     itself) as long as the outline resolves it: 64 chords, each turning less than pi. A 3D
     helix projected on its best plane is not a planar curve: use
@@ -164,14 +179,14 @@ def end_tangent_measure(points, side: int = +1, end_fraction: float = 0.05,
     ta, sa = _window_tangent(p[:k0], s[:k0])
     tb, sb = _window_tangent(p[-k1:], s[-k1:])
     ang, smid, length = _coarse(p, s)
-    dist = (sb - sa) * length / fine_length   # fine arc lengths locate; the smooth one measures
-    if dist <= 0.0:
+    scale = length / fine_length   # fine arc lengths locate; the smooth one measures
+    dist = (sb - sa) * scale
+    if dist <= 0.0 or length <= 0.0:
         return EndTangentMeasure(0.0, 0.0, 0.0, 0.0, length)
     wrapped = math.atan2(ta[0] * tb[1] - ta[1] * tb[0], ta @ tb)
     coarse = float(np.interp(sb, smid, ang) - np.interp(sa, smid, ang)) if len(ang) > 1 else 0.0
     turning = wrapped + _TWO_PI * round((coarse - wrapped) / _TWO_PI)
-    kappa = side * turning / dist
-    return EndTangentMeasure(kappa, kappa * length, side * turning, dist, length)
+    return EndTangentMeasure(side * turning / length, side * turning, side * turning, dist, length)
 
 
 def end_tangent_curvature(points, side: int = +1, end_fraction: float = 0.05, plane: str = "fit") -> float:

@@ -160,7 +160,10 @@ def _csv_check(res, times, k_end, notes):
     diffs, refs = np.array(diffs), np.array(refs)
     tol = CSV_ATOL_PER_MM + CSV_RTOL * refs
     i = int(np.argmax(diffs - tol))
-    out = {"max_abs_diff_vs_curvature_csv_per_mm": float(diffs.max()),
+    i_peak, i_min = int(np.nanargmax(ck)), int(np.nanargmin(ck))
+    out = {"peak_curvature_csv_per_mm": float(ck[i_peak]), "time_of_peak_csv_s": float(ct[i_peak]),
+           "min_curvature_csv_per_mm": float(ck[i_min]), "time_of_min_csv_s": float(ct[i_min]),
+           "max_abs_diff_vs_curvature_csv_per_mm": float(diffs.max()),
            "curvature_csv_tolerance_per_mm": float(CSV_ATOL_PER_MM + CSV_RTOL * refs.max()),
            "frames_compared_with_curvature_csv": len(diffs),
            "agrees_with_curvature_csv": bool(np.all(diffs <= tol))}
@@ -196,7 +199,7 @@ def _strip_series(res, frames, dim, info, notes):
     else:
         idx, dense, tol = _solid_outline(f0, face)
         cols = [0, 2]   # the side view: the (x, z) plane
-    times, k_end, k_fit, angle = [], [], [], []
+    times, k_end, k_fit, angle, k_mean = [], [], [], [], []
     for fr in frames:
         if len(fr.points) != len(f0.points):
             raise ResultsError(f"{fr.path.name}: the mesh changes between frames")
@@ -211,9 +214,11 @@ def _strip_series(res, frames, dim, info, notes):
         times.append(fr.time)
         k_end.append(m.curvature)
         angle.append(m.bending_angle)
+        k_mean.append(m.mean_curvature)
         k_fit.append(circle_fit_curvature(line, side))
     out = {"side": side, "outline_face": face, "time_s": times, "curvature_per_mm": k_end,
            "curvature_fit_per_mm": k_fit, "bending_angle_rad": angle,
+           "mean_curvature_per_mm": k_mean,   # between the end lines' tangent points: exact on arcs
            "outline": ("flat-face outline" if dim == 2 else f"{face} face edge at y = min, (x, z)")
                       + (", P2 sampled densely" if dense else ", vertex polyline")
                       + (", mirrored at the symmetry plane" if plane is not None else "")}

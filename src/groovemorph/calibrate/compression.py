@@ -126,6 +126,8 @@ def read_compression_csv(path) -> CompressionData:
             rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
     except OSError as exc:
         raise GroovemorphError(f"{path}: cannot read ({exc.strerror})") from None
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise GroovemorphError(f"{path}: not a CSV text file ({exc})") from None
     if len(rows) < 3:
         raise GroovemorphError(f"{path}: need a header row and at least two data rows")
     (i_e, f_e), (i_s, f_s) = _column_scales(rows[0], path)

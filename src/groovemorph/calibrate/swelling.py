@@ -26,14 +26,22 @@ class SwellingFit:
 
 def read_swelling_csv(path):
     """(time_s, ratio) arrays from a CSV with columns time_s (or time_min) and radius_ratio."""
-    with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = list(csv.DictReader(fh))
+    except FileNotFoundError:
+        raise GroovemorphError(f"{path}: not found") from None
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise GroovemorphError(f"{path}: not a readable CSV text file ({exc})") from None
     if not rows:
         raise GroovemorphError(f"{path}: no data rows")
     keys = rows[0].keys()
     tkey = "time_s" if "time_s" in keys else "time_min" if "time_min" in keys else None
     if tkey is None or "radius_ratio" not in keys:
         raise GroovemorphError(f"{path}: needs columns time_s (or time_min) and radius_ratio, found {', '.join(keys)}")
+    for i, r in enumerate(rows, start=2):
+        if r.get(tkey) in (None, "") or r.get("radius_ratio") in (None, ""):
+            raise GroovemorphError(f"{path}: line {i} has no {tkey if r.get(tkey) in (None, '') else 'radius_ratio'} value")
     try:
         t = np.array([float(r[tkey]) for r in rows]) * (60.0 if tkey == "time_min" else 1.0)
         ratio = np.array([float(r["radius_ratio"]) for r in rows])
@@ -41,6 +49,8 @@ def read_swelling_csv(path):
         raise GroovemorphError(f"{path}: {exc}") from None
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(ratio))):
         raise GroovemorphError(f"{path}: NaN or infinite values")
+    if np.any(ratio <= 0):
+        raise GroovemorphError(f"{path}: radius_ratio R/R0 must be positive (found {ratio.min():g})")
     return t, ratio
 
 

@@ -3,7 +3,9 @@
 Each subcommand is a module in this package that defines ``NAME``, ``HELP``,
 ``add_args(parser)`` and ``run(args) -> int``; modules are discovered, so adding a
 subcommand touches no other file. ``main(argv)`` never lets a user-facing error escape
-as a traceback: :class:`~groovemorph.errors.GroovemorphError` prints one line and returns 2.
+as a traceback: :class:`~groovemorph.errors.GroovemorphError`, and a file that cannot be read
+or written or parsed (OSError, a non-text, non-TOML or non-JSON file, an unreadable VTU),
+print one line and return 2.
 """
 from __future__ import annotations
 
@@ -11,7 +13,9 @@ import argparse
 import importlib
 import os
 import pkgutil
+import signal
 import sys
+import threading
 
 # One thread per process: on 2 cores one thread beat two (measured), and threaded BLAS inside
 # the sparse direct solver oversubscribes. Set before NGSolve/numpy load; the user may override.
@@ -46,23 +50,68 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _io_message(exc) -> str | None:
+    """One line for a file the user named that cannot be read or written (a missing or
+    unreadable file, a folder where a file is wanted or the reverse, a file that is not text,
+    TOML or JSON), or None for an exception that is not about files (a bug: it propagates)."""
+    import json
+    import tomllib
+
+    if isinstance(exc, OSError):
+        what = f"{exc.filename}: " if exc.filename else ""
+        hint = {FileExistsError: " (a file where a folder is wanted?)",
+                NotADirectoryError: " (a file where a folder is wanted?)",
+                IsADirectoryError: " (a folder where a file is wanted?)"}.get(type(exc), "")
+        return f"{what}{exc.strerror or exc}{hint}"
+    if isinstance(exc, UnicodeDecodeError):
+        return f"a file is not UTF-8 text ({exc.reason} at byte {exc.start})"
+    if isinstance(exc, (tomllib.TOMLDecodeError, json.JSONDecodeError)):
+        return f"a file is not valid {'TOML' if isinstance(exc, tomllib.TOMLDecodeError) else 'JSON'} ({exc})"
+    if type(exc).__name__ == "ReadError" and type(exc).__module__.startswith("meshio"):
+        return f"cannot read a mesh/frame file ({exc})"
+    return None
+
+
+def _raise_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def _sigterm_as_interrupt():
+    """SIGTERM (a batch system's or `timeout`'s stop) raised as KeyboardInterrupt, so a
+    simulation writes what it computed before it stops; returns the previous handler (None
+    off the main thread, where signals cannot be set)."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.signal(signal.SIGTERM, _raise_interrupt)
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "_run", None):
         parser.print_help()
         return 0
+    previous = _sigterm_as_interrupt()
     try:
         return int(args._run(args) or 0)
     except GroovemorphError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 130
     except BrokenPipeError:  # output piped into e.g. `head`
         sys.stderr.close()
         return 0
+    except Exception as exc:   # a file the user named: one line; anything else is a bug and propagates
+        message = _io_message(exc)
+        if message is None:
+            raise
+        print(f"error: {message}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt as exc:
+        print(f"interrupted{': ' + str(exc) if str(exc) else ''}", file=sys.stderr)
+        return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

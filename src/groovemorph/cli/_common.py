@@ -31,6 +31,35 @@ def parse_positive(text, kind: str, flag: str) -> float:
     return x
 
 
+def mesh_length(text, flag: str):
+    """A mesh-size option (--size, --min-size, --groove-size): a positive length, not below the
+    1 um smallest feature that a design's [mesh] sizes obey too (design/validate.py), or None
+    when it was not given."""
+    from ..design.validate import MIN_FEATURE
+    from ..errors import GroovemorphError
+
+    x = optional_length(text, flag)
+    if x is not None and x < MIN_FEATURE:
+        raise GroovemorphError(f"{flag}: {text!r} is below the smallest feature size {MIN_FEATURE:g} mm (1 um) "
+                               "that the geometry kernel builds reliably")
+    return x
+
+
+def mesh_quantity(flag: str):
+    """argparse type of a mesh-size option (:func:`mesh_length`)."""
+    def convert(text):
+        import argparse
+
+        from ..errors import GroovemorphError
+
+        try:
+            return mesh_length(text, flag)
+        except GroovemorphError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+    convert.__name__ = "length"
+    return convert
+
+
 def optional_length(text, flag: str):
     """A positive length option (:func:`parse_positive`), or None when it was not given."""
     return None if text is None else parse_positive(text, "length", flag)

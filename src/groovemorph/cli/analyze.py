@@ -67,9 +67,13 @@ def _print_text(rep):
     if sc:
         here = (f"at {at} {_fmt(_at(sc['curvature_per_mm'], i), '1/mm')} (circle fit "
                 f"{_fmt(_at(sc['curvature_fit_per_mm'], i), '1/mm')}); ") if chosen else ""
-        print(f"  bending curvature (end tangents, > 0 = grooved face concave): {here}peak "
+        print(f"  bending curvature (end tangents, > 0 = grooved face concave): {here}peak over the frames "
               f"{_fmt(sc['peak_curvature_per_mm'], '1/mm')} at {_fmt(sc['time_of_peak_s'], 's')}, final "
               f"{_fmt(sc['final_curvature_per_mm'], '1/mm')}; circle-fit peak {_fmt(sc['peak_curvature_fit_per_mm'], '1/mm')}")
+        if "peak_curvature_csv_per_mm" in sc:
+            print(f"  every step (curvature.csv): peak {_fmt(sc['peak_curvature_csv_per_mm'], '1/mm')} at "
+                  f"{_fmt(sc['time_of_peak_csv_s'], 's')}, min {_fmt(sc['min_curvature_csv_per_mm'], '1/mm')} at "
+                  f"{_fmt(sc['time_of_min_csv_s'], 's')}")
         if "max_abs_diff_vs_curvature_csv_per_mm" in sc:
             ok = "agrees" if sc.get("agrees_with_curvature_csv") else "DISAGREES"
             print(f"  vs curvature.csv: {ok}, max |difference| {_fmt(sc['max_abs_diff_vs_curvature_csv_per_mm'], '1/mm')} "

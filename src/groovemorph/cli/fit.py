@@ -14,7 +14,7 @@ from ..errors import GroovemorphError
 from ._common import add_kinds, run_kind
 
 NAME = "fit"
-HELP = "fit material parameters to measurements (compression: neo-Hookean C1, G, E)"
+HELP = "fit material parameters to measurements (compression: neo-Hookean C1, G, E; swelling: D and t_d from disk R/R0(t))"
 
 
 def add_args(parser):
@@ -83,8 +83,8 @@ def _add_swelling(p):
 
     p.add_argument("data", metavar="DATA.csv", help="columns time_s (or time_min) and radius_ratio (R/R0)")
     p.add_argument("--material", required=True, help="starting material: preset name or material TOML")
-    p.add_argument("--thickness", required=True, type=quantity("length", "--thickness"), help="disk thickness H")
-    p.add_argument("--radius", type=quantity("length", "--radius"), default=5.0, help="disk radius R0 (default 5 mm)")
+    p.add_argument("--thickness", required=True, type=quantity("length", "--thickness", positive=True), help="disk thickness H")
+    p.add_argument("--radius", type=quantity("length", "--radius", positive=True), default=5.0, help="disk radius R0 (default 5 mm)")
     p.add_argument("--fit-td", action="store_true", help="fit t_d (Eq. 6) as well as D")
     p.add_argument("--material-out", metavar="TOML", help="write the fitted material")
     p.add_argument("--quiet", action="store_true", help="no progress lines (one per disk simulation)")

@@ -41,7 +41,7 @@ def run(args) -> int:
     from ..mesh import dof_count, has_section, mesh_2d, mesh_3d, mesh_summary, write_vtu
     from ..units import parse
     from ..viz.design_plot import plot_design
-    from ._common import load_design, optional_length as _length
+    from ._common import load_design, mesh_length as _length
 
     size = _length(args.size, "--size")
     min_size = _length(args.min_size, "--min-size")

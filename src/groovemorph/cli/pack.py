@@ -3,7 +3,9 @@
     groovemorph pack results/helix [--frame last|first|peak|N] [--width 5mm] [--json]
 
 Saving = 1 - V_flat / V_morphed for the axis-aligned box, the minimum oriented box and
-the convex hull (Applications: the paper reports 59-86 % for Fig. 6, up to 60 % for a helix).
+the convex hull (Applications: the paper reports 59-86 % for Fig. 6, up to 60 % for a helix);
+"at equal volume" takes the morphed shape's swelling J out, 1 - V_flat / (V_morphed / J): the
+two shapes with the same amount of material, the paper's flat vs 3D-shaped pasta, both dry.
 """
 from __future__ import annotations
 
@@ -36,8 +38,13 @@ def run(args) -> int:
     t = res.source.get("morphed_time_s")
     when = f" at t = {t:g} s" if t is not None else ""
     print(f"flat-pack saving, {res.source['flat_frame']} (flat) vs {res.source['morphed_frame']}{when}:")
-    print(f"  {'measure':<17} {'flat mm^3':>12} {'morphed mm^3':>13} {'saving':>8}")
+    equal = res.saving_equal_volume
+    print(f"  {'measure':<17} {'flat mm^3':>12} {'morphed mm^3':>13} {'saving':>8}"
+          + (f" {'at equal volume':>16}" if equal else ""))
     for m in MEASURES:
         print(f"  {_LABEL[m]:<17} {getattr(res.flat, m):12.5g} {getattr(res.morphed, m):13.5g} "
-              f"{100 * res.saving[m]:7.1f}%")
+              f"{100 * res.saving[m]:7.1f}%" + (f" {100 * equal[m]:15.1f}%" if equal else ""))
+    if equal:
+        print(f"  the morphed material occupies {res.volume_ratio:.4g}x its as-made volume; 'at equal volume' "
+              "takes that out (the flat and the morphed shape with the same material, as the paper compares dry pasta)")
     return 0

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import dataclasses
+import sys
+from pathlib import Path
 
 from ..design.model import shorten
 from ._common import print_json
@@ -9,10 +11,11 @@ from ._common import print_json
 
 def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=False, quiet=False, stepping=None,
                threads=1, linear_solver="auto", reuse_factorization="auto", precision="auto", width="plane_strain",
-               assembly="auto"):
+               assembly="auto", settings=None):
     """``stepping``: StepSettings (None = the defaults); ``threads``, ``linear_solver``,
     ``reuse_factorization``, ``precision``, ``width``, ``assembly``: see
-    :class:`~groovemorph.solve.problem.Discretization`."""
+    :class:`~groovemorph.solve.problem.Discretization`; ``settings``: SolverSettings to run
+    with instead of all of these but ``threads`` (simulate --settings-from)."""
     from ..physics.protocol import boundary_potential
     from ..solve.problem import Discretization
     from ..solve.simulate import SolverSettings, simulate
@@ -20,17 +23,29 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
     from ..viz.plots import plot_curvature
 
     if end is not None:
+        full = design.protocol.end_time
+        if end > full * (1 + 1e-9):
+            from ..errors import GroovemorphError
+
+            raise GroovemorphError(f"--end {end:g} s is after the end of the design's protocol ({full:g} s); "
+                                   "lengthen its [protocol] stages instead")
         design = shorten(design, end)
-    settings = SolverSettings(dim=dim, size=size, min_size=min_size, stepping=stepping or StepSettings(),
-                              discretization=Discretization(threads=threads, linear_solver=linear_solver,
-                                                            reuse_factorization=reuse_factorization,
-                                                            precision=precision, width=width,
-                                                            assembly=assembly))
+    if resume and not (Path(out) / "checkpoint.npz").exists():
+        print(f"{out}: no checkpoint to resume from; starting the run afresh", file=sys.stderr)
+    if settings is not None:
+        settings = dataclasses.replace(settings, discretization=dataclasses.replace(settings.discretization, threads=threads))
+    else:
+        settings = SolverSettings(dim=dim, size=size, min_size=min_size, stepping=stepping or StepSettings(),
+                                  discretization=Discretization(threads=threads, linear_solver=linear_solver,
+                                                                reuse_factorization=reuse_factorization,
+                                                                precision=precision, width=width,
+                                                                assembly=assembly))
+    dim = settings.dim
     result = simulate(design, settings, out=out, resume=resume, quiet=quiet)
     starts = boundary_potential(design.material, design.protocol).stage_starts()[1:]
     plot_curvature(result.times, result.curvature, result.curvature_fit, path=f"{out}/curvature.png",
                    title=f"{design.name} ({design.material.name}, {dim}D)", stage_starts=starts)
-    if dim == 2 and len(result.times) > 1:
+    if len(result.times) > 1:
         from ..viz.snapshots import snapshot_sheet
 
         snapshot_sheet(out, path=f"{out}/snapshots.png")
@@ -38,8 +53,6 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
 
 
 def _present(out):
-    from pathlib import Path
-
     names = ("summary.json", "curvature.csv", "curvature.png", "snapshots.png", "fields.pvd")
     return [n for n in names if (Path(out) / n).exists()]
 

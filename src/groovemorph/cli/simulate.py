@@ -6,13 +6,13 @@ HELP = "simulate swelling/deswelling of a design; writes a results folder"
 
 
 def add_args(p):
-    from ._common import DESIGN_HELP, add_run_options, quantity
+    from ._common import DESIGN_HELP, add_run_options, mesh_quantity, quantity
 
     p.add_argument("design", metavar="DESIGN.toml", help=DESIGN_HELP)
     p.add_argument("--out", required=True, help="results folder")
     p.add_argument("--dim", type=int, choices=(2, 3), default=2, help="2 = plane-strain section (default), 3 = solid")
-    p.add_argument("--size", type=quantity("length", "--size", positive=True), help="bulk element size, e.g. 0.25mm")
-    p.add_argument("--min-size", type=quantity("length", "--min-size", positive=True), help="element size at exposed faces (2D)")
+    p.add_argument("--size", type=mesh_quantity("--size"), help="bulk element size, e.g. 0.25mm")
+    p.add_argument("--min-size", type=mesh_quantity("--min-size"), help="element size at exposed faces (2D)")
     p.add_argument("--end", type=quantity("time", "--end", positive=True), help="stop at this time (shortens the protocol)")
     p.add_argument("--resume", action="store_true", help="continue from the folder's last checkpoint")
     # (the package default, StepSettings.scheme, spelled out: the parser does not import the solver)
@@ -25,6 +25,11 @@ def add_args(p):
                         "free (generalized plane strain: it swells and bends across the width like a free strip; "
                         "docs/model.md)")
     add_run_options(p)
+    p.add_argument("--settings-from", metavar="RESULTS_DIR",
+                   help="run with the solver settings of an earlier run (its summary.json: mesh sizes, "
+                        "dimension, time scheme and tolerances, discretization) instead of the options above, "
+                        "to reproduce it, e.g. the demo's: simulate DIR/design.toml --settings-from DIR; "
+                        "--threads, --end and --resume still apply")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print summary.json")
 
@@ -35,8 +40,38 @@ def run(args) -> int:
     from .run_design import report, run_design
 
     design = load_design(args.design)
+    settings = _settings_from(args) if args.settings_from else None
     result = run_design(design, args.out, dim=args.dim, size=args.size, min_size=args.min_size,
                         end=args.end, resume=args.resume, quiet=args.quiet,
                         stepping=StepSettings(scheme=args.time_scheme), width=args.width.replace("-", "_"),
-                        **run_options(args))
+                        settings=settings, **run_options(args))
     return report(result, as_json=args.json)
+
+
+#: the options --settings-from replaces, at their defaults
+_REPLACED = {"dim": 2, "size": None, "min_size": None, "time_scheme": "auto", "width": "plane-strain",
+             "linear_solver": "auto", "reuse_factorization": "auto", "precision": "auto", "assembly": "auto"}
+
+
+def _settings_from(args):
+    """SolverSettings of the results folder (or summary.json) named by --settings-from."""
+    import json
+    from pathlib import Path
+
+    from ..errors import GroovemorphError
+    from ..solve.simulate import settings_from_dict
+
+    given = [f"--{k.replace('_', '-')}" for k, v in _REPLACED.items() if getattr(args, k) != v]
+    if given:
+        raise GroovemorphError(f"--settings-from sets the solver settings: do not also give {', '.join(given)}")
+    path = Path(args.settings_from)
+    path = path / "summary.json" if path.is_dir() else path
+    try:
+        summary = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise GroovemorphError(f"--settings-from: {path} not found (a results folder with summary.json)") from None
+    except (OSError, ValueError) as exc:
+        raise GroovemorphError(f"--settings-from: {path} is not a readable summary.json ({exc})") from None
+    if not isinstance(summary, dict) or "solver" not in summary:
+        raise GroovemorphError(f"--settings-from: {path} has no 'solver' settings")
+    return settings_from_dict(summary["solver"], where=f"{path}: solver")

@@ -12,9 +12,17 @@ The saving of packing the flat (as-made) sheet instead of the morphed shape is, 
 measure, ``saving = 1 - V_flat / V_morphed`` (a fraction; x100 for %): 0.8 means the flat
 pieces need 80 % less space than the morphed ones. It is negative if the morphed shape
 packs tighter than the flat one.
+
+The morphed shape of a results folder is swollen (or shrunk): its material occupies J times
+the as-made volume, and a sheet that only swells, without morphing, already "saves"
+1 - 1/J. ``saving_equal_volume = 1 - V_flat / (V_morphed / J)`` compares the two shapes at
+the same amount of material -- the paper's comparison of flat pasta with a 3D-shaped pasta,
+both dry (Applications) -- where J is the material volume ratio of the two meshes
+(``volume_ratio``; a 2D plane-strain section's area ratio, its width unchanged).
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 from dataclasses import dataclass
@@ -43,18 +51,25 @@ class PackingVolumes:
 
 @dataclass(frozen=True)
 class PackSaving:
-    """Flat vs morphed packing volumes and ``saving[m] = 1 - flat.m / morphed.m`` per measure."""
+    """Flat vs morphed packing volumes, ``saving[m] = 1 - flat.m / morphed.m`` per measure and,
+    given the material volume ratio J (morphed / flat), ``saving_equal_volume[m] = 1 - flat.m
+    / (morphed.m / J)`` (module docstring); without J it is empty."""
 
     flat: PackingVolumes
     morphed: PackingVolumes
     saving: dict
     #: where the shapes came from (results folder, frame files and times, width used)
     source: dict
+    volume_ratio: float | None = None
+    saving_equal_volume: dict = dataclasses.field(default_factory=dict)
 
     def to_dict(self) -> dict:
         return {"flat": self.flat.to_dict(), "morphed": self.morphed.to_dict(),
                 "saving": dict(self.saving),
                 "saving_percent": {m: 100.0 * v for m, v in self.saving.items()},
+                "volume_ratio": self.volume_ratio,
+                "saving_equal_volume": dict(self.saving_equal_volume),
+                "saving_equal_volume_percent": {m: 100.0 * v for m, v in self.saving_equal_volume.items()},
                 **self.source}
 
 
@@ -82,12 +97,44 @@ def packing_volumes(points) -> PackingVolumes:
                           obb_extents=tuple(sorted(map(float, obb_ext), reverse=True)))
 
 
-def pack_saving(flat_points, morphed_points, source: dict | None = None) -> PackSaving:
-    """Packing volumes of the flat and the morphed point clouds (n, 3) [mm] and the savings."""
+def pack_saving(flat_points, morphed_points, source: dict | None = None,
+                volume_ratio: float | None = None) -> PackSaving:
+    """Packing volumes of the flat and the morphed point clouds (n, 3) [mm] and the savings;
+    ``volume_ratio``: the morphed material volume over the flat one (J), for the saving at
+    equal volume."""
     flat = packing_volumes(flat_points)
     morphed = packing_volumes(morphed_points)
     saving = {m: 1.0 - getattr(flat, m) / getattr(morphed, m) for m in MEASURES}
-    return PackSaving(flat=flat, morphed=morphed, saving=saving, source=dict(source or {}))
+    equal = {}
+    if volume_ratio is not None:
+        if not (np.isfinite(volume_ratio) and volume_ratio > 0):
+            raise GroovemorphError(f"packing volume: material volume ratio {volume_ratio!r} must be positive")
+        equal = {m: 1.0 - getattr(flat, m) * volume_ratio / getattr(morphed, m) for m in MEASURES}
+    return PackSaving(flat=flat, morphed=morphed, saving=saving, source=dict(source or {}),
+                      volume_ratio=None if volume_ratio is None else float(volume_ratio), saving_equal_volume=equal)
+
+
+def material_volume_ratio(mesh, displacement) -> float | None:
+    """Material volume (3D: tetrahedra; 2D: triangle area) of the deformed mesh over the
+    reference one, from the cells' corner vertices; None without such cells."""
+    pts = np.asarray(mesh.points, float)
+    cur = pts + np.asarray(displacement, float)[:, :pts.shape[1]]
+    cells = mesh.cells_dict
+    for kind, corners in (("tetra10", 4), ("tetra", 4), ("triangle6", 3), ("triangle", 3)):
+        if kind not in cells:
+            continue
+        c = np.asarray(cells[kind])[:, :corners]
+        if corners == 4:
+            def size(x):
+                a, b, d = (x[c[:, i]][:, :3] - x[c[:, 0]][:, :3] for i in (1, 2, 3))
+                return np.abs(np.einsum("ij,ij->i", a, np.cross(b, d))).sum() / 6.0
+        else:
+            def size(x):
+                a, b = (x[c[:, i]][:, :2] - x[c[:, 0]][:, :2] for i in (1, 2))
+                return 0.5 * np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]).sum()
+        v0 = size(pts)
+        return float(size(cur) / v0) if v0 > 0 else None
+    return None
 
 
 # --- results folders --------------------------------------------------------------------
@@ -110,8 +157,11 @@ def _summary(results_dir) -> dict:
     path = os.path.join(results_dir, "summary.json")
     if not os.path.exists(path):
         return {}
-    with open(path, encoding="utf-8") as fh:
-        return json.load(fh)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return json.load(fh)
+    except (OSError, ValueError) as exc:
+        raise GroovemorphError(f"{path}: cannot read ({exc})") from None
 
 
 def _sheet_size(results_dir, summary):
@@ -212,4 +262,5 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
               "flat_frame": frames[0][1], "morphed_frame": frames[index][1],
               "morphed_time_s": t if np.isfinite(t) else None, "width_mm": width if dim == 2 else None,
               "mirrored": {"x": bool(sym_x), "y": bool(mirror_y)}}
-    return pack_saving(flat, morphed, source)
+    ratio = material_volume_ratio(chosen, chosen.point_data["displacement"])
+    return pack_saving(flat, morphed, source, volume_ratio=ratio)

@@ -134,8 +134,13 @@ def load(path) -> Material:
     """Read a material TOML file (a ``[material]`` table or a bare table)."""
     import tomllib
 
-    with open(path, "rb") as fh:
-        data = tomllib.load(fh)
+    try:
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh)
+    except FileNotFoundError:
+        raise MaterialError(f"material file {path} not found (or name a preset: {', '.join(PRESETS)})") from None
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise MaterialError(f"material file {path} is not a readable TOML file ({exc})") from None
     return from_dict(data.get("material", data), where=f"{path}: material")
 
 

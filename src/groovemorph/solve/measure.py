@@ -1,7 +1,8 @@
 """The strip's measurement line: the ungrooved face's outline as seen from the side.
 
-The paper photographs strips from the side and measures the outline of the smooth face
-(Supplementary Text). In 2D that is the bottom (or top, for bottom grooves) edge of the
+The paper photographs strips from the side and measures "the pasta outlines" (Supplementary
+Text) without naming a face; we measure the ungrooved (smooth) face, whose outline the grooves
+do not notch. In 2D that is the bottom (or top, for bottom grooves) edge of the
 section; in 3D the edge of that face at y = min. Outlines without a straight edge along x there
 (an annulus sector centred on the x axis) use the smooth-face vertices nearest the face's
 mid-line y = mean instead: a side-view proxy that keeps ``curvature.csv`` defined; the shape

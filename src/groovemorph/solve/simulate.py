@@ -76,10 +76,12 @@ def build_mesh(design: Design, settings: SolverSettings):
 
 
 #: version of the curvature measure (solve/measure.py) in settings dicts, so summaries and cache
-#: keys made with another measure do not match: 3 (0.4) samples the P2 field densely along the
-#: face (analysis/outline.py); 2 (0.3) measured half and quarter models on the whole strip's
-#: mirrored vertex outline; runs without the field (1) measured the half outline as it was
-CURVATURE_MEASURE = 3
+#: keys made with another measure do not match: 4 (0.8) divides the angle between the end
+#: windows' lines by the whole deformed length, the paper's measure (3 divided it by the
+#: distance of the lines' tangent points, ~0.95 of the length: 5.3 % higher); 3 (0.4) samples
+#: the P2 field densely along the face (analysis/outline.py); 2 (0.3) measured half and quarter models on the whole strip's mirrored vertex outline; runs
+#: without the field (1) measured the half outline as it was
+CURVATURE_MEASURE = 4
 
 
 def settings_dict(settings: SolverSettings) -> dict:
@@ -108,11 +110,46 @@ ADDED_LATER = {"quadrature_degree": None, "width": "plane_strain"}
 NEWTON_ROUNDOFF_ONLY = ("simplified_check", "chord_contraction", "broyden", "lagged_check_margin")
 
 
+#: what settings_dict and simulate add to the settings in summary.json's "solver" block
+RECORDED_ONLY = ("linear_solver_used", "compile_used", "precision_used", "assembly_used", "curvature_measure")
+
+
+def settings_from_dict(d: dict, where: str = "solver") -> SolverSettings:
+    """The SolverSettings of a settings dict (``settings_dict``, or summary.json's "solver"
+    block: a run's own settings, to run it again; the scheme as it ran, "auto" resolved):
+    what was recorded only (RECORDED_ONLY) is left out; an unknown key or a wrong value is a
+    GroovemorphError naming it."""
+    if not isinstance(d, dict):
+        raise GroovemorphError(f"{where}: expected a table of solver settings, got {type(d).__name__}")
+    return _dataclass_from_dict(SolverSettings, {k: v for k, v in d.items() if k not in RECORDED_ONLY}, where)
+
+
+def _dataclass_from_dict(cls, data, where):
+    if not isinstance(data, dict):
+        raise GroovemorphError(f"{where}: expected a table, got {data!r}")
+    defaults = cls()
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - names)
+    if unknown:
+        raise GroovemorphError(f"{where}: unknown setting(s) {', '.join(unknown)} (written by another version?)")
+    values = {}
+    for name, value in data.items():
+        default = getattr(defaults, name)
+        if dataclasses.is_dataclass(default):
+            values[name] = _dataclass_from_dict(type(default), value, f"{where}.{name}")
+        else:
+            values[name] = tuple(value) if isinstance(default, tuple) and isinstance(value, list) else value
+    try:
+        return cls(**values)
+    except (TypeError, ValueError) as exc:
+        raise GroovemorphError(f"{where}: {exc}") from None
+
+
 def without_roundoff(d: dict) -> dict:
     """A copy of a settings dict (``settings_dict``, or the ``solver`` block of summary.json)
     without the round-off-only Discretization fields, the solver-used record and later-added
     fields at their old behaviour (ADDED_LATER)."""
-    d = {k: v for k, v in d.items() if k not in ("linear_solver_used", "compile_used", "precision_used", "assembly_used")}
+    d = {k: v for k, v in d.items() if k not in RECORDED_ONLY[:-1]}
     d["discretization"] = {k: v for k, v in (d.get("discretization") or {}).items()
                            if k not in ROUNDOFF_ONLY and not (k in ADDED_LATER and v == ADDED_LATER[k])}
     if "compile" in d["discretization"]:   # compiled or not, the same forms: round-off only
@@ -198,11 +235,11 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     try:
         for t, st in run(problem, bc, end, settings.stepping, start=start, previous=recent[1], previous2=recent[2],
                          stops=stops, thickness=design.sheet.thickness):
-            recent = [st] + recent[:2]
             k, kfit = line.curvatures(st.x)
             if not (math.isfinite(k) and math.isfinite(kfit)):
                 raise ConvergenceError(f"curvature is not finite at t = {t:.6g} s", time=t, reason="NaN")
             log.append(t, k, kfit, st)
+            recent = [st] + recent[:2]   # after its row: an interruption keeps history and state together
             if writer is not None:
                 writer(t, st, force=(t >= end * (1 - 1e-12)))
                 if settings.checkpoint_every and st.step % settings.checkpoint_every == 0:
@@ -217,11 +254,17 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             error += "; " + hint
         if writer is not None and recent[0] is not None:
             writer(recent[0].t, recent[0], force=True)
+    except KeyboardInterrupt:   # Ctrl-C, or SIGTERM through the CLI: keep what was computed, then stop
+        status = "interrupted"
+        error = (f"interrupted after t = {recent[0].t:.6g} s (step {recent[0].step})" if recent[0] is not None
+                 else "interrupted before the first step")
+        if writer is not None and recent[0] is not None:
+            writer(recent[0].t, recent[0], force=True)
     finally:
         if bar is not None:
             bar.close()
     state = recent[0]
-    if out is not None and state is not None and status == "ok":
+    if out is not None and state is not None and status in ("ok", "interrupted"):
         ckpt.save(out, recent, log.rows, problem.ndof, writer.frames, identity)
     from ..mesh.section2d import corner_segments
 
@@ -253,6 +296,8 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     if out is not None:
         log.write(out)
         write_summary(out, summary)
+    if status == "interrupted":
+        raise KeyboardInterrupt(error + (f"; {out}/ holds the run so far (--resume continues it)" if out is not None else ""))
     t_arr, k_arr, kf_arr = log.arrays()
     return Result(t_arr, k_arr, kf_arr, summary, out, state, problem, log.orders())
 

@@ -240,12 +240,19 @@ def _parameter(key, spec, base):
     if len(kinds) > 1:
         raise SweepError(f"[vary] {key}: values of different kinds ({', '.join(map(repr, values))})")
     kind = kinds.pop()
-    _check_kind(key, kind, base)
+    _check_kind(key, kind, base, values)
     return Axis(key, kind, values)
 
 
-def _check_kind(key, kind, base):
+def _check_kind(key, kind, base, values=()):
     base_kind = quantity_kind(get_key(base, key))
+    if base_kind is not None and kind is None:   # why a value is no quantity: "nan mm", "1.5 mx"
+        for v in values:
+            if isinstance(v, str):
+                try:
+                    parse(v, base_kind)
+                except GroovemorphError as exc:
+                    raise SweepError(f"[vary] {key}: {exc}") from None
     if base_kind is not None and kind != base_kind:
         raise SweepError(f"[vary] {key}: the base design has {get_key(base, key)!r} ({base_kind}); "
                          f"give the values as {base_kind} quantities with a unit")
@@ -364,7 +371,25 @@ def _map(t, keys) -> MapSpec:
     for k in ("x", "y"):
         if k in t and t[k] not in keys:
             raise SweepError(f"[map] {k}: {t[k]!r} is not a [vary] key ({', '.join(keys)})")
-    return MapSpec(t.get("x"), t.get("y"), t.get("measure", "peak_curvature_per_mm"))
+    measure = t.get("measure", "peak_curvature_per_mm")
+    _check_measure(measure)
+    return MapSpec(t.get("x"), t.get("y"), measure)
+
+
+def _check_measure(measure) -> None:
+    """[map] measure must name a column the table will have: a summary.json measure, the
+    wall time, or a 3D shape measure (helix_*, cone_*)."""
+    import difflib
+
+    from .table import MEASURES
+
+    known = (*MEASURES, "wall_time_s")
+    if isinstance(measure, str) and (measure in known or measure.startswith(("helix_", "cone_"))):
+        return
+    close = difflib.get_close_matches(str(measure), known, n=2)
+    raise SweepError(f"[map] measure: {measure!r} is not a column of the sweep table"
+                     + (f" (did you mean {' or '.join(close)}?)" if close else
+                        f" (one of {', '.join(known[:7])}, ..., or a helix_*/cone_* shape measure)"))
 
 
 def _copy(data):

@@ -90,7 +90,7 @@ def run_fig1(ctx) -> CaseResult:
             + (f"at the end of the run ({_fmt(after / 60, 2)} min after the switch)" if at_end else
                f"{_fmt(after / 60, 2)} min after it")
             + ". Not investigated; candidates: the unconverged bulk mesh (docs/convergence.md) and the surface time "
-            "t_d = 16 s of Table S1, fitted by the paper to its own (ABAQUS) runs")
+            "t_d = 16 s of Table S1, which the paper fitted \"to match the morphing of the structures\"")
     png = plots.histories(ctx.out, "fig1_swell_deswell.png", [("end-tangent (paper's method)", t, k),
                           ("circle fit", t, run["curvature_fit"])], vlines=[(switch, "solvent -> air")],
                           title="Fig. 1A/1D: Movie S2 PDMS strip, swell then deswell")
@@ -369,7 +369,9 @@ def run_fig3b(ctx) -> CaseResult:
             "kappa_b(56 s) is 0.072-0.076 /mm from 26k to 135k dofs (docs/convergence.md, 'Session 18'), 0.047 on "
             "the other 3D rows' coarse 1.0/0.375 mm mesh. The paper's 0.078 /mm "
             "is what Eq. 1 needs for one loop of the 3D L = 80.4 mm strip, read off its Fig. 3B curve (a FEniCS "
-            "run), not a measurement. Not tuned: Table S1 as given")
+            "run), not a measurement. The caption gives w, d and h but no gap: g = 1.5 mm (Fig. 4B's smallest) is "
+            "our assumption, and by Eq. 2's geometry the curvature scales about as 1/(w + g). Not tuned: Table S1 "
+            "as given")
     png = plots.histories(ctx.out, "fig3b_kappa.png",
                           [(f"{name} (end tangents)", r["times"], r["curvature"]) for name, r in named],
                           hlines=[(PAPER_KAPPA_56, "paper: 0.078 /mm at 56 s")],
@@ -390,6 +392,6 @@ CASES = [
          "Frustum-shaped grooves bend more than cuboid grooves of the same width (0.5 mm, PDMS strips "
          "25.5 x 5 x 2 mm, g = 1.5 mm), as they avoid wall collision", run_fig2c, order=30),
     Case("fig3b-kappa56", "Fig. 3B",
-         "PDMS strip beta = 90 deg (L = 21.5, T = 5, w = 1.0, d = 0.75, h = 1.5 mm): kappa_b = 2 pi / L = "
+         "PDMS strip beta = 90 deg (L = 21.5, T = 5, w = 1.0, d = 0.75, h = 1.5 mm; g = 1.5 mm assumed): kappa_b = 2 pi / L = "
          "0.078 /mm at t = 56 s (one loop of the L = 80.4 mm strip, Eq. 1)", run_fig3b, order=40),
 ]

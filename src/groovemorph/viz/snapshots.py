@@ -1,7 +1,7 @@
 """Rendered snapshots of the morphed shape coloured by polymer fraction (from a results folder).
 
 2D sections are drawn as deformed triangle meshes; 3D results as their deformed boundary
-(surface triangles seen from a fixed camera). Frames come from DIR/fields.pvd.
+(surface triangles seen from a fixed camera, since 0.8). Frames come from DIR/fields.pvd.
 """
 from __future__ import annotations
 
@@ -36,26 +36,50 @@ def pick_frames(frames, times):
     return [frames[int(np.argmin(np.abs(ft - t)))] for t in times]
 
 
+def _default_times(s, frames):
+    """(time, label) of the frames to draw by default: the peak, the most negative curvature
+    (when the bending reversed) and the end."""
+    picks = []
+    if s.get("time_of_peak_s") is not None:
+        picks.append((s["time_of_peak_s"], "peak curvature"))
+    if s.get("time_of_min_s") is not None and (s.get("min_curvature_per_mm") or 0.0) < 0.0:
+        picks.append((s["time_of_min_s"], "most negative curvature"))
+    picks.append((frames[-1][0], "end"))
+    out = {}
+    for t, label in picks:
+        out.setdefault(round(t, 6), label)
+    return sorted(out.items())
+
+
+def _title(t_frame, want, label):
+    near = f", the frame nearest {want:.1f} s" if label and abs(t_frame - want) > 1e-6 * max(1.0, abs(want)) else ""
+    return f"t = {t_frame:.1f} s" + (f" ({label}{near})" if label else "")
+
+
 def snapshot_sheet(out, times=None, path=None, zoom=None, field="polymer_fraction"):
-    """A row of deformed 2D sections at ``times`` (default: start, peak, end), coloured by
-    ``field``; ``zoom`` = (xmin, xmax, zmin, zmax) in reference mm draws a close-up instead."""
+    """Deformed snapshots at ``times`` (default: peak, most negative curvature, end), coloured
+    by ``field``: 2D sections as a column of deformed meshes; 3D results (see
+    :func:`snapshot_3d`) as their deformed boundary. ``zoom`` = (xmin, xmax, zmin, zmax) in
+    reference mm draws a close-up of a 2D section instead."""
     import json
 
     frames = read_pvd(Path(out) / "fields.pvd")
     s = json.loads((Path(out) / "summary.json").read_text())
-    half_x = bool(s.get("design", {}).get("symmetry", {}).get("x"))
-    if times is None:
-        times = [t for t in (s.get("time_of_peak_s"), s.get("time_of_min_s"), frames[-1][0]) if t is not None]
-        times = sorted(set(round(t, 6) for t in times))
-    chosen = pick_frames(frames, times)
+    sym = s.get("design", {}).get("symmetry", {})
+    half_x = bool(sym.get("x"))
+    picks = _default_times(s, frames) if times is None else [(t, "") for t in times]
+    chosen = pick_frames(frames, [t for t, _ in picks])
+    if s.get("dim") == 3:
+        return snapshot_3d(out, chosen, picks, path, field, sym)
     n = len(chosen)
-    fig, axes = plt.subplots(n, 1, figsize=(7.0, (2.4 if zoom else 1.6) * n + 0.6), dpi=130, squeeze=False)
+    fig, axes = plt.subplots(n, 1, figsize=(7.0, (2.4 if zoom else 1.7) * n + 0.8), dpi=130, squeeze=False,
+                             layout="constrained")
     vmin, vmax = None, None
     data = []
     for t, name in chosen:
         m, tri = _frame(out, name)
         if tri is None:
-            raise ValueError("snapshot_sheet draws 2D sections; this results folder is 3D")
+            raise ValueError("snapshot_sheet: no triangles in this frame (a 3D results folder without dim in summary.json?)")
         ref = m.points
         p = ref[:, :2] + m.point_data["displacement"][:, :2]
         v = m.point_data[field]
@@ -69,7 +93,7 @@ def snapshot_sheet(out, times=None, path=None, zoom=None, field="polymer_fractio
         data.append((t, ref, p, tri, v))
         vmin = v.min() if vmin is None else min(vmin, v.min())
         vmax = v.max() if vmax is None else max(vmax, v.max())
-    for ax, (t, ref, p, tri, v) in zip(axes[:, 0], data):
+    for k, (ax, (t, ref, p, tri, v), (want, label)) in enumerate(zip(axes[:, 0], data, picks)):
         keep = np.ones(len(tri), bool)
         if zoom is not None:
             c = ref[tri, :2]  # elements whose three vertices lie in the zoom box
@@ -84,9 +108,90 @@ def snapshot_sheet(out, times=None, path=None, zoom=None, field="polymer_fractio
             ax.set_xlim(p[used, 0].min() - pad, p[used, 0].max() + pad)
             ax.set_ylim(p[used, 1].min() - pad, p[used, 1].max() + pad)
         ax.set_aspect("equal")
-        ax.set_title(f"t = {t:.1f} s", fontsize=8)
+        ax.set_title(_title(t, want, label), fontsize=8)
+        ax.set_ylabel("z [mm]", fontsize=7)
+        if k == n - 1:
+            ax.set_xlabel("x [mm]", fontsize=7)
         ax.tick_params(labelsize=6)
-    fig.colorbar(pc, ax=axes[:, 0].tolist(), shrink=0.8, label={"polymer_fraction": "polymer fraction φ"}.get(field, field))
+    fig.colorbar(pc, ax=axes[:, 0].tolist(), shrink=0.8, label=_LABELS.get(field, field))
+    if path is not None:
+        fig.savefig(path)
+        plt.close(fig)
+    return fig
+
+
+_LABELS = {"polymer_fraction": "polymer fraction φ"}
+
+
+def _boundary_faces(tets):
+    """The boundary triangles (faces of one tetrahedron only) of corner-node tetrahedra (n, 4)."""
+    faces = np.vstack([tets[:, [0, 2, 1]], tets[:, [0, 1, 3]], tets[:, [0, 3, 2]], tets[:, [1, 2, 3]]])
+    key = np.sort(faces, axis=1)
+    _, index, counts = np.unique(key, axis=0, return_index=True, return_counts=True)
+    return faces[index[counts == 1]]
+
+
+def _mirrored(p, v, faces, axis, plane):
+    n0 = len(p)
+    q = p.copy()
+    q[:, axis] = 2.0 * plane - q[:, axis]
+    return np.vstack([p, q]), np.concatenate([v, v]), np.vstack([faces, faces[:, ::-1] + n0])
+
+
+def snapshot_3d(out, chosen, picks, path=None, field="polymer_fraction", symmetry=None):
+    """3D results: the deformed boundary of each chosen frame, its triangles coloured by the
+    mean of ``field`` at their corners and shaded by their tilt to a light, seen from one
+    camera (elevation 25 deg, azimuth -60 deg), equal axes in mm; half and quarter models
+    mirrored about their symmetry planes (the reference maximum x / y)."""
+    from matplotlib import cm, colors
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    symmetry = symmetry or {}
+    shapes, vmin, vmax = [], None, None
+    for _, name in chosen:
+        m = meshio.read(Path(out) / name)
+        tets = [c.data[:, :4] for c in m.cells if c.type in ("tetra", "tetra10")]
+        if not tets:
+            raise ValueError(f"snapshot_3d: {name} has no tetrahedra")
+        faces = _boundary_faces(np.vstack(tets))
+        ref = np.asarray(m.points, float)
+        p = ref + np.asarray(m.point_data["displacement"], float)[:, :3]
+        v = np.asarray(m.point_data[field], float)
+        for axis, key in ((0, "x"), (1, "y")):
+            if symmetry.get(key):
+                p, v, faces = _mirrored(p, v, faces, axis, ref[:, axis].max())   # the plane stays in place
+        shapes.append((p, v, faces))
+        vmin = v.min() if vmin is None else min(vmin, v.min())
+        vmax = v.max() if vmax is None else max(vmax, v.max())
+    n = len(shapes)
+    fig = plt.figure(figsize=(4.2 * n + 1.0, 3.8), dpi=130, layout="constrained")
+    norm = colors.Normalize(vmin, vmax)
+    cmap = plt.get_cmap("viridis")
+    light = np.array([-0.4, -0.5, 0.77])
+    light /= np.linalg.norm(light)
+    axes = []
+    for k, ((p, v, faces), (t, _), (want, label)) in enumerate(zip(shapes, chosen, picks)):
+        ax = fig.add_subplot(1, n, k + 1, projection="3d")
+        tri = p[faces]
+        nrm = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        nrm /= np.maximum(np.linalg.norm(nrm, axis=1, keepdims=True), 1e-300)
+        shade = 0.55 + 0.45 * np.abs(nrm @ light)
+        rgba = cmap(norm(v[faces].mean(axis=1)))
+        rgba[:, :3] *= shade[:, None]
+        ax.add_collection3d(Poly3DCollection(tri, facecolors=rgba, edgecolors="none"))
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        ax.set_zlim(lo[2], hi[2])
+        ax.set_box_aspect(np.maximum(hi - lo, 1e-3 * (hi - lo).max()))
+        ax.view_init(elev=25, azim=-60)
+        ax.set_xlabel("x [mm]", fontsize=6)
+        ax.set_ylabel("y [mm]", fontsize=6)
+        ax.set_zlabel("z [mm]", fontsize=6)
+        ax.tick_params(labelsize=5)
+        ax.set_title(_title(t, want, label), fontsize=8)
+        axes.append(ax)
+    fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes, shrink=0.6, pad=0.08, label=_LABELS.get(field, field))
     if path is not None:
         fig.savefig(path)
         plt.close(fig)

@@ -1,0 +1,109 @@
+"""Files and options that cannot work are one-line errors (rc 2), never a traceback (session 24's
+review): a missing, binary or non-TOML material file; swelling data that is missing, lacks a
+value or has R/R0 <= 0; a file where a results folder is wanted; a corrupt summary.json for
+pack; mesh sizes below the 1 um smallest feature; --end past the protocol's end; a sweep's
+misspelt [map] measure and a NaN length. And --resume without a checkpoint says it starts
+afresh."""
+import json
+
+import pytest
+
+from groovemorph.cli import main
+from groovemorph.sweep import SweepError, sweep_from_dict
+
+
+def _err(capsys):
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    return err
+
+
+def test_material_files_that_cannot_be_read(tmp_path, capsys):
+    assert main(["equilibrium", "--material", str(tmp_path / "nosuch.toml")]) == 2
+    assert "nosuch.toml not found (or name a preset: pdms, pasta)" in _err(capsys)
+    binary = tmp_path / "bin.toml"
+    binary.write_bytes(b"\xff\xfe\x00\x01")
+    assert main(["equilibrium", "--material", str(binary)]) == 2
+    assert "is not a readable TOML file" in _err(capsys)
+    broken = tmp_path / "broken.toml"
+    broken.write_text("[material\nname = 'x'\n")
+    assert main(["equilibrium", "--material", str(broken)]) == 2
+    assert "is not a readable TOML file" in _err(capsys)
+
+
+@pytest.mark.parametrize("text, message", [
+    (None, "not found"),
+    ("time_s,radius_ratio\n10,1.1\n20,\n", "line 3 has no radius_ratio value"),
+    ("time_s,radius_ratio\n10,1.1\n20,-1\n", "radius_ratio R/R0 must be positive"),
+    (b"\xff\xfe\x00", "not a readable CSV text file"),
+])
+def test_swelling_data_that_cannot_be_fitted(tmp_path, capsys, text, message):
+    data = tmp_path / "d.csv"
+    if isinstance(text, bytes):
+        data.write_bytes(text)
+    elif text is not None:
+        data.write_text(text)
+    assert main(["fit", "swelling", str(data), "--material", "pdms", "--thickness", "0.9mm", "--quiet"]) == 2
+    assert message in _err(capsys)
+
+
+@pytest.mark.parametrize("flag", ["--thickness", "--radius"])
+def test_swelling_fit_sizes_must_be_positive(tmp_path, capsys, flag):
+    args = ["fit", "swelling", str(tmp_path / "d.csv"), "--material", "pdms", "--thickness", "0.9mm"]
+    with pytest.raises(SystemExit) as exc:
+        main(args + [flag, "0mm"])
+    assert exc.value.code == 2 and "'0mm' must be positive" in _err(capsys)
+
+
+def test_a_file_where_a_results_folder_is_wanted(tmp_path, capsys):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    assert main(["simulate", "movie_s2_strip", "--out", str(afile), "--size", "0.5mm", "--quiet"]) == 2
+    assert "a file where a folder is wanted?" in _err(capsys)
+
+
+def test_pack_with_a_corrupt_summary(tmp_path, capsys):
+    (tmp_path / "fields_00000.vtu").write_text("not a vtu")
+    (tmp_path / "summary.json").write_text("{ not json")
+    assert main(["pack", str(tmp_path)]) == 2
+    assert "summary.json: cannot read" in _err(capsys)
+
+
+@pytest.mark.parametrize("command", [["mesh", "movie_s2_strip", "--out", "{out}"],
+                                     ["simulate", "movie_s2_strip", "--out", "{out}", "--quiet"]])
+@pytest.mark.parametrize("flag", ["--size", "--min-size"])
+def test_mesh_sizes_below_a_micrometre(tmp_path, capsys, command, flag):
+    argv = [a.replace("{out}", str(tmp_path / "o")) for a in command] + [flag, "0.00001mm"]
+    try:
+        rc = main(argv)
+    except SystemExit as exc:   # simulate checks it while parsing, mesh while running
+        rc = exc.code
+    assert rc == 2 and "below the smallest feature size 0.001 mm" in _err(capsys)
+
+
+def test_end_after_the_protocol(tmp_path, capsys):
+    assert main(["simulate", "movie_s2_strip", "--out", str(tmp_path / "o"), "--end", "2000s", "--quiet"]) == 2
+    assert "--end 2000 s is after the end of the design's protocol (1200 s)" in _err(capsys)
+
+
+def test_resume_without_a_checkpoint_says_it_starts_afresh(tmp_path, capsys):
+    out = tmp_path / "typo"
+    assert main(["simulate", "movie_s2_strip", "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
+                 "--end", "2s", "--resume", "--quiet"]) == 0
+    assert "no checkpoint to resume from; starting the run afresh" in _err(capsys)
+    assert json.loads((out / "summary.json").read_text())["status"] == "ok"
+
+
+@pytest.mark.parametrize("extra, message", [
+    ({"map": {"measure": "peak_curvatur"}}, "did you mean peak_curvature_per_mm"),
+    ({"map": {"measure": "loops"}}, "is not a column of the sweep table"),
+])
+def test_sweep_map_measure_must_be_a_column(extra, message):
+    with pytest.raises(SweepError, match=message):
+        sweep_from_dict({"base": "builtin:pasta_strip", "vary": {"grooves.0.width": ["1 mm", "1.5 mm"]},
+                         "run": {"dim": 2}, **extra})
+
+
+def test_sweep_nan_length_says_not_finite():
+    with pytest.raises(SweepError, match="grooves.0.width: .*not finite"):
+        sweep_from_dict({"base": "builtin:pasta_strip", "vary": {"grooves.0.width": ["nan mm"]}, "run": {"dim": 2}})
