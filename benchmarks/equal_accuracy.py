@@ -14,7 +14,8 @@ the converged value (within 2 %).
 - **reference**: the best estimate of the converged peak, from our finest run (REFERENCE
   below, how it was made; ``--reference`` recomputes it in this invocation, ~5 min).
 
-Both codes measure the P2 displacement sampled densely along the face (groovemorph 0.4).
+Both codes measure the P2 displacement sampled densely along the face (groovemorph 0.4), by the
+paper's angle over the whole length (0.8; the references below were remade with it).
 
 Both codes run in this invocation on this machine (the ratio holds on a noisy machine).
 Run with the venv python:
@@ -45,12 +46,12 @@ import run as bench  # noqa: E402  (benchmarks/run.py: cases, child runs, the pe
 #: layer and bulk series put the limit within about 0.3 % of it (0.0673-0.0675); pasta's
 #: peaks scatter by +-0.6 % around it on the finer meshes.
 REFERENCE = {
-    "pdms": dict(end=200.0, peak=0.067452, mesh=(0.0625, 1 / 512), tol_factor=0.5,
+    "pdms": dict(end=200.0, peak=0.063995, mesh=(0.0625, 1 / 512), tol_factor=0.5,
                  how="h 0.0625 / 1/512 mm half model, BDF2 at 1/2 of its tolerances, 112,644 DOFs, 0-200 s "
-                     "(2026-12-18)"),
-    "pasta": dict(end=600.0, peak=0.056494, mesh=(0.0625, 1 / 512), tol_factor=0.5,
+                     "(2026-12-24, groovemorph 0.8's curvature measure; 0.067452 by measure 3, 2026-12-18)"),
+    "pasta": dict(end=600.0, peak=0.053593, mesh=(0.0625, 1 / 512), tol_factor=0.5,
                   how="h 0.0625 / 1/512 mm half model, BDF2 at 1/2 of its tolerances, 112,644 DOFs, 0-600 s "
-                      "(2026-12-18)"),
+                      "(2026-12-24, groovemorph 0.8's curvature measure; 0.056494 by measure 3, 2026-12-18)"),
 }
 #: (bulk size, size at the exposed faces) [mm] of our half model and of the peer's whole
 #: strip(s): ours bulk 0.75 mm with the demo's 1/64 mm layers (15,794 DOFs; PDMS -0.4 %, pasta

@@ -81,7 +81,7 @@ def strip2d(tmp_path):
     frames = [(t, bend_section(pts, kappa_of(t)), {"polymer_fraction": phi}) for t in times]
     d = tmp_path / "strip2d"
     write_results(d, pts, "triangle", tri, frames, dim=2, design=STRIP_TOML.format(angle="90 deg"),
-                  curvature=[(t, _paper_measure(pts, u).curvature) for t, u, _ in frames])
+                  curvature=[(t, float(_paper_measure(pts, u).curvature)) for t, u, _ in frames])
     return d, times
 
 
@@ -108,8 +108,8 @@ def test_results_reader(strip2d):
 def test_analyze_2d_strip(strip2d, capsys):
     # Reference: kappa(t) = 0.12 sin(2 pi t / 150) /mm imposed exactly (circular arcs), 81 evenly
     # spaced outline nodes: the mean curvature between the end lines and the circle fit within
-    # 1e-9 /mm of kappa; the paper's angle over the length 38/40 of it (the 5 % windows' 5-node
-    # lines are the tangents 1/40 of the length in from each end), peak 0.114 at t = 37.5 s,
+    # 1e-9 /mm of kappa; the paper's angle over the length 0.95 of it (the 5 % windows' lines
+    # are the tangents 2.5 % of the length in from each end), peak 0.114 at t = 37.5 s,
     # reversal -0.114 at 112.5 s; agreement with curvature.csv (the same measure of the exact
     # outline) 1e-9.
     d, times = strip2d
@@ -119,8 +119,7 @@ def test_analyze_2d_strip(strip2d, capsys):
     rep = json.loads((d / "analysis.json").read_text())
     sc = rep["measures"]["strip_curvature"]
     assert np.allclose(sc["mean_curvature_per_mm"], [kappa_of(t) for t in times], atol=1e-9)
-    ratio = [k / m for k, m in zip(sc["curvature_per_mm"], sc["mean_curvature_per_mm"]) if abs(m) > 1e-6]
-    assert all(0.9 < r < 1.0 for r in ratio)   # 38/40 or, where round-off drops a window node, 39/40
+    assert np.allclose(sc["curvature_per_mm"], [0.95 * kappa_of(t) for t in times], atol=1e-9)
     assert np.allclose(sc["curvature_fit_per_mm"], [kappa_of(t) for t in times], atol=1e-9)
     assert sc["peak_curvature_per_mm"] == pytest.approx(0.114, abs=1e-9)
     assert sc["time_of_peak_s"] in (37.5, 112.5) and min(sc["curvature_per_mm"]) == pytest.approx(-0.114, abs=1e-9)

@@ -32,20 +32,19 @@ def test_circular_arcs_both_measures(kappa, span):
     # Reference: exact circle of curvature kappa, 400 points. End tangents: the mean curvature
     # between the window lines' tangent points is kappa, rel 1e-5 (lengths from 64 chords with
     # the circular-arc correction; a plain polyline would be short by (d theta)^2 / 24); the
-    # paper's angle / length is the turning between the end windows' lines over the whole
-    # length, kappa x window_distance / length here (the lines are the tangents at the windows'
-    # centres: ~0.95, by the whole points in the 5 % windows), rel 1e-5; circle fit: rel 1e-9.
+    # paper's angle / length is the turning between the end windows' lines over the length
+    # their tangent points span at their nominal places, 0.95 kappa (the lines are the tangents
+    # at the windows' centres), rel 1e-5; circle fit: rel 1e-9.
     p = arc(kappa, span)
     m = end_tangent_measure(p)
     assert m.mean_curvature == pytest.approx(kappa, rel=1e-5)
-    assert m.curvature == pytest.approx(m.bending_angle / m.length, rel=1e-12)
     assert m.length == pytest.approx(span / abs(kappa), rel=1e-5)
-    assert m.curvature == pytest.approx(kappa * m.window_distance / m.length, rel=1e-5)
+    assert m.curvature == pytest.approx(0.95 * kappa, rel=1e-5)
     assert m.window_distance / m.length == pytest.approx(0.95, abs=2.0 / len(p))
     assert end_tangent_curvature(p) == m.curvature
     assert circle_fit_curvature(p) == pytest.approx(kappa, rel=1e-9)
     # the unwrapped bending angle is the turning between the windows (> pi and > 2 pi included)
-    assert m.bending_angle == pytest.approx(math.copysign(span * m.window_distance / m.length, kappa), rel=1e-5)
+    assert m.bending_angle == pytest.approx(kappa * m.window_distance, rel=1e-5)
 
 
 @pytest.mark.parametrize("kappa", [0.2, -0.2])
@@ -72,11 +71,11 @@ def test_sign_is_intrinsic_to_the_walking_direction_not_to_position():
 
 def test_end_tangent_is_exact_for_a_circle_whatever_the_end_window():
     # LS tangent of a symmetric window is the tangent at the window centre: the mean curvature
-    # is exact for circles whatever the window, the paper's angle / length (1 - f) of it
+    # is exact for circles whatever the window, the paper's angle / length (1 - f) of it (1e-4)
     p = arc(0.3, 2.0, n=600)
     for f in (0.02, 0.05, 0.2):
         assert mean_k(p, end_fraction=f) == pytest.approx(0.3, rel=1e-4)
-        assert end_tangent_curvature(p, end_fraction=f) == pytest.approx(0.3 * (1 - f), abs=0.3 * 2.0 / len(p))
+        assert end_tangent_curvature(p, end_fraction=f) == pytest.approx(0.3 * (1 - f), rel=1e-4)
 
 
 def test_noisy_arc():
@@ -182,8 +181,8 @@ def _bend(points, kappa, L):
 def test_bottom_outline_of_a_bent_section():
     # section nodes shuffled; the outline is the z = 0 row sorted by x; bent exactly to
     # kappa = 0.1: end tangents rel 1e-6 (41 evenly spaced nodes: the mean curvature between the
-    # windows' 3-node lines; the paper's angle / length 38/40 of it, the lines being the
-    # tangents 1/40 of the length from each end), circle fit 1e-9
+    # windows' 3-node lines; the paper's angle / length 0.95 of it, the lines' tangent points
+    # taken at their nominal places), circle fit 1e-9
     rng = np.random.default_rng(0)
     pts = _section_mesh()
     perm = rng.permutation(len(pts))
@@ -195,7 +194,7 @@ def test_bottom_outline_of_a_bent_section():
     assert line.shape == (41, 2)
     k_end, k_fit = strip_curvatures(line, side=+1)
     assert mean_k(line) == pytest.approx(0.1, rel=1e-6)
-    assert k_end == pytest.approx(0.1 * 38 / 40, rel=1e-6)
+    assert k_end == pytest.approx(0.1 * 0.95, rel=1e-6)
     assert k_fit == pytest.approx(0.1, rel=1e-9)
     # the top face (the flat face of a bottom-grooved strip) is an arc of curvature 1/(R - T)
     top = bottom_outline(pts, u, face="top")
@@ -259,8 +258,10 @@ def test_straight_ends_and_an_arc_give_the_paper_angle_over_length(straight):
     of length ``straight`` (the ungrooved gaps, longer than the 5 % end windows, 1.275 mm) and
     a uniform arc of curvature 0.06 /mm between them; the exact angle is the outline's own
     turning (its construction's trapezoidal sum of the curvature), ~0.06 (L - 2 straight);
-    rel 1e-5. Until 0.7 the turning was divided by the distance of the windows' centres,
-    0.95 L (``mean_curvature``), and read 1/0.95 = 5.3 % high."""
+    the angle rel 1e-5, the curvature rel 1e-3 (the lines' tangent points taken at their
+    nominal places, 2.5 % of the length from each end: here they are within a point spacing,
+    1/402 of the length, of it). Until 0.7 the turning was divided by the distance of the
+    windows' tangent points, 0.95 L (``mean_curvature``), and read 1/0.95 = 5.3 % high."""
     length, kappa = 25.5, 0.06
     p = _bent_strip(length=length, straight=straight, kappa=kappa)
     s = np.linspace(0.0, length, len(p))        # _bent_strip's turning: the trapezoidal sum
@@ -269,5 +270,17 @@ def test_straight_ends_and_an_arc_give_the_paper_angle_over_length(straight):
     m = end_tangent_measure(p)
     assert m.length == pytest.approx(length, rel=1e-6)
     assert m.bending_angle == pytest.approx(exact, rel=1e-5)
-    assert m.curvature == pytest.approx(exact / length, rel=1e-5)
+    assert m.curvature == pytest.approx(exact / length, rel=1e-3)
     assert m.mean_curvature == pytest.approx(exact / m.window_distance, rel=1e-5)
+
+
+@pytest.mark.parametrize("n", [12, 28, 61, 81, 1025])
+def test_the_measure_does_not_jump_with_the_points_in_a_window(n):
+    """Reference: 0.95 kappa on a uniform arc whatever the number of evenly spaced points and
+    the walking direction (rel 1e-6): the end lines' tangent points are put at their nominal
+    places. Divided by the length itself, the paper's angle read 0.909 (12 points) to 0.967
+    (61) of kappa, and an 81-point arc 0.9500 one way and 0.9563 the other (a node exactly at
+    s = 0.05 L, in or out of the window by round-off)."""
+    p = arc(0.2, 1.5, n=n)
+    assert end_tangent_curvature(p) == pytest.approx(0.95 * 0.2, rel=1e-6)
+    assert end_tangent_curvature(p[::-1]) == pytest.approx(-0.95 * 0.2, rel=1e-6)

@@ -50,8 +50,7 @@ def bend(pts, kappa):
 def paper_measure(pts, kappa):
     """The end-tangent measure (the paper's angle over the length, analysis.curvature) of the
     exactly bent measurement line, the bottom face's edge y = 0, z = 0: what the solver writes
-    to curvature.csv for these frames (on an arc, kappa times the window lines' tangent-point
-    distance over the length)."""
+    to curvature.csv for these frames (on an arc 0.95 kappa)."""
     from groovemorph.analysis.curvature import end_tangent_measure
 
     u = bend(pts, kappa)
@@ -61,7 +60,7 @@ def paper_measure(pts, kappa):
 
 
 def measured_kappas(pts):
-    return tuple(paper_measure(pts, k).curvature for k in KAPPAS)
+    return tuple(float(paper_measure(pts, k).curvature) for k in KAPPAS)
 
 
 def write_folder(d, pts, tets, csv_kappas):
@@ -84,8 +83,8 @@ def test_3d_strip_series_is_the_solvers_measure(strip3d, capsys):
     # 0.02 1/mm; the mean curvature between the end lines and the circle fit are exact for a
     # circular arc (vertex polyline here: linear cells) up to the O(a^4) arc correction of the
     # end-tangent length (3.4e-8 relative at a = 0.4 rad): rel 1e-7; the paper's angle over
-    # the length is that times the lines' tangent-point distance over the length (the same
-    # measure of the exact line, rel 1e-7); the flat frame 0 reads 0 with bending angle 0.
+    # the length is 0.95 of it on an arc (the same measure of the exact line, rel 1e-7); the
+    # flat frame 0 reads 0 with bending angle 0.
     # (The measure before 0.6.2: -0.00027 1/mm on all three frames.)
     d, pts, _ = strip3d
     assert main(["analyze", str(d), "--no-plots"]) == 0
@@ -98,7 +97,7 @@ def test_3d_strip_series_is_the_solvers_measure(strip3d, capsys):
     m = paper_measure(pts, 0.02)
     assert 0.9 < m.window_distance / m.length < 1.0 and m.length == pytest.approx(L, rel=1e-7)   # the arc keeps its length
     assert sc["bending_angle_rad"][2] == pytest.approx(0.02 * m.window_distance, rel=1e-7)
-    assert sc["peak_curvature_per_mm"] == pytest.approx(0.02 * m.window_distance / L, rel=1e-7)
+    assert sc["peak_curvature_per_mm"] == pytest.approx(0.02 * 0.95, rel=1e-7)
     assert sc["time_of_peak_s"] == 100.0
     assert sc["agrees_with_curvature_csv"] and sc["frames_compared_with_curvature_csv"] == 3
     assert sc["max_abs_diff_vs_curvature_csv_per_mm"] < sc["curvature_csv_tolerance_per_mm"]
@@ -175,3 +174,46 @@ def test_quarter_model_3d_run_analyzes_like_the_solver(tmp_path, capsys):
     assert sc["final_curvature_per_mm"] == pytest.approx(r.summary["final_curvature_per_mm"], rel=1e-8)
     assert sc["agrees_with_curvature_csv"] and sc["max_abs_diff_vs_curvature_csv_per_mm"] < 1e-9
     assert math.isclose(sc["time_s"][-1], 4.0)
+
+
+def test_results_of_the_old_measure_are_cross_checked_in_it(tmp_path, capsys):
+    """A results folder written by 0.4-0.7 (summary's curvature_measure 3): its curvature.csv
+    holds the mean curvature between the end lines (on these exact arcs KAPPAS itself), which
+    analyze compares with its own mean curvature (agrees to the csv tolerance) and says so,
+    instead of reporting a 5 % disagreement; its own curvature is 0.8's (0.95 of the arcs')."""
+    pts, tets = jittered_box()
+    d = tmp_path / "old"
+    write_folder(d, pts, tets, KAPPAS)
+    summary = json.loads((d / "summary.json").read_text())
+    (d / "summary.json").write_text(json.dumps({**summary, "solver": {"curvature_measure": 3}}))
+    assert main(["analyze", str(d), "--no-plots", "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    sc = rep["measures"]["strip_curvature"]
+    assert sc["agrees_with_curvature_csv"] and sc["curvature_csv_measure"] == 3
+    assert any("curvature measure 3" in n for n in rep["notes"])
+    assert sc["peak_curvature_csv_per_mm"] == pytest.approx(0.02, rel=1e-12)
+    assert sc["peak_curvature_per_mm"] == pytest.approx(0.95 * 0.02, rel=1e-7)
+
+
+def test_3d_snapshots(strip3d, tmp_path):
+    """snapshots.png of a 3D results folder (since 0.8): one 3D panel per default frame (this
+    folder's summary names no peak: the end, 100 s), the deformed boundary's triangles (those
+    of one tetrahedron only: 2 (nx ny + ny nz + nx nz) x 2 on this structured box) coloured by
+    the polymer fraction; seen as a quarter model, the boundary is mirrored about both
+    symmetry planes without its cut faces there: 4 x (the faces off those planes)."""
+    from groovemorph.viz.snapshots import _boundary_faces, snapshot_sheet
+
+    d, pts, tets = strip3d
+    faces = _boundary_faces(np.asarray(tets)[:, :4])
+    assert len(faces) == 2 * 2 * (40 * 5 + 5 * 2 + 40 * 2)
+    fig = snapshot_sheet(d, path=tmp_path / "s.png")
+    axes3d = [a for a in fig.axes if a.name == "3d"]
+    assert len(axes3d) == 1 and (tmp_path / "s.png").stat().st_size > 10_000
+    assert axes3d[0].get_title() == "t = 100.0 s (end)"
+    assert len(axes3d[0].collections[0].get_facecolors()) == len(faces)
+    summary = json.loads((d / "summary.json").read_text())
+    (d / "summary.json").write_text(json.dumps({**summary, "design": {"symmetry": {"x": True, "y": True}}}))
+    fig = snapshot_sheet(d)
+    cut = sum(np.all(np.abs(pts[faces][:, :, axis] - pts[:, axis].max()) < 1e-9, axis=1) for axis in (0, 1))
+    drawn = [a for a in fig.axes if a.name == "3d"][0].collections[0]
+    assert cut.sum() > 0 and len(drawn.get_facecolors()) == 4 * (len(faces) - int(cut.sum()))

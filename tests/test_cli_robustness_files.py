@@ -62,11 +62,16 @@ def test_a_file_where_a_results_folder_is_wanted(tmp_path, capsys):
     assert "a file where a folder is wanted?" in _err(capsys)
 
 
-def test_pack_with_a_corrupt_summary(tmp_path, capsys):
+def test_pack_with_a_corrupt_summary_or_frame(tmp_path, capsys):
     (tmp_path / "fields_00000.vtu").write_text("not a vtu")
     (tmp_path / "summary.json").write_text("{ not json")
     assert main(["pack", str(tmp_path)]) == 2
     assert "summary.json: cannot read" in _err(capsys)
+    # meshio reports an unparsable file by sys.exit: a one-line error instead, and no SystemExit
+    # for library callers (a sweep, a notebook)
+    (tmp_path / "summary.json").write_text(json.dumps({"status": "ok", "dim": 2}))
+    assert main(["pack", str(tmp_path), "--width", "5mm"]) == 2
+    assert "fields_00000.vtu: not a readable VTU frame" in _err(capsys)
 
 
 @pytest.mark.parametrize("command", [["mesh", "movie_s2_strip", "--out", "{out}"],

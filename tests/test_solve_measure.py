@@ -29,10 +29,11 @@ def test_sector_without_straight_edge_gets_a_mid_line_that_measures_a_circle():
     x[problem.range_u.start + 2 * per_comp + line.vertices] = -dz
     k_end, k_fit = line.curvatures(x)
     assert k_fit == pytest.approx(-1 / R, rel=1e-9)
-    # the paper's angle / length: the window lines' tangent points' distance over the length of
-    # the circle's curvature (0.95 for even points in 5 % windows), the mean curvature 1e-2
+    # the paper's angle / length: 0.95 of the circle's curvature (the 5 % window lines' tangent
+    # points at their nominal places), the mean curvature within 1e-2 of it
     m = end_tangent_measure(line.deformed(x), side=line.side)
-    assert k_end == m.curvature and 0.9 < m.window_distance / m.length < 1.0
+    assert k_end == m.curvature == pytest.approx(0.95 * m.mean_curvature, rel=1e-12)
+    assert 0.9 < m.window_distance / m.length < 1.0
     assert m.mean_curvature == pytest.approx(-1 / R, rel=1e-2)
     assert not line.dense   # the mid-line is not a chain of edges: its vertex polyline is measured
 

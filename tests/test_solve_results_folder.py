@@ -44,7 +44,7 @@ def test_a_killed_run_resumes_on_other_threads_outputs_and_name(tmp_path, monkey
     from groovemorph.io import results as results_mod
 
     design = strip("pdms", (("swell", 10.0),))
-    killed_run(monkeypatch, design, SHORT, tmp_path, at_step=7)
+    killed_run(monkeypatch, design, SHORT, tmp_path, at_step=7, signal=SystemExit)   # hard: the checkpoint only
     orig = results_mod.CurvatureLog.append
     saved = ckpt.load(tmp_path)[0][0]
     assert 0 < saved.t < 10.0

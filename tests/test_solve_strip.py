@@ -99,9 +99,11 @@ def test_newton_converges_quadratically(monkeypatch):
     assert np.median(rates) >= 1.7, f"median convergence order {np.median(rates):.2f}"
 
 
-def killed_run(monkeypatch, design, settings, out, at_step: int):
-    """Run ``design`` into ``out`` and kill it (KeyboardInterrupt) at its ``at_step``-th
-    accepted step, as a user or a batch system would; the module is restored afterwards."""
+def killed_run(monkeypatch, design, settings, out, at_step: int, signal=KeyboardInterrupt):
+    """Run ``design`` into ``out`` and stop it at its ``at_step``-th accepted step, as a user or
+    a batch system would: ``signal`` KeyboardInterrupt (Ctrl-C, SIGTERM through the CLI: the run
+    writes what it has) or SystemExit (a hard stop that skips that: SIGKILL, out of memory; the
+    periodic checkpoint is all that is left). The module is restored afterwards."""
     from groovemorph.io import results as results_mod
 
     calls = {"n": 0}
@@ -110,11 +112,11 @@ def killed_run(monkeypatch, design, settings, out, at_step: int):
     def killer(self, *a, **k):
         calls["n"] += 1
         if calls["n"] == at_step:
-            raise KeyboardInterrupt("killed")
+            raise signal("killed")
         return orig_append(self, *a, **k)
 
     monkeypatch.setattr(results_mod.CurvatureLog, "append", killer)
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(signal):
         simulate(design, settings, out=out)
     monkeypatch.setattr(results_mod.CurvatureLog, "append", orig_append)
 
@@ -142,8 +144,29 @@ def test_resume_after_kill_matches_uninterrupted_run(tmp_path, monkeypatch):
     assert np.allclose(resumed.curvature, full.curvature, rtol=1e-8, atol=1e-12)
 
 
+def test_progress_bar_on_a_terminal(tmp_path, monkeypatch):
+    """Not quiet on a terminal, simulate draws a tqdm bar on stderr, also when it resumes (the
+    bar starts at the checkpoint's time; until 0.8 it read the start state before setting it
+    and a terminal run stopped with UnboundLocalError, which no test saw: pytest's stderr is
+    no terminal)."""
+    import io
+    import sys
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    design = strip("pdms", (("swell", 10.0),))
+    settings = dataclasses.replace(COARSE, checkpoint_every=2)
+    monkeypatch.setattr(sys, "stderr", Terminal())
+    first = simulate(design, settings, out=tmp_path / "r", quiet=False)
+    assert first.ok and "/10 s" in sys.stderr.getvalue()
+    again = simulate(design, settings, out=tmp_path / "r", quiet=False, resume=True)
+    assert again.ok and again.summary["steps"] == first.summary["steps"]
+
+
 def test_cli_simulate_stopped_by_sigterm_keeps_its_results(tmp_path, monkeypatch, capsys):
-    """SIGTERM (a batch system's or `timeout`'s stop) during `simulate`: exit 130, one line on
+    """SIGTERM (a batch system's or `timeout`'s stop) during `simulate`: exit 143, one line on
     stderr naming where it stopped, and the folder holds the run so far -- summary.json with
     status "interrupted", curvature.csv with its rows (5: t = 0 and 4 steps), a checkpoint that
     --resume continues to the end."""
@@ -165,7 +188,7 @@ def test_cli_simulate_stopped_by_sigterm_keeps_its_results(tmp_path, monkeypatch
     out = tmp_path / "run"
     argv = ["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
             "--end", "20s", "--quiet"]
-    assert main(argv) == 130
+    assert main(argv) == 143   # 128 + SIGTERM, as a shell reports it (Ctrl-C: 130)
     err = capsys.readouterr().err
     assert err.startswith("interrupted: interrupted after t =") and "--resume" in err
     s = json.loads((out / "summary.json").read_text())

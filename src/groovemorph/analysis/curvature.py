@@ -29,8 +29,11 @@ _TWO_PI = 2.0 * math.pi
 class EndTangentMeasure:
     """Result of :func:`end_tangent_measure`.
 
-    ``curvature`` [1/mm] = ``bending_angle`` / ``length``, the paper's measure; ``bending_angle``
-    [rad] is the angle between the end tangents (the end windows' least-squares lines);
+    ``curvature`` [1/mm] = ``bending_angle`` / ``length``, the paper's measure, with the end
+    lines' tangent points at their nominal places (``mean_curvature`` x (1 - end_fraction): the
+    same to a point spacing, and independent of how many points fall into the windows);
+    ``bending_angle`` [rad] is the angle between the end tangents (the end windows'
+    least-squares lines);
     ``length`` [mm] is the deformed length of the outline; ``turning`` [rad] is the same
     signed angle (its name before 0.8, when ``bending_angle`` was extrapolated); the window
     lines are parallel to the tangents at points ``window_distance`` [mm] apart, so
@@ -147,20 +150,24 @@ def end_tangent_measure(points, side: int = +1, end_fraction: float = 0.05,
 
     The paper outlines side-view photographs with Bezier curves and measures "the angle between
     the tangential vectors at both ends"; here each end tangent is the least-squares line
-    through the points of the first/last ``end_fraction`` of the arc length (at least 2
-    points), the direction of the outline's end portion -- on the grooved strips, their
-    ungrooved ends. Its angle to the other end's line, divided by the whole deformed length,
-    is the paper's curvature where the ends are straight. The lines are the tangents near the
-    windows' centres, so on a uniform arc the measure reads (1 - end_fraction) of the
-    curvature (``mean_curvature``, the turning over the distance of the windows' tangent
-    points, is exact there). Why not the tangent at the very last point: on the Movie S2
-    strip the swollen end face curls the outline's last ~0.5 mm by a few degrees, differently
-    on different meshes (the demo's and the default mesh's peaks then differ by 6 %; with the
-    5 % lines by 0.7 %). Lengths are those of the smooth curve through the points (coarse
-    chords with a circular-arc correction: robust to point noise, no polyline shortening). The angle is unwrapped (cumulative
-    turning, may exceed pi and 2 pi for a planar curve that coils, e.g. a ring closing on
-    itself) as long as the outline resolves it: 64 chords, each turning less than pi. A 3D
-    helix projected on its best plane is not a planar curve: use
+    through the points of the first/last ``end_fraction`` of the arc length (at least 2 points),
+    the direction of the outline's end portion -- on the grooved strips, their ungrooved ends.
+    Its angle to the other end's line, divided by the whole deformed length, is the paper's
+    curvature where the ends are straight. The lines are the tangents near the windows' centres,
+    so on a uniform arc the measure reads (1 - end_fraction) of the curvature
+    (``mean_curvature``, the turning over the distance of the windows' tangent points, is exact
+    there). The division is by the length the lines' tangent points would span at their nominal
+    places, (1 - end_fraction) L -> turning (1 - end_fraction) / window_distance, so that the
+    measure does not jump with the number of points in a window (on an 81-point arc by 0.6 %
+    between walking directions); on the dense outlines of simulations (1,025 samples) the two
+    differ by up to ~1e-3. Why not the tangent at the very last point: on the Movie S2 strip the
+    swollen end face curls the outline's last ~0.5 mm by a few degrees, differently on different
+    meshes (the demo's and the default mesh's peaks then differ by 6 %; with the 5 % lines by
+    0.7 %). Lengths are those of the smooth curve through the points (coarse chords with a
+    circular-arc correction: robust to point noise, no polyline shortening). The angle is
+    unwrapped (cumulative turning, may exceed pi and 2 pi for a planar curve that coils, e.g. a
+    ring closing on itself) as long as the outline resolves it: 64 chords, each turning less
+    than pi. A 3D helix projected on its best plane is not a planar curve: use
     :func:`groovemorph.analysis.helix.fit_helix`.
 
     points: (N, 2) section (x, z) or (N, 3) [mm], ordered along the strip. side: +1 top
@@ -186,7 +193,10 @@ def end_tangent_measure(points, side: int = +1, end_fraction: float = 0.05,
     wrapped = math.atan2(ta[0] * tb[1] - ta[1] * tb[0], ta @ tb)
     coarse = float(np.interp(sb, smid, ang) - np.interp(sa, smid, ang)) if len(ang) > 1 else 0.0
     turning = wrapped + _TWO_PI * round((coarse - wrapped) / _TWO_PI)
-    return EndTangentMeasure(side * turning / length, side * turning, side * turning, dist, length)
+    # the angle over the length with each line's tangent point at its nominal place, end_fraction / 2
+    # from its end: turning / length up to how many points fall into the windows (on coarse or
+    # uneven outlines that moves the tangent points by up to a point spacing), which this removes
+    return EndTangentMeasure(side * turning * (1.0 - end_fraction) / dist, side * turning, side * turning, dist, length)
 
 
 def end_tangent_curvature(points, side: int = +1, end_fraction: float = 0.05, plane: str = "fit") -> float:

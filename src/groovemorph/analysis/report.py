@@ -136,10 +136,12 @@ CSV_ATOL_PER_MM = 1e-9
 CSV_RTOL = 1e-8
 
 
-def _csv_check(res, times, k_end, notes):
+def _csv_check(res, times, k_end, notes, k_mean=None):
     """Compare the series with curvature.csv at the frames whose time is a csv row (frames
     are written at accepted steps; a frame time that is not a row is left out, not
-    interpolated). Returns the report keys (empty without a usable csv)."""
+    interpolated). A csv written before 0.8 (summary's ``curvature_measure`` 3) holds the mean
+    curvature between the end lines: it is compared with ``k_mean`` instead, and said so.
+    Returns the report keys (empty without a usable csv)."""
     try:
         csv = read_curvature_csv(res.path)
     except ResultsError as exc:
@@ -148,6 +150,17 @@ def _csv_check(res, times, k_end, notes):
     if not csv or "time_s" not in csv or "curvature_per_mm" not in csv or not len(csv["time_s"]):
         return {}
     ct, ck = np.asarray(csv["time_s"]), np.asarray(csv["curvature_per_mm"])
+    measure = ((res.summary or {}).get("solver") or {}).get("curvature_measure")
+    old = measure == 3 and k_mean is not None
+    if old:
+        k_end = k_mean
+        notes.append("curvature.csv was written by groovemorph 0.4-0.7 (curvature measure 3: the end lines' angle "
+                     "over their tangent points' distance, ~5 % above this version's angle over the length): its "
+                     "peak and the cross-check are in that measure")
+    i_peak, i_min = int(np.nanargmax(ck)), int(np.nanargmin(ck))
+    extremes = {"peak_curvature_csv_per_mm": float(ck[i_peak]), "time_of_peak_csv_s": float(ct[i_peak]),
+                "min_curvature_csv_per_mm": float(ck[i_min]), "time_of_min_csv_s": float(ct[i_min]),
+                "curvature_csv_measure": measure}
     diffs, refs = [], []
     for t, k in zip(times, k_end):
         j = int(np.argmin(np.abs(ct - t)))
@@ -156,13 +169,11 @@ def _csv_check(res, times, k_end, notes):
             refs.append(abs(ck[j]))
     if not diffs:
         notes.append("curvature.csv has no row at the frame times: no cross-check")
-        return {}
+        return extremes
     diffs, refs = np.array(diffs), np.array(refs)
     tol = CSV_ATOL_PER_MM + CSV_RTOL * refs
     i = int(np.argmax(diffs - tol))
-    i_peak, i_min = int(np.nanargmax(ck)), int(np.nanargmin(ck))
-    out = {"peak_curvature_csv_per_mm": float(ck[i_peak]), "time_of_peak_csv_s": float(ct[i_peak]),
-           "min_curvature_csv_per_mm": float(ck[i_min]), "time_of_min_csv_s": float(ct[i_min]),
+    out = {**extremes,
            "max_abs_diff_vs_curvature_csv_per_mm": float(diffs.max()),
            "curvature_csv_tolerance_per_mm": float(CSV_ATOL_PER_MM + CSV_RTOL * refs.max()),
            "frames_compared_with_curvature_csv": len(diffs),
@@ -225,7 +236,7 @@ def _strip_series(res, frames, dim, info, notes):
     out["peak_curvature_per_mm"], out["time_of_peak_s"] = _peak(times, k_end)
     out["peak_curvature_fit_per_mm"], _ = _peak(times, k_fit)
     out["final_curvature_per_mm"] = k_end[-1]
-    out.update(_csv_check(res, times, k_end, notes))
+    out.update(_csv_check(res, times, k_end, notes, k_mean))
     return out
 
 

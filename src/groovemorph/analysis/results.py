@@ -120,7 +120,7 @@ def load_frame(vtu_path, time: float = math.nan) -> Frame:
     vtu_path = Path(vtu_path)
     try:
         m = meshio.read(vtu_path)
-    except Exception as exc:  # meshio raises many types
+    except (Exception, SystemExit) as exc:  # meshio raises many types, and exits on some files
         raise ResultsError(f"{vtu_path}: cannot read ({type(exc).__name__}: {exc})") from None
     cells = {}
     for block in m.cells:

@@ -72,17 +72,22 @@ def _io_message(exc) -> str | None:
     return None
 
 
+_TERMINATED = []   # SIGTERM seen (exit 143 instead of Ctrl-C's 130)
+
+
 def _raise_interrupt(signum, frame):
+    _TERMINATED.append(signum)
     raise KeyboardInterrupt
 
 
 def _sigterm_as_interrupt():
     """SIGTERM (a batch system's or `timeout`'s stop) raised as KeyboardInterrupt, so a
-    simulation writes what it computed before it stops; returns the previous handler (None
-    off the main thread, where signals cannot be set)."""
+    simulation writes what it computed before it stops; returns [the previous handler] to
+    restore ([] off the main thread, where signals cannot be set; a handler installed from C
+    comes back as None, which signal.signal cannot restore: SIG_DFL then)."""
     if threading.current_thread() is not threading.main_thread():
-        return None
-    return signal.signal(signal.SIGTERM, _raise_interrupt)
+        return []
+    return [signal.signal(signal.SIGTERM, _raise_interrupt)]
 
 
 def main(argv=None) -> int:
@@ -92,6 +97,7 @@ def main(argv=None) -> int:
         parser.print_help()
         return 0
     previous = _sigterm_as_interrupt()
+    _TERMINATED.clear()
     try:
         return int(args._run(args) or 0)
     except GroovemorphError as exc:
@@ -108,10 +114,10 @@ def main(argv=None) -> int:
         return 2
     except KeyboardInterrupt as exc:
         print(f"interrupted{': ' + str(exc) if str(exc) else ''}", file=sys.stderr)
-        return 130
+        return 143 if _TERMINATED else 130
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for handler in previous:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL if handler is None else handler)
 
 
 if __name__ == "__main__":  # pragma: no cover

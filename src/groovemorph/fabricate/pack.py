@@ -226,8 +226,6 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
     design.toml / summary.json; the out-of-plane stretch of plane strain is 1). Half or
     quarter models (design symmetry x/y) are mirrored about x = L/2, y = W/2 first.
     """
-    import meshio
-
     results_dir = os.fspath(results_dir)
     if width is not None and not (np.isfinite(width) and width > 0):
         raise GroovemorphError(f"packing volume: sheet width = {width!r} mm must be positive")
@@ -236,8 +234,10 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
     frames = _frames(results_dir)
     summary = _summary(results_dir)
     index = _frame_index(frames, frame, summary, results_dir)
-    first = meshio.read(os.path.join(results_dir, frames[0][1]))
-    chosen = meshio.read(os.path.join(results_dir, frames[index][1]))
+    from ..io.frames import read_vtu
+
+    first = read_vtu(os.path.join(results_dir, frames[0][1]))
+    chosen = read_vtu(os.path.join(results_dir, frames[index][1]))
     if "displacement" not in chosen.point_data:
         raise GroovemorphError(f"{frames[index][1]}: no 'displacement' point data")
     flat = np.asarray(first.points, float)

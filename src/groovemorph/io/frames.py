@@ -90,6 +90,18 @@ class FrameWriter:
         os.replace(tmp, self.out / "fields.pvd")
 
 
+def read_vtu(path):
+    """meshio's mesh of one VTU frame, or a GroovemorphError naming the file (meshio reports a
+    file it cannot parse by printing and calling sys.exit, which would end a sweep or a
+    notebook: caught here)."""
+    from ..errors import GroovemorphError
+
+    try:
+        return meshio.read(path)
+    except (Exception, SystemExit) as exc:
+        raise GroovemorphError(f"{path}: not a readable VTU frame ({type(exc).__name__}: {exc})") from None
+
+
 def read_pvd(path) -> list[tuple[float, str]]:
     """(time, file) of every frame in a .pvd collection."""
     import re

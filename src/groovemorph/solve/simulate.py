@@ -128,7 +128,8 @@ def _dataclass_from_dict(cls, data, where):
     if not isinstance(data, dict):
         raise GroovemorphError(f"{where}: expected a table, got {data!r}")
     defaults = cls()
-    names = {f.name for f in dataclasses.fields(cls)}
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    names = set(fields)
     unknown = sorted(set(data) - names)
     if unknown:
         raise GroovemorphError(f"{where}: unknown setting(s) {', '.join(unknown)} (written by another version?)")
@@ -138,11 +139,34 @@ def _dataclass_from_dict(cls, data, where):
         if dataclasses.is_dataclass(default):
             values[name] = _dataclass_from_dict(type(default), value, f"{where}.{name}")
         else:
-            values[name] = tuple(value) if isinstance(default, tuple) and isinstance(value, list) else value
+            value = tuple(value) if isinstance(default, tuple) and isinstance(value, list) else value
+            _check_type(value, fields[name].type, f"{where}.{name}")
+            values[name] = value
+    if cls is SolverSettings:
+        from ..design.validate import MIN_FEATURE
+
+        for name in ("size", "min_size"):
+            v = values.get(name)
+            if v is not None and not (math.isfinite(v) and v >= MIN_FEATURE):
+                raise GroovemorphError(f"{where}.{name}: {v!r} mm is not a mesh size (positive, at least 1 um)")
     try:
         return cls(**values)
     except (TypeError, ValueError) as exc:
         raise GroovemorphError(f"{where}: {exc}") from None
+
+
+_TYPES = {"int": (int,), "float": (int, float), "bool": (bool,), "str": (str,), "None": (type(None),)}
+
+
+def _check_type(value, annotation, where) -> None:
+    """``value`` against a field's annotation string ("float | None", "bool | str"); other
+    annotations (tuples, dataclasses) are not checked here."""
+    names = [n.strip() for n in str(annotation).split("|")]
+    if not all(n in _TYPES for n in names):
+        return
+    ok = any(isinstance(value, _TYPES[n]) and not (n in ("int", "float") and isinstance(value, bool)) for n in names)
+    if not ok:
+        raise GroovemorphError(f"{where}: {value!r} is not {' or '.join(names)}")
 
 
 def without_roundoff(d: dict) -> dict:
@@ -222,6 +246,8 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             raise GroovemorphError(f"cannot resume from {out}: checkpoint has {ndof} dofs, the mesh now has {problem.ndof}")
     writer = FrameWriter(out, problem, every=end / max(settings.frames, 1), frames=frames, midpoints=midpoints) if out is not None else None
     log = CurvatureLog(history)
+    recent = (recent + [None, None, None])[:3]  # newest first
+    start = recent[0]
     bar = None
     if not quiet and sys.stderr.isatty():
         from tqdm import tqdm
@@ -229,8 +255,6 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         bar = tqdm(total=round(end, 6), unit="s", desc=design.name, mininterval=1.0, bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} s {postfix}")
         if start is not None:
             bar.update(start.t)
-    recent = (recent + [None, None, None])[:3]  # newest first
-    start = recent[0]
     status, error = "ok", None
     try:
         for t, st in run(problem, bc, end, settings.stepping, start=start, previous=recent[1], previous2=recent[2],

@@ -11,11 +11,10 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import meshio  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.tri import Triangulation  # noqa: E402
 
-from ..io.frames import read_pvd  # noqa: E402
+from ..io.frames import read_pvd, read_vtu  # noqa: E402
 
 
 #: a quadratic triangle (corners 0-2, midpoints 3: 01, 4: 12, 5: 20) drawn as 4 flat ones
@@ -24,7 +23,7 @@ _SPLIT6 = np.array([[0, 3, 5], [3, 1, 4], [5, 4, 2], [3, 4, 5]])
 
 def _frame(out, name):
     """The frame and its triangles to draw (quadratic ones split in 4, so curved edges show)."""
-    m = meshio.read(Path(out) / name)
+    m = read_vtu(Path(out) / name)
     tris = [c.data for c in m.cells if c.type == "triangle"]
     tris += [c.data[:, _SPLIT6].reshape(-1, 3) for c in m.cells if c.type == "triangle6"]
     return m, (np.vstack(tris) if tris else None)
@@ -149,7 +148,7 @@ def snapshot_3d(out, chosen, picks, path=None, field="polymer_fraction", symmetr
     symmetry = symmetry or {}
     shapes, vmin, vmax = [], None, None
     for _, name in chosen:
-        m = meshio.read(Path(out) / name)
+        m = read_vtu(Path(out) / name)
         tets = [c.data[:, :4] for c in m.cells if c.type in ("tetra", "tetra10")]
         if not tets:
             raise ValueError(f"snapshot_3d: {name} has no tetrahedra")
@@ -159,7 +158,11 @@ def snapshot_3d(out, chosen, picks, path=None, field="polymer_fraction", symmetr
         v = np.asarray(m.point_data[field], float)
         for axis, key in ((0, "x"), (1, "y")):
             if symmetry.get(key):
-                p, v, faces = _mirrored(p, v, faces, axis, ref[:, axis].max())   # the plane stays in place
+                plane = ref[:, axis].max()
+                on_plane = np.abs(ref[:, axis] - plane) <= 1e-9 * max(1.0, abs(plane))
+                faces = faces[~on_plane[faces].all(axis=1)]   # the cut face: inside once mirrored
+                ref = np.vstack([ref, ref])
+                p, v, faces = _mirrored(p, v, faces, axis, plane)   # the plane stays in place
         shapes.append((p, v, faces))
         vmin = v.min() if vmin is None else min(vmin, v.min())
         vmax = v.max() if vmax is None else max(vmax, v.max())
