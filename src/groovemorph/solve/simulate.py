@@ -77,10 +77,11 @@ def build_mesh(design: Design, settings: SolverSettings):
 
 #: version of the curvature measure (solve/measure.py) in settings dicts, so summaries and cache
 #: keys made with another measure do not match: 4 (0.8) divides the angle between the end
-#: windows' lines by the whole deformed length, the paper's measure (3 divided it by the
-#: distance of the lines' tangent points, ~0.95 of the length: 5.3 % higher); 3 (0.4) samples
-#: the P2 field densely along the face (analysis/outline.py); 2 (0.3) measured half and quarter models on the whole strip's mirrored vertex outline; runs
-#: without the field (1) measured the half outline as it was
+#: windows' lines by the deformed length, the paper's measure (the length their tangent points
+#: span at their nominal places over 0.95; 3 divided it by the distance of the lines' tangent
+#: points, ~0.95 of the length: 5.3 % higher); 3 (0.4) samples the P2 field densely along the
+#: face (analysis/outline.py); 2 (0.3) measured half and quarter models on the whole strip's
+#: mirrored vertex outline; runs without the field (1) measured the half outline as it was
 CURVATURE_MEASURE = 4
 
 
@@ -280,6 +281,8 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             writer(recent[0].t, recent[0], force=True)
     except KeyboardInterrupt:   # Ctrl-C, or SIGTERM through the CLI: keep what was computed, then stop
         status = "interrupted"
+        if recent[0] is not None and log.rows and log.rows[-1][0] > recent[0].t:
+            log.rows.pop()   # stopped between a step's row and its state: keep the two together
         error = (f"interrupted after t = {recent[0].t:.6g} s (step {recent[0].step})" if recent[0] is not None
                  else "interrupted before the first step")
         if writer is not None and recent[0] is not None:
