@@ -14,6 +14,10 @@ def test_large_mesh_warns(tmp_path, capsys, monkeypatch):
     assert json.loads(cap.out)["dofs_p2p1p1"] == 1_410_000          # JSON unharmed
     warning = cap.err.strip()
     assert warning.count("\n") == 0 and "1,410,000 dofs" in warning and "--size" in warning
+    # in 3D the advice is the groove zone's size, which sets most of the mesh (--size barely does)
+    assert main(["mesh", "movie_s2_strip", "--out", str(tmp_path / "3d"), "--dim", "3", "--size", "2mm", "--json"]) == 0
+    warning = capsys.readouterr().err.strip()
+    assert warning.count("\n") == 0 and "--groove-size or [mesh] groove_size" in warning
 
 
 def test_small_mesh_is_quiet(tmp_path, capsys):

@@ -73,7 +73,10 @@ def run(args) -> int:
                 files=[str(out / "mesh.vtu"), str(out / "design.png")])
     if info["dofs_p2p1p1"] > LARGE_DOFS:   # on stderr: --json output stays valid
         print(f"warning: {info['dofs_p2p1p1']:,} dofs is far beyond what `groovemorph simulate` handles on a small "
-              f"machine (~{LARGE_DOFS:,}); coarsen it with --size or [mesh] size", file=sys.stderr)
+              f"machine (~{LARGE_DOFS:,}); coarsen it with "
+              + ("--groove-size or [mesh] groove_size (in 3D the grooves' zone sets most of the mesh; --size the "
+                 "bulk away from them)" if dim == 3 else "--size or [mesh] size (and --min-size for the layers)"),
+              file=sys.stderr)
     if args.json:
         print(json.dumps(info, indent=2))
         return 0
