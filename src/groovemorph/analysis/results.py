@@ -115,13 +115,13 @@ def read_pvd(path) -> list[tuple[float, Path]]:
 
 def load_frame(vtu_path, time: float = math.nan) -> Frame:
     """Read one VTU frame with meshio."""
-    import meshio
+    from ..io.frames import read_vtu
 
     vtu_path = Path(vtu_path)
     try:
-        m = meshio.read(vtu_path)
-    except (Exception, SystemExit) as exc:  # meshio raises many types, and exits on some files
-        raise ResultsError(f"{vtu_path}: cannot read ({type(exc).__name__}: {exc})") from None
+        m = read_vtu(vtu_path)
+    except GroovemorphError as exc:
+        raise ResultsError(str(exc)) from None
     cells = {}
     for block in m.cells:
         cells[block.type] = np.concatenate([cells[block.type], block.data]) if block.type in cells else block.data
@@ -141,7 +141,7 @@ def read_summary(path) -> dict | None:
         return None
     try:
         return json.loads(f.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
+    except (OSError, ValueError) as exc:   # ValueError: not JSON, not UTF-8 text
         raise ResultsError(f"{f}: cannot read ({exc})") from None
 
 

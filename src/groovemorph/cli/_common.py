@@ -6,19 +6,25 @@ import json
 from ..units import parse
 
 
-def quantity(kind: str, flag: str, positive: bool = False):
-    """argparse type: a quantity with a unit ("0.25mm"), returned in internal units;
-    ``positive``: zero and negative values are an argument error too."""
+def _argparse_type(read, name: str):
+    """argparse type calling ``read(text)``: its GroovemorphError becomes an argument error;
+    ``name`` is what argparse calls the type in its messages."""
     def convert(text):
         from ..errors import GroovemorphError
         import argparse
 
         try:
-            return parse_positive(text, kind, flag) if positive else parse(text, kind, flag)
+            return read(text)
         except GroovemorphError as exc:
             raise argparse.ArgumentTypeError(str(exc)) from None
-    convert.__name__ = kind
+    convert.__name__ = name
     return convert
+
+
+def quantity(kind: str, flag: str, positive: bool = False):
+    """argparse type: a quantity with a unit ("0.25mm"), returned in internal units;
+    ``positive``: zero and negative values are an argument error too."""
+    return _argparse_type(lambda text: parse_positive(text, kind, flag) if positive else parse(text, kind, flag), kind)
 
 
 def parse_positive(text, kind: str, flag: str) -> float:
@@ -47,17 +53,7 @@ def mesh_length(text, flag: str):
 
 def mesh_quantity(flag: str):
     """argparse type of a mesh-size option (:func:`mesh_length`)."""
-    def convert(text):
-        import argparse
-
-        from ..errors import GroovemorphError
-
-        try:
-            return mesh_length(text, flag)
-        except GroovemorphError as exc:
-            raise argparse.ArgumentTypeError(str(exc)) from None
-    convert.__name__ = "length"
-    return convert
+    return _argparse_type(lambda text: mesh_length(text, flag), "length")
 
 
 def optional_length(text, flag: str):

@@ -31,6 +31,7 @@ def add_args(p):
                         "to reproduce it, e.g. the demo's: simulate DIR/design.toml --settings-from DIR; "
                         "--threads, --end and --resume still apply")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(_replaced={k: p.get_default(k) for k in _REPLACED})
     p.add_argument("--json", action="store_true", help="print summary.json")
 
 
@@ -48,9 +49,9 @@ def run(args) -> int:
     return report(result, as_json=args.json)
 
 
-#: the options --settings-from replaces, at their defaults
-_REPLACED = {"dim": 2, "size": None, "min_size": None, "time_scheme": "auto", "width": "plane-strain",
-             "linear_solver": "auto", "reuse_factorization": "auto", "precision": "auto", "assembly": "auto"}
+#: the options --settings-from replaces (given beside it: an error; their defaults come from the parser)
+_REPLACED = ("dim", "size", "min_size", "time_scheme", "width", "linear_solver", "reuse_factorization", "precision",
+             "assembly")
 
 
 def _settings_from(args):
@@ -61,7 +62,7 @@ def _settings_from(args):
     from ..errors import GroovemorphError
     from ..solve.simulate import settings_from_dict
 
-    given = [f"--{k.replace('_', '-')}" for k, v in _REPLACED.items() if getattr(args, k) != v]
+    given = [f"--{k.replace('_', '-')}" for k, v in args._replaced.items() if getattr(args, k) != v]
     if given:
         raise GroovemorphError(f"--settings-from sets the solver settings: do not also give {', '.join(given)}")
     path = Path(args.settings_from)

@@ -23,7 +23,6 @@ both dry (Applications) -- where J is the material volume ratio of the two meshe
 from __future__ import annotations
 
 import dataclasses
-import json
 import os
 from dataclasses import dataclass
 
@@ -154,14 +153,9 @@ def _frames(results_dir):
 
 
 def _summary(results_dir) -> dict:
-    path = os.path.join(results_dir, "summary.json")
-    if not os.path.exists(path):
-        return {}
-    try:
-        with open(path, encoding="utf-8") as fh:
-            return json.load(fh)
-    except (OSError, ValueError) as exc:
-        raise GroovemorphError(f"{path}: cannot read ({exc})") from None
+    from ..analysis.results import read_summary
+
+    return read_summary(results_dir) or {}
 
 
 def _sheet_size(results_dir, summary):

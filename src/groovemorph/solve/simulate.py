@@ -111,8 +111,10 @@ ADDED_LATER = {"quadrature_degree": None, "width": "plane_strain"}
 NEWTON_ROUNDOFF_ONLY = ("simplified_check", "chord_contraction", "broyden", "lagged_check_margin")
 
 
-#: what settings_dict and simulate add to the settings in summary.json's "solver" block
-RECORDED_ONLY = ("linear_solver_used", "compile_used", "precision_used", "assembly_used", "curvature_measure")
+#: what simulate records beside the settings in summary.json's "solver" block: what "auto" resolved to
+SOLVER_USED = ("linear_solver_used", "compile_used", "precision_used", "assembly_used")
+#: what settings_dict and simulate add to the settings there
+RECORDED_ONLY = (*SOLVER_USED, "curvature_measure")
 
 
 def settings_from_dict(d: dict, where: str = "solver") -> SolverSettings:
@@ -174,7 +176,7 @@ def without_roundoff(d: dict) -> dict:
     """A copy of a settings dict (``settings_dict``, or the ``solver`` block of summary.json)
     without the round-off-only Discretization fields, the solver-used record and later-added
     fields at their old behaviour (ADDED_LATER)."""
-    d = {k: v for k, v in d.items() if k not in RECORDED_ONLY[:-1]}
+    d = {k: v for k, v in d.items() if k not in SOLVER_USED}
     d["discretization"] = {k: v for k, v in (d.get("discretization") or {}).items()
                            if k not in ROUNDOFF_ONLY and not (k in ADDED_LATER and v == ADDED_LATER[k])}
     if "compile" in d["discretization"]:   # compiled or not, the same forms: round-off only
@@ -277,20 +279,18 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         hint = _failure_hint(design, problem.dim, exc)
         if hint:
             error += "; " + hint
-        if writer is not None and recent[0] is not None:
-            writer(recent[0].t, recent[0], force=True)
     except KeyboardInterrupt:   # Ctrl-C, or SIGTERM through the CLI: keep what was computed, then stop
         status = "interrupted"
         if recent[0] is not None and log.rows and log.rows[-1][0] > recent[0].t:
             log.rows.pop()   # stopped between a step's row and its state: keep the two together
         error = (f"interrupted after t = {recent[0].t:.6g} s (step {recent[0].step})" if recent[0] is not None
                  else "interrupted before the first step")
-        if writer is not None and recent[0] is not None:
-            writer(recent[0].t, recent[0], force=True)
     finally:
         if bar is not None:
             bar.close()
     state = recent[0]
+    if writer is not None and state is not None and status != "ok":   # the last state a failure or stop left
+        writer(state.t, state, force=True)
     if out is not None and state is not None and status in ("ok", "interrupted"):
         ckpt.save(out, recent, log.rows, problem.ndof, writer.frames, identity)
     from ..mesh.section2d import corner_segments
