@@ -331,3 +331,19 @@ def test_dumped_invalid_design_is_rejected_on_reading():
 def test_annulus_inner_radius_negative():
     d = Design(material=preset("pdms"), sheet=Sheet(AnnulusSector(-1.0, 10.0, math.pi), 1.0))
     assert validate(d) == ["sheet.inner_radius: -1 mm must not be negative"]
+
+
+def test_a_length_in_km_is_refused_before_millions_of_grooves_are_built():
+    """8.5 million grooves (25.5 km for 25.5 mm) hung `check`: more than MAX_GROOVES is one
+    line naming the count and the likely cause; 8,499 (25.5 m) are still laid out."""
+    from groovemorph.design.layout import MAX_GROOVES, grooves
+
+    msg = one_problem(BASE.replace('length = "25.5 mm"', 'length = "25.5 km"'))
+    assert msg.startswith(G0) and "8,499,999 grooves" in msg and f"{MAX_GROOVES:,}" in msg and "units" in msg
+    assert len(grooves(loads(BASE.replace('length = "25.5 mm"', 'length = "25.5 m"')))) == 8499   # (25500 - 1.5) // 3
+
+
+def test_radial_grooves_past_the_cap_are_refused_before_they_are_listed():
+    text = BASE.replace('pattern = "parallel"', 'pattern = "radial"\ncenter = ["-1 mm", "2.5 mm"]\ncount = 100000000')
+    msg = one_problem(text)
+    assert "100,000,000 grooves" in msg

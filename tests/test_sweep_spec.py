@@ -121,3 +121,23 @@ def test_cli_bad_sweep_file_is_one_line_error(tmp_path, capsys):
     assert main(["sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: [vary] sheet.thicknes") and "thickness" in err
+
+
+def test_sweeps_of_more_than_max_cases_are_refused_at_once():
+    """A range whose step is in the wrong unit, a huge num or n, or a product of axes past
+    MAX_CASES: one line each, before any list of that length is built."""
+    from groovemorph.sweep.spec import MAX_CASES
+
+    base = {"base": "builtin:pasta_strip", "run": {"dim": 2}}
+    cases = [({"vary": {"grooves.0.width": {"start": "1 mm", "stop": "2 mm", "step": "1 nm"}}}, "1,000,001 cases"),
+             ({"vary": {"grooves.0.width": {"start": "1 mm", "stop": "2 mm", "num": 10 ** 9}}}, "1,000,000,000 cases"),
+             ({"vary": {"sheet.thickness": {"min": "1.5 mm", "max": "2.5 mm"}}, "sample": {"n": 10 ** 6, "seed": 1}},
+              "1,000,000 cases"),
+             ({"vary": {"grooves.0.width": {"start": "1 mm", "stop": "2 mm", "num": 101},
+                        "grooves.0.gap": {"start": "1 mm", "stop": "2 mm", "num": 100}}}, "10,100 cases")]
+    for extra, count in cases:
+        with pytest.raises(SweepError, match=f"{count}, more than the {MAX_CASES:,}"):
+            sweep_from_dict({**base, **extra})
+    spec = sweep_from_dict({**base, "vary": {"grooves.0.width": {"start": "1 mm", "stop": "2 mm", "num": 100},
+                                             "grooves.0.gap": {"start": "1 mm", "stop": "2 mm", "num": 100}}})
+    assert [len(a.values) for a in spec.axes] == [100, 100]   # MAX_CASES itself is allowed

@@ -13,6 +13,9 @@ def add_args(p):
     p.add_argument("--dim", type=int, choices=(2, 3), default=2, help="2 = plane-strain section (default), 3 = solid")
     p.add_argument("--size", type=mesh_quantity("--size"), help="bulk element size, e.g. 0.25mm")
     p.add_argument("--min-size", type=mesh_quantity("--min-size"), help="element size at exposed faces (2D)")
+    p.add_argument("--groove-size", type=mesh_quantity("--groove-size"),
+                   help="3D: element size in and around the grooves, e.g. 0.25mm (sets the design's [mesh] "
+                        "groove_size, which the results folder's design.toml records; in 3D it sets most of the mesh)")
     p.add_argument("--end", type=quantity("time", "--end", positive=True), help="stop at this time (shortens the protocol)")
     p.add_argument("--resume", action="store_true", help="continue from the folder's last checkpoint")
     # (the package default, StepSettings.scheme, spelled out: the parser does not import the solver)
@@ -42,11 +45,24 @@ def run(args) -> int:
 
     design = load_design(args.design)
     settings = _settings_from(args) if args.settings_from else None
+    if args.groove_size is not None:
+        design = _with_groove_size(design, args.groove_size, settings.dim if settings else args.dim)
     result = run_design(design, args.out, dim=args.dim, size=args.size, min_size=args.min_size,
                         end=args.end, resume=args.resume, quiet=args.quiet,
                         stepping=StepSettings(scheme=args.time_scheme), width=args.width.replace("-", "_"),
                         settings=settings, **run_options(args))
     return report(result, as_json=args.json)
+
+
+def _with_groove_size(design, size: float, dim: int):
+    """The design with its [mesh] groove_size set to ``size`` [mm] (--groove-size, 3D only)."""
+    import dataclasses
+
+    from ..errors import MeshError
+
+    if dim != 3:
+        raise MeshError("--groove-size is for --dim 3 (in 2D, --min-size grades toward every exposed face)")
+    return dataclasses.replace(design, mesh=dataclasses.replace(design.mesh, groove_size=size))
 
 
 #: the options --settings-from replaces (given beside it: an error; their defaults come from the parser)

@@ -35,6 +35,10 @@ from .shapes import clipped_outline, outline_area, outline_polygon
 _EPS = 1e-9
 #: tolerance of the arc polygons used for placement (mm); placement is exact for polygons
 PLACEMENT_TOL = 1e-5
+#: grooves per group at most: `check` lays out 8,499 (a 25.5 m Movie S2 strip) in ~5 s, while
+#: millions (a length in km for mm) would hang it building them; no sheet that can be meshed
+#: has nearly so many
+MAX_GROOVES = 10_000
 
 
 @dataclass(frozen=True)
@@ -207,6 +211,8 @@ def _layout_parallel(design, i, g, area):
         problems.append(f"{label(i, g)}: grooves do not fit: {count} grooves span {_fmt(span)} mm across "
                         f"the lines, {_where(g)} offers {_fmt(across)} mm with a wall of at least "
                         f"min_wall {_fmt(wall)} mm at the outline's edges")
+    if not problems and count > MAX_GROOVES:
+        problems.append(_too_many(i, g, count))
     if problems:   # do not build grooves that do not fit (count may be huge)
         return GroupLayout(grooves=(), problems=tuple(problems), **lay)
     grooves = []
@@ -214,6 +220,11 @@ def _layout_parallel(design, i, g, area):
         s_k = mid + (k - (count - 1) / 2) * period
         grooves.append(_make(g, i, k, (s_k * n[0], s_k * n[1]), d, tmin, tmax, False, False))
     return GroupLayout(grooves=tuple(grooves), problems=tuple(problems), **lay)
+
+
+def _too_many(i, g, count):
+    return (f"{label(i, g)}: {count:,} grooves, more than the {MAX_GROOVES:,} a group may have: "
+            "check the outline's and the grooves' units (a length in m or km for mm?)")
 
 
 def _parallel_shifted(g, count, n, got, have, ok, wall):
@@ -299,11 +310,15 @@ def _layout_radial(design, i, g, area):
         return GroupLayout(grooves=(), problems=(msg,), **lay)
     if full:
         count = g.count if g.count is not None else int(math.floor(2 * math.pi / dtheta + _EPS))
+    else:
+        count = g.count if g.count is not None else _arc_count(g, dtheta, r1, (phi_lo, phi_hi))
+    if count > MAX_GROOVES:   # before any list of that length is built
+        return GroupLayout(grooves=(), problems=(_too_many(i, g, count),), **lay)
+    if full:
         start = math.pi / 2 + g.offset
         angles = [start + k * dtheta for k in range(count)]
         problems += _full_circle_misfit(design, i, g, count, dtheta, r1)
     else:
-        count = g.count if g.count is not None else _arc_count(g, dtheta, r1, (phi_lo, phi_hi))
         mid = 0.5 * (phi_lo + phi_hi) + g.offset
         angles = [mid + (k - (count - 1) / 2) * dtheta for k in range(count)]
         if count >= 1 and (g.count is not None or g.offset != 0.0):

@@ -34,6 +34,10 @@ TOP_KEYS = ("base", "name", "vary", "sample", "run", "map")
 RUN_KEYS = ("dim", "size", "min_size", "end", "frames", "workers")
 MAP_KEYS = ("x", "y", "measure")
 _KINDS = tuple(k for k in INTERNAL if k != "dimensionless")
+#: cases a sweep may have at most (the product of its axes times the sample's n): each case is a
+#: simulation of seconds to hours, so more is a typo (a step in the wrong unit), and lists of
+#: millions would hang `sweep` before it says anything
+MAX_CASES = 10_000
 
 
 class SweepError(GroovemorphError):
@@ -148,6 +152,8 @@ def sweep_from_dict(data: dict, base_dir=None) -> SweepSpec:
         (intervals if isinstance(spec, dict) and ("min" in spec or "max" in spec) else axes).append(
             _parameter(key, spec, base))
     sample = _sample(_table(data, "sample"), bool(intervals))
+    _check_count("sweep: the product of the [vary] entries" + (" times [sample] n" if sample else ""),
+                 math.prod(len(a.values) for a in axes) * (sample.n if sample else 1))
     run = _run(_table(data, "run"))
     mp = _map(_table(data, "map"), [p.key for p in (*axes, *intervals)])
     spec = SweepSpec(name=str(data.get("name", "sweep")), base=base, base_dir=base_path.parent,
@@ -155,6 +161,12 @@ def sweep_from_dict(data: dict, base_dir=None) -> SweepSpec:
                      sample=sample, run=run, map=mp)
     _check_keys_known(spec)
     return spec
+
+
+def _check_count(what: str, cases: int) -> None:
+    if cases > MAX_CASES:
+        raise SweepError(f"{what} makes {cases:,} cases, more than the {MAX_CASES:,} a sweep may have "
+                         "(check the values' units)")
 
 
 def _base_path(source: str, base_dir) -> Path:
@@ -291,6 +303,7 @@ def _range(key, spec):
         num = spec["num"]
         if isinstance(num, bool) or not isinstance(num, int) or num < 1:
             raise SweepError(f"[vary] {key}.num: expected a whole number >= 1, got {num!r}")
+        _check_count(f"[vary] {key}.num", num)
         xs = [start] if num == 1 else [start + (stop - start) * i / (num - 1) for i in range(num)]
         if num > 1:
             xs[-1] = stop
@@ -299,6 +312,7 @@ def _range(key, spec):
         if step == 0 or (stop - start) * step < 0:
             raise SweepError(f"[vary] {key}.step: {spec['step']!r} does not lead from start to stop")
         n = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
+        _check_count(f"[vary] {key}.step: {spec['step']!r} from start to stop", n)
         xs = [start + i * step for i in range(n)]
         if abs(xs[-1] - stop) <= 1e-9 * max(abs(step), abs(stop)):
             xs[-1] = stop
@@ -335,6 +349,7 @@ def _sample(t, needed):
     n, seed = t.get("n"), t.get("seed")
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise SweepError(f"[sample] n: expected the number of Latin hypercube points (>= 1), got {n!r}")
+    _check_count("[sample] n", n)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise SweepError(f"[sample] seed: expected a whole number >= 0 (the sample must be reproducible), got {seed!r}")
     return Sample(n, seed)
