@@ -98,4 +98,8 @@ def test_cli_needs_units(capsys):
 
 
 def test_cli_curvature_slash_form(capsys):
-    assert main(["model", "helix", "--length", "80mm", "--angle", "30deg", "--curvature", "0.078/mm"]) == 0
+    assert main(["model", "helix", "--length", "80mm", "--angle", "30deg", "--curvature", "0.078/mm", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    # "0.078/mm" is read as 0.078 /mm: Eq. 1 as test_paper_one_loop_at_kappa_2pi_over_L
+    assert out["kappa_b_per_mm"] == pytest.approx(0.078, rel=1e-12)
+    assert out["loops"] == pytest.approx(0.99313, abs=1e-5)

@@ -40,7 +40,7 @@ def test_a_failed_solve_says_where():
 
 def test_pdms_disk_swelling_curve_fig2a():
     """Fig. 2A, PDMS disk H = 0.9 mm (tau = H^2/D = 405 s): R/R0 rises monotonically from 1 and at
-    t = tau has covered most of the way to the equilibrium stretch (> 50 %; diffusion through the
+    t = tau has covered about half the way to the equilibrium stretch (diffusion through the
     thickness is essentially complete after a few tau)."""
     mat = PRESETS["pdms"]
     r = disk_swelling(mat, radius=5.0, thickness=0.9, end=1215.0, size=0.3, edge_size=0.1)
@@ -49,5 +49,8 @@ def test_pdms_disk_swelling_curve_fig2a():
     assert r.radius_ratio[0] == 1.0
     assert np.all(np.diff(r.radius_ratio) > -1e-9)
     at_tau = np.interp(r.tau, r.times, r.radius_ratio)
-    assert (at_tau - 1) / (lam - 1) > 0.5
+    # measured 0.511 (2026-12-25); a factor 2 in D gives 0.629, a half 0.400: both outside. The
+    # transport itself is checked against an independent 1D computation in
+    # test_solve_column_diffusion.py; this band only guards the disk's set-up
+    assert 0.45 < (at_tau - 1) / (lam - 1) < 0.57
     assert r.radius_ratio[-1] < lam * (1 + 1e-6)

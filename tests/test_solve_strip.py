@@ -312,8 +312,16 @@ def test_cli_equilibrium_json(capsys):
     """equilibrium --json prints the analytic free swelling (keys of the interface)."""
     assert main(["equilibrium", "--material", "pasta", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["volume_ratio"] == pytest.approx(out["stretch"] ** 3, rel=1e-12)
-    assert 0 < out["polymer_fraction"] < 0.9
+    from groovemorph.materials import PRESETS
+    from groovemorph.physics.gel import as_made_potential, free_swelling
+
+    mat = PRESETS["pasta"]
+    eq = free_swelling(mat)   # reference: the analytic equilibrium (its own test checks T = 0, mu~ = 0)
+    for key, value in eq.as_dict().items():
+        if key != "chemical_potential_MPa":
+            assert out[key] == pytest.approx(value, rel=1e-12), key
+    assert out["as_made_chemical_potential_MPa"] == pytest.approx(as_made_potential(mat), rel=1e-12)
+    assert out["polymer_fraction"] == pytest.approx(mat.phi0 / out["swelling_ratio"], rel=1e-12)
 
 
 def test_cli_bad_material_is_one_line_error(capsys):
