@@ -73,3 +73,35 @@ def test_simulate_groove_size_refused_in_2d_and_below_a_micron(tmp_path, capsys)
         main(["simulate", "movie_s2_strip", "--dim", "3", "--groove-size", "0.1um", "--out", str(tmp_path / "r")])
     assert exc.value.code == 2
     assert "smallest feature size" in capsys.readouterr().err
+
+
+def test_coarse_groove_zone_is_warned_about(tmp_path, capsys):
+    """A groove size above half the grooves' smallest width or depth (Movie S2: d = 1 mm, so
+    0.5 mm) warns: on such a mesh the 3D strip barely bent (0.0007 against 0.019 /mm)."""
+    import dataclasses
+
+    from groovemorph.design import load
+    from groovemorph.examples import example_path
+    from groovemorph.mesh.mesh3d import coarse_grooves_warning
+
+    design = load(example_path("movie_s2_strip"))
+    assert coarse_grooves_warning(design) is None          # the automatic size never warns
+    assert coarse_grooves_warning(design, 0.5) is None
+    assert "fewer than 2 elements" in coarse_grooves_warning(design, 0.75)
+    ds = dataclasses.replace(design, mesh=dataclasses.replace(design.mesh, groove_size=0.75))
+    assert "groove size 0.75 mm" in coarse_grooves_warning(ds)
+    assert main(["mesh", "movie_s2_strip", "--dim", "3", "--size", "2mm", "--groove-size", "0.75mm",
+                 "--out", str(tmp_path / "m")]) == 0
+    assert "fewer than 2 elements" in capsys.readouterr().err
+
+
+def test_a_dip_within_five_percent_of_the_peak_is_not_a_reversal():
+    from groovemorph.analysis.results import bending_reversed
+    from groovemorph.cli.run_design import _most_negative
+
+    barely = {"peak_curvature_per_mm": 7e-4, "min_curvature_per_mm": -2e-5, "time_of_min_s": 12.2}
+    demo = {"peak_curvature_per_mm": 0.0514, "min_curvature_per_mm": -0.0162, "time_of_min_s": 410.1}
+    assert not bending_reversed(barely) and bending_reversed(demo)
+    assert "noise, not a reversal" in _most_negative(barely)
+    assert "noise" not in _most_negative(demo)
+    assert not bending_reversed({"peak_curvature_per_mm": 0.05, "min_curvature_per_mm": 0.0})

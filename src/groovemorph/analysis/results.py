@@ -134,6 +134,21 @@ def load_frame(vtu_path, time: float = math.nan) -> Frame:
     return Frame(float(time), pts, cells, {k: np.asarray(v) for k, v in m.point_data.items()}, vtu_path)
 
 
+#: a most negative curvature counts as the bending reversed only beyond this fraction of the
+#: peak: below it, it is the round-off and mesh noise of a strip near flat (the start, the
+#: flattened end of a swell), not a reversal; the paper's reversals are a third of the peak and
+#: more (the demo: -0.0162 against 0.0514 /mm)
+REVERSAL_FRACTION = 0.05
+
+
+def bending_reversed(summary: dict) -> bool:
+    """True when the run's most negative curvature is below -REVERSAL_FRACTION x its peak."""
+    k, peak = summary.get("min_curvature_per_mm"), summary.get("peak_curvature_per_mm")
+    if k is None or not k < 0:
+        return False
+    return peak is None or peak <= 0 or -k > REVERSAL_FRACTION * peak
+
+
 def read_summary(path) -> dict | None:
     """summary.json as a dict (None if absent)."""
     f = Path(path) / "summary.json"

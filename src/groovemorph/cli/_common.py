@@ -13,10 +13,12 @@ def _argparse_type(read, name: str):
         from ..errors import GroovemorphError
         import argparse
 
+        import re
+
         try:
             return read(text)
-        except GroovemorphError as exc:
-            raise argparse.ArgumentTypeError(str(exc)) from None
+        except GroovemorphError as exc:   # argparse names the option itself: "argument --end: ..."
+            raise argparse.ArgumentTypeError(re.sub(r"^--[\w-]+: ", "", str(exc))) from None
     convert.__name__ = name
     return convert
 

@@ -61,6 +61,12 @@ def run(args) -> int:
         mesh = mesh_3d(design, size=size, groove_size=groove_size, order=args.order,
                        min_size=min_size, growth=growth)
     seconds = time.perf_counter() - t0
+    if dim == 3:
+        from ..mesh.mesh3d import coarse_grooves_warning
+
+        warning = coarse_grooves_warning(design, groove_size)
+        if warning:
+            print(warning, file=sys.stderr)
     out = Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)

@@ -10,7 +10,9 @@ def add_args(p):
 
     p.add_argument("design", metavar="DESIGN.toml", help=DESIGN_HELP)
     p.add_argument("--out", required=True, help="results folder")
-    p.add_argument("--dim", type=int, choices=(2, 3), default=2, help="2 = plane-strain section (default), 3 = solid")
+    p.add_argument("--dim", type=int, choices=(2, 3), default=None,
+                   help="2 = plane-strain section, 3 = solid (default: 2 where the design has a section, a "
+                        "rectangle with grooves across it, else 3; as `groovemorph mesh`)")
     p.add_argument("--size", type=mesh_quantity("--size"), help="bulk element size, e.g. 0.25mm")
     p.add_argument("--min-size", type=mesh_quantity("--min-size"), help="element size at exposed faces (2D)")
     p.add_argument("--groove-size", type=mesh_quantity("--groove-size"),
@@ -43,11 +45,19 @@ def run(args) -> int:
     from ._common import load_design, run_options
     from .run_design import report, run_design
 
+    from ..mesh import has_section
+
     design = load_design(args.design)
     settings = _settings_from(args) if args.settings_from else None
+    dim = args.dim or (2 if has_section(design) else 3)
+    if args.dim is None and dim == 3 and settings is None:
+        import sys
+
+        print(f"{design.name}: no 2D section (a rectangle with grooves across it): simulating the 3D solid "
+              "(--dim 3)", file=sys.stderr)
     if args.groove_size is not None:
-        design = _with_groove_size(design, args.groove_size, settings.dim if settings else args.dim)
-    result = run_design(design, args.out, dim=args.dim, size=args.size, min_size=args.min_size,
+        design = _with_groove_size(design, args.groove_size, settings.dim if settings else dim)
+    result = run_design(design, args.out, dim=dim, size=args.size, min_size=args.min_size,
                         end=args.end, resume=args.resume, quiet=args.quiet,
                         stepping=StepSettings(scheme=args.time_scheme), width=args.width.replace("-", "_"),
                         settings=settings, **run_options(args))

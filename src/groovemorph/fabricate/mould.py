@@ -138,7 +138,7 @@ def _stamp_side(design, side):
     side = side or (sides[0] if len(sides) == 1 else None)
     if side is None:
         raise DesignError(f"design {design.name!r} has grooves on both faces: make one stamp per face "
-                          "(side='top' and side='bottom')")
+                          "(--side top and --side bottom)")
     if side not in sides:
         raise DesignError(f"design {design.name!r} has no grooves on the {side} face")
     return side

@@ -227,15 +227,15 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             raise GroovemorphError(f"cannot resume from {out}: its checkpoint was made with a different "
                                    f"{', '.join(differ[:6])}{' ...' if len(differ) > 6 else ''}; "
                                    "run into a new folder (or without --resume to start this one afresh)")
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        if loaded is None:
-            _clear_outputs(out)     # a fresh run: no frames or checkpoint of an earlier one stay behind
-        write_design(out, design)
     mesh = mesh if mesh is not None else build_mesh(design, settings)
     problem = GelProblem(mesh, design.material, settings.discretization)
     if not problem.has_exposed:
         raise GroovemorphError("the mesh has no boundary named 'exposed': nothing is in contact with solvent")
+    if out is not None:   # after meshing: a design that cannot be meshed leaves no folder behind
+        out.mkdir(parents=True, exist_ok=True)
+        if loaded is None:
+            _clear_outputs(out)     # a fresh run: no frames or checkpoint of an earlier one stay behind
+        write_design(out, design)
     bc = boundary_potential(design.material, design.protocol)
     end = design.protocol.end_time
     stops = bc.stage_starts()[1:]

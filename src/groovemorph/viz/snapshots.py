@@ -37,11 +37,13 @@ def pick_frames(frames, times):
 
 def _default_times(s, frames):
     """(time, label) of the frames to draw by default: the peak, the most negative curvature
-    (when the bending reversed) and the end."""
+    (when the bending reversed: analysis.results.bending_reversed) and the end."""
     picks = []
     if s.get("time_of_peak_s") is not None:
         picks.append((s["time_of_peak_s"], "peak curvature"))
-    if s.get("time_of_min_s") is not None and (s.get("min_curvature_per_mm") or 0.0) < 0.0:
+    from ..analysis.results import bending_reversed
+
+    if s.get("time_of_min_s") is not None and bending_reversed(s):
         picks.append((s["time_of_min_s"], "most negative curvature"))
     picks.append((frames[-1][0], "end"))
     out = {}
