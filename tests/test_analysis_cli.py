@@ -189,7 +189,8 @@ def test_analyze_3d_helix_strip(tmp_path, capsys):
     assert (d / "analysis_surface.vtu").exists() and (d / "helix_pitch_vs_time.png").exists()
     assert "strip_curvature" not in rep["measures"]
     # --time picks the frame of the single-frame measures
-    assert main(["analyze", str(d), "--time", "50", "--no-plots"]) == 0
+    assert main(["analyze", str(d), "--time", "50 s", "--no-plots"]) == 0
+    assert main(["analyze", str(d), "--time", "50", "--no-plots"]) == 2   # a time needs its unit
     rep = json.loads((d / "analysis.json").read_text())
     assert rep["measures"]["helix"]["fit"]["pitch"] == pytest.approx(2 * math.pi * 16 / math.tan(beta), rel=1e-6)
 

@@ -108,7 +108,11 @@ def test_cli_fit_compression(tmp_path, capsys):
     assert res["G_MPa"] == pytest.approx(2 * res["C1_MPa"], rel=1e-12)
     assert res["E_ci_MPa"][0] == pytest.approx(6 * res["C1_ci_MPa"][0], rel=1e-12)
     assert (out / "sample1_fit.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert json.loads((out / "sample1_fit.json").read_text())["C1_MPa"] == res["C1_MPa"]
+    stored = json.loads((out / "sample1_fit.json").read_text())
+    assert stored["C1_MPa"] == res["C1_MPa"]
+    import groovemorph
+
+    assert stored["version"] == groovemorph.__version__ and stored["settings"]["max_strain"] == pytest.approx(0.08)
     m = load(tmp_path / "m.toml")                                            # usable by every command
     assert m.shear_modulus == pytest.approx(res["G_MPa"], rel=1e-9)
     assert m.bulk_modulus == pytest.approx(100 * res["G_MPa"], rel=1e-9)

@@ -125,3 +125,34 @@ def test_curvature_design_loop_verified_by_simulation(tmp_path, capsys):
     c = rep["final"]["kappa_b"]
     assert abs(c["rel_error"]) <= 0.10, c
     assert json.loads((tmp_path / "strip.verify.json").read_text())["within_tolerance"]
+
+
+def test_helix_command_says_when_a_run_was_clamped(tmp_path, pasta_cache, capsys, monkeypatch):
+    """A correction made at the law's limit (inverse.loop's "clamped" note) is printed, and a
+    corrected law curvature is shown beside Eq. 1's (a user read the clamped value as the target)."""
+    import groovemorph.inverse.loop as loop_mod
+
+    real = loop_mod.helix_loop
+
+    def noted(*a, **k):
+        design, report = real(*a, **k)
+        report["iterations"][-1].update(clamped="law curvature 0.08787 1/mm out of reach: made at 0.06959",
+                                        kappa_scale=0.5)
+        return design, report
+    monkeypatch.setattr(loop_mod, "helix_loop", noted)
+    assert main(["design", "helix", "--loops", "0.5", "--pitch", "15mm", "--length", "80mm", "--time", "5 min",
+                 "--cache", str(pasta_cache), "--out", str(tmp_path / "h.toml")]) == 0
+    text = capsys.readouterr().out
+    assert "run 0 clamped: law curvature 0.08787 1/mm out of reach" in text
+    assert f"Eq. 1's {2 * math.pi * 0.5 / 80:.4g} 1/mm corrected by the runs" in text
+
+
+def test_cone_out_of_reach_hint_matches_the_reason(tmp_path, pdms_cache, capsys):
+    """Too small a cone angle needs a Delta theta beyond the sector: the hint says a larger
+    angle or sector (it used to give the too-large angle's hint, a smaller angle)."""
+    rc = main(["design", "cone", "--angle", "0.5deg", "--inner-radius", "12mm", "--outer-radius", "24mm",
+               "--sector-angle", "90deg", "--material", "pdms", "--time", "5 min", "--cache", str(pdms_cache),
+               "--out", str(tmp_path / "c.toml")])
+    err = capsys.readouterr().err
+    assert rc == 2 and "does not fit the 90 deg sector" in err
+    assert "a larger cone angle or a larger sector angle" in err and "a smaller cone angle" not in err

@@ -262,7 +262,18 @@ def test_cli_simulate_writes_results_folder(tmp_path, capsys):
     header = (out / "curvature.csv").read_text().splitlines()[0]
     assert header.startswith("time_s,curvature_per_mm,curvature_fit_per_mm")
     assert (out / "fields.pvd").exists() and (out / "curvature.png").exists()
-    assert load(out / "design.toml").sheet == load(example_path("movie_s2_strip")).sheet
+    # reproducibility: the design and material as given (the design shortened to --end), the version
+    import groovemorph
+    from groovemorph.cli.run_design import shorten
+    from groovemorph.design import to_dict
+    from groovemorph.materials import to_dict as material_dict
+
+    given = shorten(load(example_path("movie_s2_strip")), 30.0)
+    assert load(out / "design.toml") == given
+    assert s["design"] == json.loads(json.dumps(to_dict(given)))
+    assert s["material"] == json.loads(json.dumps(material_dict(given.material)))
+    assert s["version"] == groovemorph.__version__
+    assert {"python", "ngsolve"} <= set(s["provenance"])
     _assert_analyze_reproduces_curvature_csv(out, capsys)
 
 

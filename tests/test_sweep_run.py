@@ -149,3 +149,21 @@ def test_case_is_the_design_it_names(local_sweep, tmp_path):
     t2, k2, _ = read_curvature(Path(r.out))
     assert np.array_equal(t, t2)
     np.testing.assert_allclose(k, k2, rtol=0, atol=1e-12)
+
+
+def test_a_case_that_cannot_mesh_keeps_its_design_in_the_summary(tmp_path):
+    """simulate writes design.toml only once the design has meshed, so a failed case's
+    summary.json records the design and material it was asked to run (reproducibility)."""
+    import json
+
+    from groovemorph.design import load, to_dict
+    from groovemorph.examples import example_path
+    from groovemorph.solve.simulate import SolverSettings
+    from groovemorph.sweep.runner import CaseTask, run_case
+
+    design = load(example_path("cone_sector"))          # no 2D section: a DesignError in 2D
+    outcome = run_case(CaseTask("c1", str(tmp_path / "c1"), design, SolverSettings(dim=2)))
+    assert outcome["status"] == "failed" and outcome["error_type"] == "DesignError"
+    s = json.loads((tmp_path / "c1" / "summary.json").read_text())
+    assert s["design"] == json.loads(json.dumps(to_dict(design))) and s["material"]["name"] == design.material.name
+    assert not (tmp_path / "c1" / "design.toml").exists()

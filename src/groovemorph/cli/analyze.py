@@ -16,7 +16,7 @@ def add_args(parser):
     parser.add_argument("results", metavar="RESULTS_DIR", help="folder written by 'groovemorph simulate'")
     parser.add_argument("--time", default=None,
                         help="time of the frame at which the per-frame measures are reported (helix, cone, surface, "
-                             "regions, disk, curvature), e.g. '56 s' or '2 min' (a bare number is seconds): "
+                             "regions, disk, curvature), e.g. '56 s' or '2 min' (with its unit): "
                              "the nearest frame (said so when between frames); outside the run's frames an "
                              "error; default: the last frame")
     parser.add_argument("--json", action="store_true", help="print the analysis as JSON")
@@ -29,11 +29,7 @@ def _time(value):
     from ..errors import UnitError
     from ..units import parse
 
-    try:
-        return float(value)
-    except ValueError:
-        pass
-    t = parse(value, "time", "--time")
+    t = parse(value, "time", "--time")   # with its unit, as every other time option ("50" alone: an error)
     if not math.isfinite(t):
         raise UnitError(f"--time: {value!r} is not finite")
     return t

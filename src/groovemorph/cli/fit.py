@@ -55,7 +55,10 @@ def _run_compression(args) -> int:
     plot_path = os.path.join(out_dir, f"{stem}_fit.png")
     json_path = os.path.join(out_dir, f"{stem}_fit.json")
     plot_compression_fit(data, fit, plot_path)
-    result = {"data": os.path.abspath(args.data), **fit.to_dict(), "plot": plot_path}
+    from .. import __version__
+
+    result = {"data": os.path.abspath(args.data), **fit.to_dict(), "plot": plot_path,
+              "settings": {"max_strain": args.max_strain, "confidence": args.confidence}, "version": __version__}
     if args.material_out:
         material = material_from_fit(fit, base=args.base, name=args.name)
         save(material, args.material_out)

@@ -25,7 +25,7 @@ def add_args(parser):
     parser.add_argument("design", metavar="DESIGN.toml", help=DESIGN_HELP)
     parser.add_argument("--out", required=True, help="output file, .stl or .3mf")
     parser.add_argument("--kind", choices=("stamp", "cast"), default="stamp",
-                        help="stamp: plate with ridges and depth stoppers (dough); cast: open box with ridges (PDMS)")
+                        help="stamp (default): plate with ridges and depth stoppers, pressed into dough; cast: open box with ridges to cast PDMS in")
     parser.add_argument("--side", choices=("top", "bottom"), help="stamp: which grooved face (double-sided designs)")
     # defaults are filled in run(): an option of the other kind is an error, not ignored
     parser.add_argument("--plate-thickness", help="stamp plate thickness (default 3 mm)")

@@ -112,7 +112,7 @@ def design_cone(target: ConeTarget, law: StripLaw, limits: FabricationLimits = F
     if bad or not widths or not depths:
         raise GroovemorphError("cone design: no simulated groove width/depth within the fabrication limits"
                                + (": " + "; ".join(bad) if bad else ""))
-    options, rejected = [], []
+    options, rejected, hints = [], [], {}
     g_lo, g_hi = law.gaps[0], law.gaps[-1]
     for w in widths:
         for d in depths:
@@ -130,17 +130,19 @@ def design_cone(target: ConeTarget, law: StripLaw, limits: FabricationLimits = F
             if gap1 < limits.min_gap - 1e-12:
                 rejected.append(f"w {w:g} mm, d {d:g} mm: A = {A:.4g} needs Delta theta = {math.degrees(dtheta):.4g} deg, "
                                 f"an inner gap of {gap1:.3g} mm < min gap {limits.min_gap:g} mm")
+                hints["gap"] = "a smaller cone angle or a larger inner radius widens the inner gap"
                 continue
             if dtheta >= target.sector_angle:
                 rejected.append(f"w {w:g} mm, d {d:g} mm: Delta theta = {math.degrees(dtheta):.4g} deg does not fit "
                                 f"the {math.degrees(target.sector_angle):.4g} deg sector")
+                hints["sector"] = "a larger cone angle or a larger sector angle fits the grooves' period"
                 continue
             overlap = max(0.0, min(gap2, g_hi) - max(gap1, g_lo)) / (gap2 - gap1)
             options.append((overlap, -abs(math.log(gap1 / g_lo)), w, d, A, t, dtheta, gap1, gap2, table))
     if not options:
         raise GroovemorphError(f"cone target {math.degrees(target.cone_angle):.4g} deg is out of reach within the "
-                               f"fabrication limits: " + "; ".join(rejected) + " (a smaller cone angle or a larger "
-                               "inner radius widens the inner gap)")
+                               f"fabrication limits: " + "; ".join(rejected)
+                               + (f" ({'; '.join(hints.values())})" if hints else ""))
     options.sort(key=lambda o: (o[0], o[1]), reverse=True)
     overlap, _, w, d, A, t, dtheta, gap1, gap2, table = options[0]
     design = cone_design(target, law, w, d, dtheta, t, name)

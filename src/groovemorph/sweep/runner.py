@@ -80,6 +80,7 @@ def run_case(task: CaseTask) -> dict:
     except GroovemorphError as exc:   # DesignError, MeshError, ...: deterministic, so recorded
         write_summary(out, {"status": "failed", "error": one_line(exc), "error_type": type(exc).__name__,
                             "dim": task.settings.dim, "wall_time_s": time.perf_counter() - wall0,
+                            **_design_record(task.design),
                             "solver": settings_dict(task.settings), "version": __version__})
     except Exception as exc:  # noqa: BLE001 -- anything else: report, do not cache
         return {"status": "failed", "error": f"{type(exc).__name__}: {exc}", "error_type": type(exc).__name__,
@@ -87,6 +88,18 @@ def run_case(task: CaseTask) -> dict:
     summary = finished(out) or {"status": "failed", "error": "no summary.json after the run",
                                 "error_type": "RuntimeError"}
     return outcome(summary, out)
+
+
+def _design_record(design) -> dict:
+    """{"design": ..., "material": ...} as a summary records them (a failed case keeps what it
+    was asked to run: simulate writes design.toml only once the design has meshed)."""
+    from ..design import to_dict
+    from ..materials import to_dict as material_dict
+
+    try:
+        return {"design": to_dict(design), "material": material_dict(design.material)}
+    except Exception:  # noqa: BLE001 -- a design too broken to write: the error says why
+        return {}
 
 
 def outcome(summary: dict, case_dir=None) -> dict:
