@@ -141,7 +141,7 @@ def test_time_selects_the_frame_of_every_per_frame_quantity(strip3d, capsys):
     assert "polymer fraction at t = 100 s: top 0.92" in text
 
 
-@pytest.mark.parametrize("value", ["9999 s", "-5", "100.5"])
+@pytest.mark.parametrize("value", ["9999 s", "-5 s", "100.5 s"])
 def test_time_outside_the_run_is_an_error(strip3d, capsys, value):
     d, _, _ = strip3d
     assert main(["analyze", str(d), "--no-plots", f"--time={value}"]) == 2

@@ -425,3 +425,15 @@ def test_locate_dof_names_vertices_and_edge_midpoints():
     ends = [vertex.nr for vertex in e.vertices]
     assert np.allclose(p.locate_dof(u_dof)[1], pts[ends].mean(axis=0), atol=1e-15)
     assert "at the edge midpoint" in p.locate_dof(u_dof)[0]
+
+
+def test_cli_equilibrium_text_names_each_ratio(capsys):
+    """The text output gives J^s beside J (their ratio is the network's elastic part J^e), each
+    with its definition, equal to the JSON's."""
+    assert main(["equilibrium", "--material", "pdms", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert main(["equilibrium", "--material", "pdms"]) == 0
+    text = capsys.readouterr().out
+    assert f"swelling ratio J^s  {out['swelling_ratio']:.6f}" in text
+    assert f"J^e = {out['volume_ratio'] / out['swelling_ratio']:.6f}" in text
+    assert f"volume ratio J      {out['volume_ratio']:.6f}" in text

@@ -26,6 +26,9 @@ def run(args) -> int:
         print_json(out)
     else:
         print(f"{m.name}: free swelling in solvent at {m.temperature:g} K (mu = mu0, T = 0)\n"
-              f"  stretch lambda      {eq.stretch:.6f}\n  volume ratio J      {eq.volume_ratio:.6f}\n"
-              f"  polymer fraction    {eq.polymer_fraction:.6f}  (as made {m.phi0:g})")
+              f"  stretch lambda      {eq.stretch:.6f}  (J^(1/3), relative to the as-made sheet)\n"
+              f"  volume ratio J      {eq.volume_ratio:.6f}  (det F: volume / as-made volume)\n"
+              f"  swelling ratio J^s  {eq.swelling_ratio:.6f}  (polymer + solvent volume per as-made volume, phi0 / phi; "
+              f"J = J^s x J^e, J^e = {eq.volume_ratio / eq.swelling_ratio:.6f} the network's elastic part)\n"
+              f"  polymer fraction    {eq.polymer_fraction:.6f}  (phi = phi0 / J^s; as made {m.phi0:g})")
     return 0

@@ -116,7 +116,7 @@ def snapshot_sheet(out, times=None, path=None, zoom=None, field="polymer_fractio
         ax.tick_params(labelsize=6)
     fig.colorbar(pc, ax=axes[:, 0].tolist(), shrink=0.8, label=_LABELS.get(field, field))
     if path is not None:
-        fig.savefig(path)
+        fig.savefig(path, bbox_inches="tight", pad_inches=0.05)   # no axis label cut at the edge
         plt.close(fig)
     return fig
 
@@ -190,14 +190,18 @@ def snapshot_3d(out, chosen, picks, path=None, field="polymer_fraction", symmetr
         ax.set_zlim(lo[2], hi[2])
         ax.set_box_aspect(np.maximum(hi - lo, 1e-3 * (hi - lo).max()))
         ax.view_init(elev=25, azim=-60)
-        ax.set_xlabel("x [mm]", fontsize=6)
-        ax.set_ylabel("y [mm]", fontsize=6)
-        ax.set_zlabel("z [mm]", fontsize=6)
-        ax.tick_params(labelsize=5)
+        from matplotlib.ticker import MaxNLocator
+
+        for axis, n in ((ax.xaxis, 6), (ax.yaxis, 3), (ax.zaxis, 3)):   # the thin axes: few ticks, no overlap
+            axis.set_major_locator(MaxNLocator(n))
+        ax.set_xlabel("x [mm]", fontsize=6, labelpad=2)
+        ax.set_ylabel("y [mm]", fontsize=6, labelpad=2)
+        ax.set_zlabel("z [mm]", fontsize=6, labelpad=2)
+        ax.tick_params(labelsize=5, pad=0)
         ax.set_title(_title(t, want, label), fontsize=8)
         axes.append(ax)
-    fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes, shrink=0.6, pad=0.08, label=_LABELS.get(field, field))
+    fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes, shrink=0.6, pad=0.14, label=_LABELS.get(field, field))
     if path is not None:
-        fig.savefig(path)
+        fig.savefig(path, bbox_inches="tight", pad_inches=0.05)
         plt.close(fig)
     return fig
