@@ -169,3 +169,26 @@ def test_results_folder_3d_quarter_model(tmp_path):
     assert res.flat.aabb == pytest.approx(L * W * H, rel=1e-9)
     assert res.morphed.aabb == pytest.approx(AABB_ROLLED, rel=1e-9)
     assert res.morphed.hull == pytest.approx(HULL_ROLLED, rel=1e-9)
+
+
+def test_free_width_section_is_extruded_by_its_stretch(tmp_path):
+    """A free-width 2D run's frames carry F33 (``width_stretch``): pack extrudes each point by
+    W F33 and counts F33 in the material volume. A section swollen uniformly by lambda in
+    plane and across the width: the box grows by lambda^3 = J, so the plain saving is
+    1 - 1/lambda^3 and the equal-volume one 0 (1e-9); plane strain would have said lambda^2."""
+    out = tmp_path / "res"
+    _write_results(out)
+    lam = 1.5
+    frames = sorted(out.glob("fields_*.vtu"))
+    for f in frames:
+        m = meshio.read(f)
+        pts = np.asarray(m.points)
+        last = f == frames[-1]
+        disp = (lam - 1.0) * pts if last else np.zeros_like(pts)
+        stretch = np.full(len(pts), lam if last else 1.0)
+        meshio.write(f, meshio.Mesh(pts, m.cells, point_data={"displacement": disp, "width_stretch": stretch}))
+    res = pack_results(out)
+    assert res.morphed.aabb == pytest.approx(lam ** 3 * L * W * H, rel=1e-9)
+    assert res.volume_ratio == pytest.approx(lam ** 3, rel=1e-9)
+    assert res.saving["aabb"] == pytest.approx(1 - lam ** -3, rel=1e-9)
+    assert res.saving_equal_volume["aabb"] == pytest.approx(0.0, abs=1e-9)

@@ -290,6 +290,18 @@ def test_cli_simulate_free_width(tmp_path, capsys):
     assert s["status"] == "ok" and s["solver"]["discretization"]["width"] == "free"
     assert s["solver"]["assembly_used"] == "ngsolve"   # "auto": the compiled loops are plane strain's
     _assert_analyze_reproduces_curvature_csv(out, capsys)
+    # the frames carry F33 = 1 + e + k (z - z_c), affine in the reference height (to round-off),
+    # above 1 while swelling; pack extrudes by it (its volume ratio exceeds the area ratio)
+    import meshio
+
+    from groovemorph.fabricate.pack import material_volume_ratio, pack_results
+
+    last = meshio.read(sorted(out.glob("fields_*.vtu"))[-1])
+    f33, z = np.asarray(last.point_data["width_stretch"]), np.asarray(last.points)[:, 1]
+    coef, *_ = np.linalg.lstsq(np.column_stack([np.ones_like(z), z]), f33, rcond=None)
+    assert np.abs(coef[0] + coef[1] * z - f33).max() < 1e-12 and f33.min() > 1.0
+    area_only = material_volume_ratio(last, last.point_data["displacement"])
+    assert pack_results(out).volume_ratio > area_only * (1 + 0.5 * (f33.mean() - 1))
     capsys.readouterr()
     rc = main(["simulate", str(example_path("movie_s2_strip")), "--out", str(tmp_path / "y"), "--width", "free",
                "--assembly", "numba", "--end", "1s", "--quiet"])

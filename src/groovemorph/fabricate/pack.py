@@ -18,7 +18,9 @@ the as-made volume, and a sheet that only swells, without morphing, already "sav
 1 - 1/J. ``saving_equal_volume = 1 - V_flat / (V_morphed / J)`` compares the two shapes at
 the same amount of material -- the paper's comparison of flat pasta with a 3D-shaped pasta,
 both dry (Applications) -- where J is the material volume ratio of the two meshes
-(``volume_ratio``; a 2D plane-strain section's area ratio, its width unchanged).
+(``volume_ratio``; a 2D plane-strain section's area ratio, its width unchanged; a free-width
+section's, since 0.8.1, with its width stretch F33 from the frames' ``width_stretch``, by which it is
+also extruded).
 """
 from __future__ import annotations
 
@@ -113,9 +115,10 @@ def pack_saving(flat_points, morphed_points, source: dict | None = None,
                       volume_ratio=None if volume_ratio is None else float(volume_ratio), saving_equal_volume=equal)
 
 
-def material_volume_ratio(mesh, displacement) -> float | None:
-    """Material volume (3D: tetrahedra; 2D: triangle area) of the deformed mesh over the
-    reference one, from the cells' corner vertices; None without such cells."""
+def material_volume_ratio(mesh, displacement, width_stretch=None) -> float | None:
+    """Material volume (3D: tetrahedra; 2D: triangle area, times the mean of ``width_stretch``
+    F33 at its corners for a free-width section) of the deformed mesh over the reference one,
+    from the cells' corner vertices; None without such cells."""
     pts = np.asarray(mesh.points, float)
     cur = pts + np.asarray(displacement, float)[:, :pts.shape[1]]
     cells = mesh.cells_dict
@@ -128,11 +131,14 @@ def material_volume_ratio(mesh, displacement) -> float | None:
                 a, b, d = (x[c[:, i]][:, :3] - x[c[:, 0]][:, :3] for i in (1, 2, 3))
                 return np.abs(np.einsum("ij,ij->i", a, np.cross(b, d))).sum() / 6.0
         else:
-            def size(x):
+            def size(x, stretch=None):
                 a, b = (x[c[:, i]][:, :2] - x[c[:, 0]][:, :2] for i in (1, 2))
-                return 0.5 * np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]).sum()
+                area = 0.5 * np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+                return (area if stretch is None else area * np.asarray(stretch, float)[c].mean(axis=1)).sum()
         v0 = size(pts)
-        return float(size(cur) / v0) if v0 > 0 else None
+        if not v0 > 0:
+            return None
+        return float((size(cur) if width_stretch is None or corners == 4 else size(cur, width_stretch)) / v0)
     return None
 
 
@@ -183,7 +189,8 @@ def _mirror(points, axis, plane):
 
 
 def _extrude(section_points, width):
-    """2D plane-strain section points (x, z, 0) -> 3D (x, y, z) at y = 0 and y = width."""
+    """2D section points (x, z, 0) -> 3D (x, y, z) at y = 0 and y = width (a number, or one per
+    point: a free-width section's width times its stretch F33 there)."""
     x, z = section_points[:, 0], section_points[:, 1]
     zero = np.zeros_like(x)
     return np.vstack([np.column_stack([x, zero, z]), np.column_stack([x, zero + width, z])])
@@ -243,7 +250,8 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
         if width is None:
             raise GroovemorphError(f"{results_dir}: a 2D section needs the sheet width to extrude "
                                    "(none in design.toml/summary.json; pass it)")
-        flat, morphed = _extrude(flat, width), _extrude(morphed, width)
+        stretch = chosen.point_data.get("width_stretch")   # a free-width section (else plane strain: 1)
+        flat, morphed = _extrude(flat, width), _extrude(morphed, width * (1.0 if stretch is None else np.asarray(stretch)))
     mirror_y = sym_y and dim == 3          # a 2D section has no y
     for on, axis, size in ((sym_x, 0, length), (mirror_y, 1, sheet_width)):
         if not on:
@@ -256,5 +264,5 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
               "flat_frame": frames[0][1], "morphed_frame": frames[index][1],
               "morphed_time_s": t if np.isfinite(t) else None, "width_mm": width if dim == 2 else None,
               "mirrored": {"x": bool(sym_x), "y": bool(mirror_y)}}
-    ratio = material_volume_ratio(chosen, chosen.point_data["displacement"])
+    ratio = material_volume_ratio(chosen, chosen.point_data["displacement"], chosen.point_data.get("width_stretch"))
     return pack_saving(flat, morphed, source, volume_ratio=ratio)

@@ -44,8 +44,14 @@ def point_fields(problem, x, midpoints=None) -> dict:
     js = problem.material.phi0 + np.exp(w)
     u3 = np.zeros((len(u), 3))
     u3[:, :problem.dim] = u
-    return {"displacement": u3, "chemical_potential": np.array(mu),
-            "polymer_fraction": problem.material.phi0 / js, "swelling_ratio": js}
+    fields = {"displacement": u3, "chemical_potential": np.array(mu),
+              "polymer_fraction": problem.material.phi0 / js, "swelling_ratio": js}
+    if getattr(problem, "range_width", None) is not None:   # a free-width section: its stretch F33
+        z = problem.vertex_points()[:, 1]
+        if midpoints is not None and midpoints.count:
+            z = np.concatenate([z, 0.5 * (z[midpoints.edges[:, 0]] + z[midpoints.edges[:, 1]])])
+        fields["width_stretch"] = problem.width_stretch(x, z)
+    return fields
 
 
 class FrameWriter:

@@ -630,6 +630,15 @@ class GelProblem:
         """Lumped int J^s dX over the reference body: its change is the solvent taken up."""
         return float(self.masses @ self.swelling_ratio(vec))
 
+    def width_stretch(self, x: np.ndarray, z: np.ndarray) -> np.ndarray | None:
+        """F33 = 1 + e + k (z - z_c) at reference heights ``z`` [mm] of a free-width section
+        (Discretization.width = "free"; z_c its mid-height, as forms.py), None otherwise."""
+        if self.range_width is None:
+            return None
+        e, k = x[self.range_width.start], x[self.range_width.start + 1]
+        zs = self.vertex_points()[:, 1]
+        return 1.0 + e + k * (np.asarray(z, float) - 0.5 * (zs.min() + zs.max()))
+
     def vertex_points(self) -> np.ndarray:
         return np.array([v.point for v in self.mesh.vertices])
 
