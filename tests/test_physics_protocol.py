@@ -35,3 +35,38 @@ def test_deswell_returns_to_dry_value_smoothly():
     assert abs(left - right) <= 1e-3 * abs(left) + 1e-9
     vals = np.array([bp(t) for t in np.linspace(300, 600, 2000)])
     assert np.all(np.diff(vals) <= 1e-12)  # monotone drying after swelling
+
+
+def test_stage_time_scale_width_and_three_stages():
+    """Per-stage t_d, an explicit switch_width and a third stage (reference: Eq. 6 per stage).
+    Long after a switch (t - t_s >> width) the elapsed time softplus is t - t_s: the value is
+    Eq. 6 of that stage from the previous stage's law at t_s (1e-12 relative); long before, the
+    previous stage's own; at the switch the elapsed time is ln 2 x width, so the value has moved
+    1 - exp(-ln 2 width / t_d) of the swing already (8.3 % at the default width t_d / 8: the
+    smoothing starts early); a vanishing width gives the abrupt law."""
+    mat = PRESETS["pdms"]
+    width = 2.0
+    prot = Protocol((Stage("swell", 300.0), Stage("deswell", 300.0, t_d=40.0), Stage("swell", 300.0, t_d=10.0)),
+                    switch_width=width)
+    bp = boundary_potential(mat, prot)
+    dry, mu0 = as_made_potential(mat), as_made_potential(mat)
+    m300 = mu0 * math.exp(-300.0 / mat.t_d)                     # stage 1: Eq. 6 exactly
+    # 20 widths before the switch: stage 1's Eq. 6 (the smoothing has moved it by ~e^-20 of the swing)
+    assert bp(300.0 - 20 * width) == pytest.approx(mu0 * math.exp(-(300.0 - 20 * width) / mat.t_d),
+                                                    abs=1e-8 * abs(dry))
+    lag = width * math.log(2.0)   # the softplus at the switch: width ln(1 + e^0)
+
+    def stage2(t):   # for t - 300 >> width: elapsed = t - 300 (+ O(width e^{-(t-300)/width}))
+        return dry + (m300 - dry) * math.exp(-(t - 300.0) / 40.0)
+
+    assert bp(400.0) == pytest.approx(stage2(400.0), rel=1e-12)
+    at_switch = dry + (m300 - dry) * math.exp(-lag / 40.0)      # elapsed = width ln 2 at t = t_s
+    assert bp(300.0) == pytest.approx(at_switch, rel=1e-12)
+    assert bp(600.0 - 20 * width) == pytest.approx(stage2(600.0 - 20 * width), rel=1e-9)
+    # stage 3 starts from stage 2's law at its switch (ln 2 x width / t_d = 13.9 % of it gone by t_s)
+    assert bp(600.0) == pytest.approx(stage2(600.0) * math.exp(-lag / 10.0), rel=1e-9)
+    assert bp(700.0) == pytest.approx(stage2(600.0) * math.exp(-100.0 / 10.0), rel=1e-9)   # relaxes to 0
+    assert bp(900.0) == pytest.approx(0.0, abs=1e-9 * abs(dry))
+    # the abrupt law is the limit of a vanishing width
+    sharp = boundary_potential(mat, Protocol(prot.stages, switch_width=1e-9))
+    assert sharp(300.0 + 5.0) == pytest.approx(stage2(305.0), rel=1e-9)
