@@ -117,3 +117,32 @@ def test_free_energy_matches_numpy_and_generic_backend():
     psi0 = free_energy(mat, 3.0, 1.0, 1.0)
     expected = mat.rt_over_omega * (1 - mat.phi0) * (np.log(1 - mat.phi0) + mat.chi * mat.phi0)
     assert psi0 == pytest.approx(expected, rel=1e-14)
+    # the NGSolve backend (log = ngs.log, the forms' way) at a deformed, swollen state equals numpy's
+    import ngsolve as ngs
+    from netgen.geom2d import unit_square
+
+    mesh = ngs.Mesh(unit_square.GenerateMesh(maxh=1.0))
+    I1, J, js = 3.7, 1.9, 2.1
+    cf = free_energy(mat, ngs.CoefficientFunction(I1), ngs.CoefficientFunction(J), ngs.CoefficientFunction(js),
+                     log=ngs.log)
+    assert cf(mesh(0.3, 0.3)) == pytest.approx(free_energy(mat, I1, J, js), rel=1e-14)
+
+
+def test_free_swelling_drier_than_as_made_and_out_of_reach():
+    """Below the as-made potential the gel deswells (J < 1, phi > phi0); the state satisfies its
+    definition, T = 0 and mu~(lambda^3, J^s) = mu (1e-9); a potential above the pure solvent's
+    reach (mu~ > 0: Flory-Huggins' part is negative) or one drier than phi -> 1 allows is one
+    ValueError naming the potential."""
+    from groovemorph.physics.gel import cauchy_stress, chemical_potential
+
+    mat = PRESETS["pdms"]
+    mu = 1.5 * as_made_potential(mat)
+    eq = free_swelling(mat, mu)
+    assert eq.volume_ratio < 1.0 and eq.polymer_fraction > mat.phi0
+    F = eq.stretch * np.eye(3)
+    assert np.abs(cauchy_stress(mat, F, eq.swelling_ratio)).max() < 1e-9 * mat.shear_modulus
+    assert chemical_potential(mat, eq.volume_ratio, eq.swelling_ratio) == pytest.approx(mu, rel=1e-9)
+    with pytest.raises(ValueError, match="no free-swelling equilibrium for mu = 5.0 MPa"):
+        free_swelling(mat, 5.0)
+    with pytest.raises(ValueError, match="drier than phi -> 1"):
+        free_swelling(mat, -1e6)
