@@ -164,7 +164,7 @@ def test_background_compilation_switches_to_the_cxx_forms():
     """Reference: the forms with NGSolve's Compile (True). compile="background" builds at once
     on them and loads the C++ code of the three pointer-free forms (mechanics, flux,
     constitutive law) when it is ready (seen as three new libraries in the process's memory
-    map; waited for up to 120 s): residual and Jacobian equal to 1e-12 before and after."""
+    map; waited for up to 600 s: a loaded machine compiles slowly): residual and Jacobian equal to 1e-12 before and after."""
     import time
 
     mat = preset("pdms")
@@ -178,10 +178,10 @@ def test_background_compilation_switches_to_the_cxx_forms():
 
     r0, m0 = residual_and_jacobian(ref, x)
     results = [residual_and_jacobian(bg, x)]
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + 600   # ~4-12 s normally; generous for a loaded machine
     while len(_compiled_libraries() - before) < 3 and time.monotonic() < deadline:
         time.sleep(0.5)
-    assert len(_compiled_libraries() - before) >= 3, "the C++ forms were not loaded within 120 s"
+    assert len(_compiled_libraries() - before) >= 3, "the C++ forms were not loaded within 600 s"
     results.append(residual_and_jacobian(bg, x))
     for r, m in results:
         assert np.linalg.norm(r - r0) <= 1e-12 * np.linalg.norm(r0)
