@@ -93,8 +93,9 @@ def report(result, as_json=False) -> int:
             f"status            {s['status']}" + (f": {s['error']}" if s["error"] else ""),
             f"mesh              {s['dim']}D, {s['elements']} elements, {s['dofs']} dofs",
             f"time              {s['reached_time_s']:.1f} of {s['end_time_s']:.1f} s in {s['steps']} steps, "
-            f"{s['newton_iterations']} Newton iterations ({s['rejected_steps']} rejected, {s['factorizations']} "
-            f"factorizations, {s.get('chord_iterations', 0)} chord steps), wall {s['wall_time_s']:.1f} s "
+            f"{s['newton_iterations']} Newton iterations ({s['rejected_steps']} rejected, {s.get('chord_iterations', 0)} "
+            f"chord steps; {s['factorizations']} factorizations by this process: a resumed run counts its own), "
+            f"wall {s['wall_time_s']:.1f} s "
             f"({s['solver']['linear_solver_used']}, {s['solver']['discretization']['threads']} thread(s))",
             f"peak curvature    {_k(s['peak_curvature_per_mm'])} at t = {_t(s['time_of_peak_s'])} "
             f"(circle fit {_k(s['peak_curvature_fit_per_mm'])})",
