@@ -87,9 +87,10 @@ def test_coarse_groove_zone_is_warned_about(tmp_path, capsys):
     design = load(example_path("movie_s2_strip"))
     assert coarse_grooves_warning(design) is None          # the automatic size never warns
     assert coarse_grooves_warning(design, 0.5) is None
-    assert "fewer than 2 elements" in coarse_grooves_warning(design, 0.75)
+    assert "fewer than 2 elements" in coarse_grooves_warning(design, 0.75, size=2.0)
+    assert coarse_grooves_warning(design, 0.75, size=0.4) is None    # mesh_3d meshes the grooves at min(0.75, 0.4)
     ds = dataclasses.replace(design, mesh=dataclasses.replace(design.mesh, groove_size=0.75))
-    assert "groove size 0.75 mm" in coarse_grooves_warning(ds)
+    assert "groove size 0.75 mm" in coarse_grooves_warning(ds, size=1.0)
     assert main(["mesh", "movie_s2_strip", "--dim", "3", "--size", "2mm", "--groove-size", "0.75mm",
                  "--out", str(tmp_path / "m")]) == 0
     assert "fewer than 2 elements" in capsys.readouterr().err

@@ -192,3 +192,14 @@ def test_free_width_section_is_extruded_by_its_stretch(tmp_path):
     assert res.volume_ratio == pytest.approx(lam ** 3, rel=1e-9)
     assert res.saving["aabb"] == pytest.approx(1 - lam ** -3, rel=1e-9)
     assert res.saving_equal_volume["aabb"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_free_width_folder_without_the_stretch_is_refused(tmp_path):
+    """A free-width run's frames made before 0.8.1 lack width_stretch: packing them as plane
+    strain would be wrong by the width stretch, so it is one line saying so."""
+    out = tmp_path / "res"
+    _write_results(out)
+    s = json.loads((out / "summary.json").read_text())
+    (out / "summary.json").write_text(json.dumps({**s, "solver": {"discretization": {"width": "free"}}}))
+    with pytest.raises(GroovemorphError, match="made before groovemorph 0.8.1"):
+        pack_results(out)

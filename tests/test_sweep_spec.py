@@ -131,6 +131,8 @@ def test_sweeps_of_more_than_max_cases_are_refused_at_once():
     base = {"base": "builtin:pasta_strip", "run": {"dim": 2}}
     cases = [({"vary": {"grooves.0.width": {"start": "1 mm", "stop": "2 mm", "step": "1 nm"}}}, "1,000,001 cases"),
              ({"vary": {"grooves.0.width": {"start": "1 mm", "stop": "2 mm", "num": 10 ** 9}}}, "1,000,000,000 cases"),
+             ({"vary": {"grooves.0.width": {"start": "1 mm", "stop": "2 mm", "step": "1e-320 mm"}}},
+              "1,000,000,000,000,000 cases"),   # an infinite ratio: no OverflowError
              ({"vary": {"sheet.thickness": {"min": "1.5 mm", "max": "2.5 mm"}}, "sample": {"n": 10 ** 6, "seed": 1}},
               "1,000,000 cases"),
              ({"vary": {"grooves.0.width": {"start": "1 mm", "stop": "2 mm", "num": 101},

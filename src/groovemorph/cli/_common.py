@@ -164,3 +164,18 @@ def run_kind(args, dest: str, kinds: dict) -> int:
 
 def print_json(obj) -> None:
     print(json.dumps(obj, indent=2, default=str))
+
+
+#: `mesh` and `simulate` refuse --groove-size in 2D with this
+GROOVE_SIZE_2D = "--groove-size is for --dim 3 (in 2D, --min-size grades toward every exposed face)"
+
+
+def warn_coarse_grooves(design, groove_size=None, size=None) -> None:
+    """On stderr, :func:`groovemorph.mesh.mesh3d.coarse_grooves_warning` if it has one (3D)."""
+    import sys
+
+    from ..mesh.mesh3d import coarse_grooves_warning
+
+    warning = coarse_grooves_warning(design, groove_size, size)
+    if warning:
+        print(warning, file=sys.stderr)

@@ -224,10 +224,11 @@ def _write(args, out, design, report) -> int:
              if "angle_period_deg" in d else "")
           + f", swell {d['time_s']:.4g} s" + (" (predicted peak)" if d.get("at_peak") else ""))
     if "kappa_b_law_per_mm" in d:
-        eq1 = report["target"].get("kappa_b_per_mm")
-        corrected = eq1 is not None and abs(it.get("kappa_scale", 1.0) - 1.0) > 1e-12
+        asked = report["target"].get("kappa_b_per_mm")
+        corrected = asked is not None and abs(it.get("kappa_scale", 1.0) - 1.0) > 1e-12
+        whose = "Eq. 1's" if report["kind"] == "helix" else "the target's"
         print(f"  strip law kappa_b = {d['kappa_b_law_per_mm']:.4g} 1/mm (target {d['kappa_b_target_per_mm']:.4g} 1/mm"
-              + (f"; Eq. 1's {eq1:.4g} 1/mm corrected by the runs" if corrected else "") + ")")
+              + (f"; {whose} {asked:.4g} 1/mm corrected by the runs" if corrected else "") + ")")
     for k, i in enumerate(report["iterations"]):
         if i.get("clamped"):
             print(f"  run {k} clamped: {i['clamped']}")

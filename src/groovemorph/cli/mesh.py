@@ -41,7 +41,7 @@ def run(args) -> int:
     from ..mesh import dof_count, has_section, mesh_2d, mesh_3d, mesh_summary, write_vtu
     from ..units import parse
     from ..viz.design_plot import plot_design
-    from ._common import load_design, mesh_length as _length
+    from ._common import GROOVE_SIZE_2D, load_design, mesh_length as _length, warn_coarse_grooves
 
     size = _length(args.size, "--size")
     min_size = _length(args.min_size, "--min-size")
@@ -50,7 +50,7 @@ def run(args) -> int:
     design = load_design(args.design)
     dim = args.dim or (2 if has_section(design) else 3)
     if dim == 2 and groove_size is not None:
-        raise MeshError("--groove-size is for --dim 3 (in 2D, --min-size grades toward every exposed face)")
+        raise MeshError(GROOVE_SIZE_2D)
     if args.order < 1 or (dim == 2 and args.order != 1):
         raise MeshError(f"--order {args.order}: the geometric order of a 3D mesh, 1 or more (2D sections "
                         "are straight-sided: 1)")
@@ -62,11 +62,7 @@ def run(args) -> int:
                        min_size=min_size, growth=growth)
     seconds = time.perf_counter() - t0
     if dim == 3:
-        from ..mesh.mesh3d import coarse_grooves_warning
-
-        warning = coarse_grooves_warning(design, groove_size)
-        if warning:
-            print(warning, file=sys.stderr)
+        warn_coarse_grooves(design, groove_size, size)
     out = Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)

@@ -42,11 +42,9 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
                                                                 assembly=assembly))
     dim = settings.dim
     if dim == 3:
-        from ..mesh.mesh3d import coarse_grooves_warning
+        from ._common import warn_coarse_grooves
 
-        warning = coarse_grooves_warning(design)
-        if warning:
-            print(warning, file=sys.stderr)
+        warn_coarse_grooves(design, size=settings.size)
     result = simulate(design, settings, out=out, resume=resume, quiet=quiet)
     starts = boundary_potential(design.material, design.protocol).stage_starts()[1:]
     plot_curvature(result.times, result.curvature, result.curvature_fit, path=f"{out}/curvature.png",
@@ -80,7 +78,7 @@ def _most_negative(s) -> str:
         return "never negative (the bending did not reverse)"
     from ..analysis.results import REVERSAL_FRACTION, bending_reversed
 
-    note = "" if bending_reversed(s) else f" (within {REVERSAL_FRACTION:.0%} of the peak: noise, not a reversal)"
+    note = "" if bending_reversed(s) else f" (smaller than {REVERSAL_FRACTION:.0%} of the peak: noise, not a reversal)"
     return f"{_k(k)} at t = {_t(s['time_of_min_s'])}{note}"
 
 

@@ -69,9 +69,10 @@ def _with_groove_size(design, size: float, dim: int):
     import dataclasses
 
     from ..errors import MeshError
+    from ._common import GROOVE_SIZE_2D
 
     if dim != 3:
-        raise MeshError("--groove-size is for --dim 3 (in 2D, --min-size grades toward every exposed face)")
+        raise MeshError(GROOVE_SIZE_2D)
     return dataclasses.replace(design, mesh=dataclasses.replace(design.mesh, groove_size=size))
 
 

@@ -223,8 +223,10 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
     Flat shape: the reference (as-made) points of the first VTU frame. Morphed shape: the
     deformed points (points + displacement) of ``frame``: "last" (default), "first",
     "peak" (the frame nearest summary.json's time_of_peak_s) or an integer index.
-    A 2D plane-strain section is extruded by the sheet ``width`` [mm] (default: from
-    design.toml / summary.json; the out-of-plane stretch of plane strain is 1). Half or
+    A 2D section is extruded by the sheet ``width`` [mm] (default: from design.toml /
+    summary.json) times its width stretch: 1 in plane strain, the frames' ``width_stretch``
+    F33 for a free-width section (refused for free-width folders made before 0.8.1, whose
+    frames lack it). Half or
     quarter models (design symmetry x/y) are mirrored about x = L/2, y = W/2 first.
     """
     results_dir = os.fspath(results_dir)
@@ -251,6 +253,9 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
             raise GroovemorphError(f"{results_dir}: a 2D section needs the sheet width to extrude "
                                    "(none in design.toml/summary.json; pass it)")
         stretch = chosen.point_data.get("width_stretch")   # a free-width section (else plane strain: 1)
+        if stretch is None and ((summary.get("solver") or {}).get("discretization") or {}).get("width") == "free":
+            raise GroovemorphError(f"{results_dir}: a free-width section made before groovemorph 0.8.1, whose frames "
+                                   "do not record the width stretch F33: rerun it to pack it")
         flat, morphed = _extrude(flat, width), _extrude(morphed, width * (1.0 if stretch is None else np.asarray(stretch)))
     mirror_y = sym_y and dim == 3          # a 2D section has no y
     for on, axis, size in ((sym_x, 0, length), (mirror_y, 1, sheet_width)):

@@ -3,7 +3,8 @@
 Observers are called as ``observer(t, state)`` by whoever iterates the time-stepping
 generator; they never drive the solver. Points are the reference (as-made) coordinates in
 mm, always with 3 components (2D section: (x, z, 0)); point data: displacement (mm),
-chemical_potential ((mu - mu0)/Omega, MPa), polymer_fraction, swelling_ratio.
+chemical_potential ((mu - mu0)/Omega, MPa), polymer_fraction, swelling_ratio, and for a
+free-width 2D section (since 0.8.1) width_stretch, F33 = 1 + e + k (z - z_c).
 
 Since 0.4 the cells are quadratic (``triangle6`` / ``tetra10``) on simplex meshes (other
 meshes keep linear cells at the vertices): the points are the vertices (numbered as the

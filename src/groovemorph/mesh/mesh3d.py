@@ -47,16 +47,20 @@ def default_groove_size(design: Design, size: float) -> float:
     return min([size / 1.5] + [f / 2 for f in feats])
 
 
-def coarse_grooves_warning(design: Design, groove_size: float | None = None) -> str | None:
-    """A warning when the grooves' element size (``groove_size``, else the design's [mesh]
-    groove_size; the automatic one never is) exceeds half the smallest groove width or depth:
-    fewer than two elements across it, where the 3D bending comes out far too small (the Movie
-    S2 strip at 0.75 mm: 0.0007 /mm at 30 s against 0.019 on the default mesh, 2026-12-25)."""
-    size = groove_size if groove_size is not None else design.mesh.groove_size
+def coarse_grooves_warning(design: Design, groove_size: float | None = None, size: float | None = None) -> str | None:
+    """A warning when the grooves' elements -- min(``groove_size``, else the design's [mesh]
+    groove_size, and the bulk ``size``, else :func:`default_size_3d`), as mesh_3d makes them; the
+    automatic groove size never warns -- exceed half the smallest groove width or depth: fewer
+    than two elements across it, where the 3D bending comes out far too small (the Movie S2
+    strip at 0.75 mm: 0.0007 /mm at 30 s against 0.019 on the default mesh, 2026-12-25)."""
+    given = groove_size if groove_size is not None else design.mesh.groove_size
     feats = [min(g.width, g.depth) for g in design.grooves]
-    if size is None or not feats or size <= min(feats) / 2 * (1 + 1e-9):
+    if given is None or not feats:
         return None
-    return (f"warning: groove size {size:g} mm leaves fewer than 2 elements across the grooves' smallest width or "
+    zone = min(given, size if size is not None else default_size_3d(design))
+    if zone <= min(feats) / 2 * (1 + 1e-9):
+        return None
+    return (f"warning: groove size {zone:g} mm leaves fewer than 2 elements across the grooves' smallest width or "
             f"depth ({min(feats):g} mm): the 3D bending can come out far too small (at most {min(feats) / 2:g} mm; "
             "the default is chosen so)")
 

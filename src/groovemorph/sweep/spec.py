@@ -311,7 +311,8 @@ def _range(key, spec):
         _, step = _bound(key, spec, "step", kind)
         if step == 0 or (stop - start) * step < 0:
             raise SweepError(f"[vary] {key}.step: {spec['step']!r} does not lead from start to stop")
-        n = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
+        ratio = (stop - start) / step * (1 + 1e-12) + 1e-9
+        n = int(math.floor(ratio)) + 1 if math.isfinite(ratio) and ratio < 1e15 else 10 ** 15
         _check_count(f"[vary] {key}.step: {spec['step']!r} from start to stop", n)
         xs = [start + i * step for i in range(n)]
         if abs(xs[-1] - stop) <= 1e-9 * max(abs(step), abs(stop)):
