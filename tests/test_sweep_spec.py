@@ -143,3 +143,21 @@ def test_sweeps_of_more_than_max_cases_are_refused_at_once():
     spec = sweep_from_dict({**base, "vary": {"grooves.0.width": {"start": "1 mm", "stop": "2 mm", "num": 100},
                                              "grooves.0.gap": {"start": "1 mm", "stop": "2 mm", "num": 100}}})
     assert [len(a.values) for a in spec.axes] == [100, 100]   # MAX_CASES itself is allowed
+
+
+def test_every_problem_of_a_sweep_file_is_listed_at_once():
+    """As `check` lists a design's problems: an unknown top-level key, a misspelt range key, a
+    value without its unit, a bad [sample] n and an unknown [map] measure in one file give five
+    lines, each naming its key (it used to stop at the first)."""
+    data = {"base": "builtin:pasta_strip", "colour": "red",
+            "vary": {"grooves.0.width": {"start": "1 mm", "stop": "2 mm", "nmu": 3},
+                     "grooves.0.gap": ["1.5", "2 mm"],
+                     "sheet.thickness": {"min": "1.5 mm", "max": "2.5 mm"}},
+            "sample": {"n": 0, "seed": 1}, "run": {"dim": 2}, "map": {"measure": "peak_curvature"}}
+    with pytest.raises(SweepError) as info:
+        sweep_from_dict(data)
+    probs = info.value.problems
+    assert len(probs) == 5, probs
+    for key in ("sweep.colour", "grooves.0.width.nmu", "grooves.0.gap", "[sample] n", "[map] measure"):
+        assert any(key in p for p in probs), (key, probs)
+    assert str(info.value).startswith("5 problems:\n  - ")

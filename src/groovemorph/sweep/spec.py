@@ -41,7 +41,18 @@ MAX_CASES = 10_000
 
 
 class SweepError(GroovemorphError):
-    """A sweep file that cannot be used (one line naming the key)."""
+    """A sweep file that cannot be used: one line per problem, each naming its key
+    (``problems``: every problem :func:`sweep_from_dict` found, as ``groovemorph check`` lists
+    a design's)."""
+
+    def __init__(self, problems):
+        self.problems = [problems] if isinstance(problems, str) else list(problems)
+        super().__init__("; ".join(self.problems))
+
+    def __str__(self):
+        if len(self.problems) == 1:
+            return self.problems[0]
+        return f"{len(self.problems)} problems:\n" + "\n".join(f"  - {p}" for p in self.problems)
 
 
 @dataclass(frozen=True)
@@ -136,26 +147,42 @@ def sweep_from_dict(data: dict, base_dir=None) -> SweepSpec:
     from ..design import load, to_dict
     from ..design.reader import suggest
 
-    for key in data:
-        if key not in TOP_KEYS:
-            raise SweepError(f"sweep.{key}: unknown key{suggest(key, TOP_KEYS)}")
+    problems = [f"sweep.{key}: unknown key{suggest(key, TOP_KEYS)}" for key in data if key not in TOP_KEYS]
+
+    def attempt(read, *args):
+        """read(*args), or None with its problems collected: every section is checked."""
+        try:
+            return read(*args)
+        except SweepError as exc:
+            problems.extend(exc.problems)
+        except GroovemorphError as exc:   # a unit or a design value of a [vary] entry
+            problems.append(str(exc))
+        return None
+
     base_source = data.get("base")
     if not isinstance(base_source, str):
-        raise SweepError('sweep: missing base = "DESIGN.toml" (or "builtin:NAME")')
+        raise SweepError([*problems, 'sweep: missing base = "DESIGN.toml" (or "builtin:NAME")'])
     base_path = _base_path(base_source, base_dir)
     base = to_dict(load(base_path))
-    vary = _table(data, "vary")
-    if not vary:
-        raise SweepError('sweep: [vary] names no parameter (e.g. "grooves.0.width" = ["1 mm", "1.5 mm"])')
+    vary = attempt(_table, data, "vary")
+    if vary == {}:
+        problems.append('sweep: [vary] names no parameter (e.g. "grooves.0.width" = ["1 mm", "1.5 mm"])')
     axes, intervals = [], []
-    for key, spec in vary.items():
-        (intervals if isinstance(spec, dict) and ("min" in spec or "max" in spec) else axes).append(
-            _parameter(key, spec, base))
-    sample = _sample(_table(data, "sample"), bool(intervals))
-    _check_count("sweep: the product of the [vary] entries" + (" times [sample] n" if sample else ""),
-                 math.prod(len(a.values) for a in axes) * (sample.n if sample else 1))
-    run = _run(_table(data, "run"))
-    mp = _map(_table(data, "map"), [p.key for p in (*axes, *intervals)])
+    sampled = False
+    for key, spec in (vary or {}).items():
+        is_interval = isinstance(spec, dict) and ("min" in spec or "max" in spec)
+        sampled = sampled or is_interval
+        parameter = attempt(_parameter, key, spec, base)
+        if parameter is not None:
+            (intervals if is_interval else axes).append(parameter)
+    sample = attempt(_sample, attempt(_table, data, "sample") or {}, sampled)
+    run = attempt(_run, attempt(_table, data, "run") or {})
+    mp = attempt(_map, attempt(_table, data, "map") or {}, list(vary or {}))   # the keys as written
+    if not problems:
+        attempt(_check_count, "sweep: the product of the [vary] entries" + (" times [sample] n" if sample else ""),
+                math.prod(len(a.values) for a in axes) * (sample.n if sample else 1))
+    if problems:
+        raise SweepError(problems)
     spec = SweepSpec(name=str(data.get("name", "sweep")), base=base, base_dir=base_path.parent,
                      base_source=base_source, axes=tuple(axes), intervals=tuple(intervals),
                      sample=sample, run=run, map=mp)
