@@ -217,3 +217,14 @@ def test_3d_snapshots(strip3d, tmp_path):
     cut = sum(np.all(np.abs(pts[faces][:, :, axis] - pts[:, axis].max()) < 1e-9, axis=1) for axis in (0, 1))
     drawn = [a for a in fig.axes if a.name == "3d"][0].collections[0]
     assert cut.sum() > 0 and len(drawn.get_facecolors()) == 4 * (len(faces) - int(cut.sum()))
+
+
+def test_3d_snapshots_side_by_side(strip3d):
+    """Two chosen frames make two 3D panels side by side, not overlapping (a loop variable once
+    reused the panel count, so the second panel took the middle third of a two-panel figure)."""
+    from groovemorph.viz.snapshots import snapshot_sheet
+
+    d, _, _ = strip3d
+    fig = snapshot_sheet(d, times=[0.0, 100.0])
+    a, b = [ax.get_position() for ax in fig.axes if ax.name == "3d"]
+    assert a.x1 <= b.x0 + 1e-9

@@ -145,6 +145,7 @@ def snapshot_3d(out, chosen, picks, path=None, field="polymer_fraction", symmetr
     camera (elevation 25 deg, azimuth -60 deg), equal axes in mm; half and quarter models
     mirrored about their symmetry planes (the reference maximum x / y)."""
     from matplotlib import cm, colors
+    from matplotlib.ticker import MaxNLocator
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     symmetry = symmetry or {}
@@ -190,10 +191,8 @@ def snapshot_3d(out, chosen, picks, path=None, field="polymer_fraction", symmetr
         ax.set_zlim(lo[2], hi[2])
         ax.set_box_aspect(np.maximum(hi - lo, 1e-3 * (hi - lo).max()))
         ax.view_init(elev=25, azim=-60)
-        from matplotlib.ticker import MaxNLocator
-
-        for axis, n in ((ax.xaxis, 6), (ax.yaxis, 3), (ax.zaxis, 3)):   # the thin axes: few ticks, no overlap
-            axis.set_major_locator(MaxNLocator(n))
+        for axis, ticks in ((ax.xaxis, 6), (ax.yaxis, 3), (ax.zaxis, 3)):   # the thin axes: few ticks, no overlap
+            axis.set_major_locator(MaxNLocator(ticks))
         ax.set_xlabel("x [mm]", fontsize=6, labelpad=2)
         ax.set_ylabel("y [mm]", fontsize=6, labelpad=2)
         ax.set_zlabel("z [mm]", fontsize=6, labelpad=2)
