@@ -9,8 +9,9 @@ class UnitError(GroovemorphError):
     """A quantity without a unit, with an unknown unit, or of the wrong dimension."""
 
 
-class DesignError(GroovemorphError):
-    """A design that cannot be built. ``problems`` lists every problem found, not just the first."""
+class ProblemsError(GroovemorphError):
+    """An input with every problem found listed (``problems``), not just the first: one line
+    for one problem, a count and an indented line each for several."""
 
     def __init__(self, problems):
         if isinstance(problems, str):
@@ -22,6 +23,10 @@ class DesignError(GroovemorphError):
         if len(self.problems) == 1:
             return self.problems[0]
         return f"{len(self.problems)} problems:\n" + "\n".join(f"  - {p}" for p in self.problems)
+
+
+class DesignError(ProblemsError):
+    """A design that cannot be built (every problem found: ``problems``)."""
 
 
 class MaterialError(GroovemorphError):

@@ -26,7 +26,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import GroovemorphError
+from ..errors import GroovemorphError, ProblemsError
 from ..units import INTERNAL, parse
 
 BUILTIN = "builtin:"
@@ -40,19 +40,10 @@ _KINDS = tuple(k for k in INTERNAL if k != "dimensionless")
 MAX_CASES = 10_000
 
 
-class SweepError(GroovemorphError):
+class SweepError(ProblemsError):
     """A sweep file that cannot be used: one line per problem, each naming its key
     (``problems``: every problem :func:`sweep_from_dict` found, as ``groovemorph check`` lists
     a design's)."""
-
-    def __init__(self, problems):
-        self.problems = [problems] if isinstance(problems, str) else list(problems)
-        super().__init__("; ".join(self.problems))
-
-    def __str__(self):
-        if len(self.problems) == 1:
-            return self.problems[0]
-        return f"{len(self.problems)} problems:\n" + "\n".join(f"  - {p}" for p in self.problems)
 
 
 @dataclass(frozen=True)
@@ -153,7 +144,7 @@ def sweep_from_dict(data: dict, base_dir=None) -> SweepSpec:
         """read(*args), or None with its problems collected: every section is checked."""
         try:
             return read(*args)
-        except SweepError as exc:
+        except ProblemsError as exc:
             problems.extend(exc.problems)
         except GroovemorphError as exc:   # a unit or a design value of a [vary] entry
             problems.append(str(exc))
