@@ -50,7 +50,7 @@ def point_fields(problem, x, midpoints=None) -> dict:
     if getattr(problem, "range_width", None) is not None:   # a free-width section: its stretch F33
         z = problem.vertex_points()[:, 1]
         if midpoints is not None and midpoints.count:
-            z = np.concatenate([z, 0.5 * (z[midpoints.edges[:, 0]] + z[midpoints.edges[:, 1]])])
+            z = np.concatenate([z, midpoints.points[:, 1]])   # the reference edge midpoints
         fields["width_stretch"] = problem.width_stretch(x, z)
     return fields
 

@@ -80,6 +80,13 @@ def swelling_ratio(material: Material, w):
     return material.phi0 + ngs.exp(w)
 
 
+def section_mid_height(mesh) -> float:
+    """z_c [mm] of a 2D section (x, z): halfway between its lowest and highest vertex, the
+    height about which a free width bends (F33 = 1 + e + k (z - z_c))."""
+    zs = [vx.point[1] for vx in mesh.vertices]
+    return 0.5 * (min(zs) + max(zs))
+
+
 def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compile_cf: bool = False,
               axisymmetric: bool = False, lumped_coupling: bool = True, mixed: bool = False,
               damping=None, closed_form: bool = True, quadrature_degree: int | None = None,
@@ -120,8 +127,7 @@ def gel_forms(X, material: Material, gf_old, dt: ngs.Parameter, dim: int, compil
         (u, mu, w, p), (v, q, r, s) = X.TnT()
     elif free_width:
         (u, mu, w, e, k), (v, q, r, de, dk) = X.TnT()
-        zs = [pt[1] for pt in (vx.point for vx in mesh.vertices)]
-        across = ngs.y - 0.5 * (min(zs) + max(zs))        # z - z_c (the section is (x, z) = (x, y))
+        across = ngs.y - section_mid_height(mesh)        # z - z_c (the section is (x, z) = (x, y))
         width_stretch = 1.0 + e + k * across
     else:
         (u, mu, w), (v, q, r) = X.TnT()

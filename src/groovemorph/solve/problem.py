@@ -636,8 +636,14 @@ class GelProblem:
         if self.range_width is None:
             return None
         e, k = x[self.range_width.start], x[self.range_width.start + 1]
-        zs = self.vertex_points()[:, 1]
-        return 1.0 + e + k * (np.asarray(z, float) - 0.5 * (zs.min() + zs.max()))
+        return 1.0 + e + k * (np.asarray(z, float) - self._mid_height)
+
+    @functools.cached_property
+    def _mid_height(self) -> float:
+        """z_c of the section, as the forms take it (forms.section_mid_height)."""
+        from .forms import section_mid_height
+
+        return section_mid_height(self.mesh)
 
     def vertex_points(self) -> np.ndarray:
         return np.array([v.point for v in self.mesh.vertices])
