@@ -43,9 +43,13 @@ class EndTangentMeasure:
 
     curvature: float
     bending_angle: float
-    turning: float
     window_distance: float
     length: float
+
+    @property
+    def turning(self) -> float:
+        """The signed angle between the end tangents [rad]: ``bending_angle`` (its name before 0.8)."""
+        return self.bending_angle
 
     @property
     def mean_curvature(self) -> float:
@@ -180,7 +184,7 @@ def end_tangent_measure(points, side: int = +1, end_fraction: float = 0.05,
     p, s = _clean(points, plane)
     fine_length = float(s[-1])
     if len(p) < 3:
-        return EndTangentMeasure(0.0, 0.0, 0.0, 0.0, fine_length)
+        return EndTangentMeasure(0.0, 0.0, 0.0, fine_length)
     k0 = max(2, int(np.count_nonzero(s <= end_fraction * fine_length)))
     k1 = max(2, int(np.count_nonzero(s >= (1.0 - end_fraction) * fine_length)))
     ta, sa = _window_tangent(p[:k0], s[:k0])
@@ -189,14 +193,14 @@ def end_tangent_measure(points, side: int = +1, end_fraction: float = 0.05,
     scale = length / fine_length   # fine arc lengths locate; the smooth one measures
     dist = (sb - sa) * scale
     if dist <= 0.0 or length <= 0.0:
-        return EndTangentMeasure(0.0, 0.0, 0.0, 0.0, length)
+        return EndTangentMeasure(0.0, 0.0, 0.0, length)
     wrapped = math.atan2(ta[0] * tb[1] - ta[1] * tb[0], ta @ tb)
     coarse = float(np.interp(sb, smid, ang) - np.interp(sa, smid, ang)) if len(ang) > 1 else 0.0
     turning = wrapped + _TWO_PI * round((coarse - wrapped) / _TWO_PI)
     # the angle over the length with each line's tangent point at its nominal place, end_fraction / 2
     # from its end: turning / length up to how many points fall into the windows (on coarse or
     # uneven outlines that moves the tangent points by up to a point spacing), which this removes
-    return EndTangentMeasure(side * turning * (1.0 - end_fraction) / dist, side * turning, side * turning, dist, length)
+    return EndTangentMeasure(side * turning * (1.0 - end_fraction) / dist, side * turning, dist, length)
 
 
 def end_tangent_curvature(points, side: int = +1, end_fraction: float = 0.05, plane: str = "fit") -> float:

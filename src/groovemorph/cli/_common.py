@@ -10,10 +10,10 @@ def _argparse_type(read, name: str):
     """argparse type calling ``read(text)``: its GroovemorphError becomes an argument error;
     ``name`` is what argparse calls the type in its messages."""
     def convert(text):
-        from ..errors import GroovemorphError
         import argparse
-
         import re
+
+        from ..errors import GroovemorphError
 
         try:
             return read(text)
@@ -164,6 +164,14 @@ def run_kind(args, dest: str, kinds: dict) -> int:
 
 def print_json(obj) -> None:
     print(json.dumps(obj, indent=2, default=str))
+
+
+def design_dim(design, dim=None) -> int:
+    """``--dim`` as given, else what `mesh` and `simulate` take: 2 where the design has a 2D
+    section (a rectangle with grooves across it), else 3."""
+    from ..mesh import has_section
+
+    return dim or (2 if has_section(design) else 3)
 
 
 #: `mesh` and `simulate` refuse --groove-size in 2D with this

@@ -26,13 +26,9 @@ def add_args(parser):
 def _time(value):
     if value is None:
         return None
-    from ..errors import UnitError
     from ..units import parse
 
-    t = parse(value, "time", "--time")   # with its unit, as every other time option ("50" alone: an error)
-    if not math.isfinite(t):
-        raise UnitError(f"--time: {value!r} is not finite")
-    return t
+    return parse(value, "time", "--time")   # with its unit, finite, as every other time option ("50": an error)
 
 
 def _fmt(x, unit="", digits=4):

@@ -38,17 +38,17 @@ def add_args(parser):
 
 def run(args) -> int:
     from ..errors import DesignError, MeshError
-    from ..mesh import dof_count, has_section, mesh_2d, mesh_3d, mesh_summary, write_vtu
+    from ..mesh import dof_count, mesh_2d, mesh_3d, mesh_summary, write_vtu
     from ..units import parse
     from ..viz.design_plot import plot_design
-    from ._common import GROOVE_SIZE_2D, load_design, mesh_length as _length, warn_coarse_grooves
+    from ._common import GROOVE_SIZE_2D, design_dim, load_design, mesh_length as _length, warn_coarse_grooves
 
     size = _length(args.size, "--size")
     min_size = _length(args.min_size, "--min-size")
     groove_size = _length(args.groove_size, "--groove-size")
     growth = parse(args.growth, "dimensionless", "--growth")
     design = load_design(args.design)
-    dim = args.dim or (2 if has_section(design) else 3)
+    dim = design_dim(design, args.dim)
     if dim == 2 and groove_size is not None:
         raise MeshError(GROOVE_SIZE_2D)
     if args.order < 1 or (dim == 2 and args.order != 1):

@@ -42,14 +42,12 @@ def add_args(p):
 
 def run(args) -> int:
     from ..solve.stepping import StepSettings
-    from ._common import load_design, run_options
+    from ._common import design_dim, load_design, run_options
     from .run_design import report, run_design
-
-    from ..mesh import has_section
 
     design = load_design(args.design)
     settings = _settings_from(args) if args.settings_from else None
-    dim = args.dim or (2 if has_section(design) else 3)
+    dim = design_dim(design, args.dim)
     if args.dim is None and dim == 3 and settings is None:
         import sys
 
