@@ -30,7 +30,9 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
             raise GroovemorphError(f"--end {end:g} s is after the end of the design's protocol ({full:g} s); "
                                    "lengthen its [protocol] stages instead")
         design = shorten(design, end)
-    if resume and not (Path(out) / "checkpoint.npz").exists():
+    from ..io import checkpoint
+
+    if resume and not (Path(out) / checkpoint.FILE).exists():
         print(f"{out}: no checkpoint to resume from; starting the run afresh", file=sys.stderr)
     if settings is not None:
         settings = dataclasses.replace(settings, discretization=dataclasses.replace(settings.discretization, threads=threads))
