@@ -1,7 +1,6 @@
 """simulate's summary says the curvature never went negative instead of 'most negative 0.00000 /mm'."""
 from types import SimpleNamespace
 
-import pytest
 
 from groovemorph.cli.run_design import report
 

@@ -51,7 +51,7 @@ def test_pdms_strip_bends_transiently(pdms_swell):
     (reference: the paper's qualitative history; thresholds are 10 % of the peak)."""
     r = pdms_swell
     assert r.ok, r.summary["error"]
-    k, t = r.curvature, r.times
+    k = r.curvature
     i = int(np.argmax(k))
     assert k[0] == 0.0
     assert k[i] > 0.02  # bends toward the grooved face while swelling
@@ -423,8 +423,6 @@ def test_a_failure_at_a_rounded_corner_says_the_corner_folds(monkeypatch, tmp_pa
 def test_locate_dof_names_vertices_and_edge_midpoints():
     """Reference: the mesh's own vertex coordinates and the mean of an edge's two ends -- where a
     failed solve's message and the corner-fold hint place the largest increment."""
-    import ngsolve as ngs
-
     d = strip()
     p = GelProblem(build_mesh(d, COARSE), d.material)
     pts = p.vertex_points()

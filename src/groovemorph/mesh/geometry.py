@@ -129,9 +129,9 @@ def _section_points(gr: Groove, thickness: float, e: float):
     slope = (w2 - b2) / d if d > 0 else 0.0
     we = w2 + slope * e
     if gr.side == "top":
-        zf, zb, zo = thickness, thickness - d, thickness + e
+        zb, zo = thickness - d, thickness + e
     else:
-        zf, zb, zo = 0.0, d, -e
+        zb, zo = d, -e
     return [(-b2, zb), (b2, zb), (we, zo), (-we, zo)]
 
 

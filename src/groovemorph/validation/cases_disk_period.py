@@ -124,7 +124,7 @@ def run_fig4b(ctx) -> CaseResult:
         status, why = "differs", f"kappa_b falls with g ({got}) but A/(g+w) fits with R^2 = {fit['r2']:.3f} < {R2_MIN}"
     if len(gaps) < 3:
         why += "; two gaps only (--quick): R^2 is a weak test"
-    ours = (f"peak kappa_b " + ", ".join(f"g={g:g}: {k:.4f}" for g, k in zip(gaps, peaks)) +
+    ours = ("peak kappa_b " + ", ".join(f"g={g:g}: {k:.4f}" for g, k in zip(gaps, peaks)) +
             f" /mm; fit A = {fit['A']:.4f}, R^2 = {fit['r2']:.3f}"
             + (f" (with offset: R^2 = {fit['free']['r2']:.3f})" if "free" in fit else "")
             + "; A(t) at " + ", ".join(f"{t:.0f} s: {a:.4f}" for t, a in zip(series["time_s"], series["A"])))

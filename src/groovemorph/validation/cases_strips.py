@@ -341,7 +341,7 @@ def run_fig3b(ctx) -> CaseResult:
     if not ctx.quick:
         size, gs = FIG3B_3D_MESH
         named.append(("3D", strip_3d_run(ctx, shorten(_example("fig3_strip"), 150.0),
-                                         f"Fig. 3B PDMS strip (beta = 90 deg) 0-150 s, 3D", size, gs)))
+                                         "Fig. 3B PDMS strip (beta = 90 deg) 0-150 s, 3D", size, gs)))
     runs = [r for _, r in named]
     bad = _failed("fig3b-kappa56", runs)
     if bad:
