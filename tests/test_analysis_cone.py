@@ -98,3 +98,28 @@ def test_scattered_nodes_find_the_rims():
     m = frustum_measures(wrap_on_cone(ref, 0.25), s, t, THETA_A)
     assert m.height_centre == pytest.approx((m.s_outer - m.s_inner) * math.sin(0.25), rel=1e-9)
     assert m.cone.alpha == pytest.approx(0.25, rel=1e-9)
+
+
+def test_cut_sector_edges_by_their_own_radii():
+    # Fig. 4E's cut sector: 180 deg, inner radius 12 mm, the outer rim the circle through
+    # (0, 36), (24, 0), (-24, 0) (centre (0, 10), radius 26), so the edge lines span 12 mm and
+    # the centre line 24 mm. Reference: Eq. 6 on each line of an exact cone: alpha_centre =
+    # alpha_edge = alpha (rel 1e-9); dividing the edges' height by the centre's span read 14.9
+    # instead of 30 deg.
+    theta_a, alpha = math.pi, math.radians(30)
+    rows = []
+    for t in np.linspace(0, theta_a, 41):
+        psi = math.pi / 2 - theta_a / 2 + t
+        s_out = 10 * math.sin(psi) + math.sqrt(100 * math.sin(psi) ** 2 + 26 ** 2 - 100)
+        rows += [(s * math.cos(psi), s * math.sin(psi)) for s in np.linspace(12, s_out, 15)]
+    ref = np.array(rows)
+    s, t = sector_polar(ref, theta_a)
+    sp, tp = sector_polar(ref, THETA_A)   # wrap_on_cone's own convention (THETA_A) for the map
+    phi = (tp - THETA_A / 2) / math.cos(alpha)
+    p = np.column_stack([sp * math.cos(alpha) * np.sin(phi), sp * math.cos(alpha) * np.cos(phi),
+                         sp * math.sin(alpha)])
+    m = frustum_measures(p, s, t, theta_a)
+    assert (m.s_inner, m.s_outer) == pytest.approx((12.0, 36.0))
+    assert m.height_edge == pytest.approx(12 * math.sin(alpha), rel=1e-9)
+    assert m.alpha_centre == pytest.approx(alpha, rel=1e-9)
+    assert m.alpha_edge == pytest.approx(alpha, rel=1e-9)

@@ -48,8 +48,10 @@ class FrustumMeasures:
     """Heights of the deformed sector along ``direction`` (unit vector): outer rim minus
     inner rim at the centre line (theta = theta_a/2) and at the edges (theta = 0 and
     theta_a; ``height_edge`` is their mean), in mm; ``s_inner``/``s_outer`` are the
-    reference radii of the rims used on the centre line; ``alpha_centre``/``alpha_edge`` =
-    asin(h / (s_outer - s_inner)) (Eq. 6 solved for alpha); ``cone`` the fitted cone."""
+    reference radii of the rims used on the centre line; ``alpha_centre`` =
+    asin(h / (s_outer - s_inner)) (Eq. 6 solved for alpha), ``alpha_edge`` the mean of the
+    two edge lines' angles, each by its own rims' radii (since 0.8.2: a cut sector's edge
+    lines are shorter than its centre line); ``cone`` the fitted cone."""
 
     height_centre: float
     height_edge: float
@@ -170,6 +172,11 @@ def _rim_rise(p, s, theta, theta0, span, band, direction):
         width *= 2.0
 
 
+def _eq6_angle(height: float, span: float) -> float:
+    """Eq. 6, h = (s2 - s1) sin(alpha), solved for alpha [rad] (clipped at +-90 deg)."""
+    return math.asin(max(-1.0, min(1.0, height / span)))
+
+
 def frustum_measures(deformed, s, theta, angle: float, *, direction="axis", band: float = 0.02,
                      fit: bool = True) -> FrustumMeasures:
     """Fig. 4D measures of a deformed annulus sector.
@@ -196,10 +203,10 @@ def frustum_measures(deformed, s, theta, angle: float, *, direction="axis", band
     else:
         d = _orient(direction)
     hc, s_in, s_out = _rim_rise(p, s, theta, 0.5 * angle, angle, band, d)
-    h0 = _rim_rise(p, s, theta, 0.0, angle, band, d)[0]
-    ha = _rim_rise(p, s, theta, angle, angle, band, d)[0]
+    h0, s_in0, s_out0 = _rim_rise(p, s, theta, 0.0, angle, band, d)
+    ha, s_ina, s_outa = _rim_rise(p, s, theta, angle, angle, band, d)
     he = 0.5 * (h0 + ha)
-    span = s_out - s_in
-    ac = math.asin(max(-1.0, min(1.0, hc / span)))
-    ae = math.asin(max(-1.0, min(1.0, he / span)))
+    ac = _eq6_angle(hc, s_out - s_in)
+    # each edge line by its own radial span (a cut sector's edges are shorter than its centre line)
+    ae = 0.5 * (_eq6_angle(h0, s_out0 - s_in0) + _eq6_angle(ha, s_outa - s_ina))
     return FrustumMeasures(hc, he, h0, ha, ac, ae, s_in, s_out, tuple(float(t) for t in d), cone)

@@ -5,7 +5,8 @@
 Saving = 1 - V_flat / V_morphed for the axis-aligned box, the minimum oriented box and
 the convex hull (Applications: the paper reports 59-86 % for Fig. 6, up to 60 % for a helix);
 "at equal volume" takes the morphed shape's swelling J out, 1 - V_flat / (V_morphed / J): the
-two shapes with the same amount of material, the paper's flat vs 3D-shaped pasta, both dry.
+two shapes with the same amount of material (our reading of the paper's "volumetric calculations
+comparing flat shapes with morphed shapes", which it does not define; the plain saving is the other).
 """
 from __future__ import annotations
 

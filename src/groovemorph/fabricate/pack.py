@@ -16,8 +16,9 @@ packs tighter than the flat one.
 The morphed shape of a results folder is swollen (or shrunk): its material occupies J times
 the as-made volume, and a sheet that only swells, without morphing, already "saves"
 1 - 1/J. ``saving_equal_volume = 1 - V_flat / (V_morphed / J)`` compares the two shapes at
-the same amount of material -- the paper's comparison of flat pasta with a 3D-shaped pasta,
-both dry (Applications) -- where J is the material volume ratio of the two meshes
+the same amount of material -- our reading of the paper's comparison of flat with morphed
+shapes (Applications: "based on volumetric calculations comparing flat shapes with morphed
+shapes", without a definition; the plain ``saving`` is the other reading) -- where J is the material volume ratio of the two meshes
 (``volume_ratio``; a 2D plane-strain section's area ratio, its width unchanged; a free-width
 section's, since 0.8.1, with its width stretch F33 from the frames' ``width_stretch``, by which it is
 also extruded).

@@ -155,7 +155,7 @@ def run_fig4cd(ctx) -> CaseResult:
            f"quarter strips, bulk {FIG3B_3D_MESH[0]:g} / grooves {FIG3B_3D_MESH[1]:g} mm, the Fig. 3B row's mesh). "
            f"The sector runs on the coarse {SIZE_3D:g} / {GROOVE_SIZE_3D:g} mm mesh, ~40 % stiff on the Fig. 3B strip "
            "(docs/convergence.md, 'Session 18'); Eq. 6 takes the as-made radii, while the swelling sheet grows")
-    why += f"; sector reduced to {CONE_RADII[0]:g}-{CONE_RADII[1]:g} mm over {CONE_ANGLE_DEG:g} deg (paper: 12-36 mm, 180 deg)"
+    why += f"; sector reduced to {CONE_RADII[0]:g}-{CONE_RADII[1]:g} mm over {CONE_ANGLE_DEG:g} deg (ours: the paper gives only Fig. 4E's cut outline, the circle through (0, 36), (24, 0), (-24, 0); cone_sector.toml's 12-36 mm over 180 deg is our reading of it)"
     png = plots.points_vs_model(ctx.out, "fig4d_cone_heights.png",
                                 [("centre (3D)", t[keep], np.abs(hc[keep])), ("edge (3D)", t[keep], np.abs(he[keep]))],
                                 [("Eq. 6 with A(t) of Fig. 4B", t[keep], h6[keep])], ylabel="frustum height [mm]",

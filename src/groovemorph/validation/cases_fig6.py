@@ -81,7 +81,7 @@ SHAPES = {
 
 #: what we suspect when a reduced shape does not show the paper's geometry (not tested)
 SUSPECTS = {
-    "ring": "reduced to a 4 mm wide annulus on a 2 mm sheet -- the paper's is 10 mm wide -- it is no thin sheet, "
+    "ring": "reduced to a 4 mm wide annulus on a 2 mm sheet (ring.toml's full ring, 15-25 mm, is our choice: the paper gives no ring dimensions) -- it is no thin sheet, "
             "and its four quadrants, bending in alternating directions, constrain each other",
     "wing": "the fan's curvature changes over the patch (apex ~12 mm away)",
     "helix": "a 20 mm strip makes a fraction of a turn at 240 s",
@@ -172,7 +172,7 @@ def _classify(case_id, names, claim_ok, ok_text, bad_text, ctx) -> CaseResult:
     why = ok_text if ok else bad_text + ": " + "; ".join(f"{n} ({SUSPECTS.get(n, 'no suspect named')})"
                                                          for n, v in verdict.items() if not v)
     why += (f"; reduced outlines (see runs), coarse tetrahedra (bulk {SIZE_3D:g} mm, grooves {GROOVE_SIZE:g} mm), "
-            f"0-{END:.0f} s of cooking (the paper's samples: 10-12 min)")
+            f"0-{END:.0f} s of cooking (the paper's pasta: maximum bending within 7 to 12 min, Applications)")
     pngs = [p for n in names for p in _picture(ctx, n, runs[n])]
     return CaseResult(case_id, "match" if ok else "differs", ours, why,
                       numbers={n: fits[n] for n in names}, runs=[_run_line(runs[n]) for n in names], plots=pngs)

@@ -85,7 +85,7 @@ def run_fig1(ctx) -> CaseResult:
     m["time_of_zero_crossing_s"] = float(t[neg[0]]) if neg.size else math.nan
     at_end = math.isfinite(m["time_of_min_s"]) and m["time_of_min_s"] >= t[-1] - 1e-9
     why += (f". Timing differs: the experiment peaks after about 6 min and, out of the solvent, is flat again after "
-            f"2-3 min and most reversed 1-2 min later (Methods); ours peaks at {_fmt(m['time_of_peak_s'] / 60, 2)} min, "
+            f"2-3 min and most reversed 1-2 min later (Supplementary Text, 'Triggering setup and conditions'); ours peaks at {_fmt(m['time_of_peak_s'] / 60, 2)} min, "
             f"crosses zero {_fmt((m['time_of_zero_crossing_s'] - switch) / 60, 2)} min after the switch and is most reversed "
             + (f"at the end of the run ({_fmt(after / 60, 2)} min after the switch)" if at_end else
                f"{_fmt(after / 60, 2)} min after it")
@@ -165,7 +165,7 @@ def _sweep_case(param):
 
     return Case(case_id, SWEEP_FIG[param],
                 f"Pasta strips: the maximum bending curvature increases as the {SWEEP_LABEL[param]} decreases "
-                f"(base strip 25.5 x 5 x 2 mm, w = g = 1.5 mm, d = 1 mm; Table S1 pasta)", run,
+                f"(Table S1 pasta; the paper states no pasta-strip geometry: ours is the Movie S2 strip, 25.5 x 5 x 2 mm, w = g = 1.5 mm, d = 1 mm)", run,
                 order=20 + list(SWEEPS).index(param))
 
 

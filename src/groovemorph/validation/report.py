@@ -17,6 +17,9 @@ NOT_COVERED = (
     "Fig. 4E/F (cut vs uncut sector: the cut one bends more): not run (3D, too expensive here).",
     "Fig. 5 (rose, cup, frangipani): not run (3D, too expensive on a 2-core machine). The Fig. 6 shapes run at "
     "reduced size (rows fig6ab-developable, fig6-saddle, fig6c-twist).",
+    "Packaging savings of 59-86 % (Applications, the Fig. 6 shapes; up to 60 % for a helix): not compared -- the "
+    "Fig. 6 shapes run here at reduced size and the paper does not define its volumetric calculation; "
+    "`groovemorph pack` measures a run's saving both ways (as it is and at equal volume).",
     "Collision and self-locking (Fig. S2A, S4) and the 20 % relaxation of cooked dough: our solver has no contact "
     "and no viscoplasticity.",
 )
