@@ -1,5 +1,5 @@
 """``groovemorph analyze`` and the results reader on synthetic results folders (format of
-HELPERS.md) that this test writes itself, with exactly known shapes: a 2D strip bent into
+docs/results.md) that this test writes itself, with exactly known shapes: a 2D strip bent into
 circular arcs of known curvature over time, a 3D strip wrapped helically (known pitch and
 loops), an annulus sector wrapped onto cones of known angle."""
 import json
@@ -136,9 +136,12 @@ def test_analyze_2d_strip(strip2d, capsys):
 
 def test_analyze_json_output(strip2d, capsys):
     d, _ = strip2d
+    (d / "cone_height_vs_time.png").write_bytes(b"an earlier analysis's plot")
     assert main(["analyze", str(d), "--json", "--time", "0.5 min", "--no-plots"]) == 0
     rep = json.loads(capsys.readouterr().out)
     assert rep["selected_time_s"] == 30.0 and rep["dim"] == 2
+    # no plot of an earlier analysis outlives this one (its files list only analysis.json)
+    assert rep["files"] == ["analysis.json"] and not list(d.glob("*_vs_time.png"))
 
 
 HELIX_TOML = STRIP_TOML.replace('length = "20 mm"', 'length = "40 mm"').replace('width = "5 mm"', 'width = "4 mm"') \

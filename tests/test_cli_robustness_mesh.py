@@ -96,6 +96,21 @@ def test_coarse_groove_zone_is_warned_about(tmp_path, capsys):
     assert "fewer than 2 elements" in capsys.readouterr().err
 
 
+def test_coarse_2d_layers_are_warned_about(tmp_path, capsys):
+    """A 2D section whose exposed-face elements exceed 1/32 mm warns (the pasta strip on a
+    uniform 0.5 mm section peaked at 3x the default mesh's, its ends through each other); the
+    default grading (size/32) and explicit fine layers do not."""
+    from groovemorph.mesh.mesh2d import coarse_layers_warning
+
+    assert coarse_layers_warning() is None and coarse_layers_warning(0.5) is None    # 0.5/32 mm layers
+    assert coarse_layers_warning(0.75, 1 / 64) is None and coarse_layers_warning(1.0) is None
+    assert "0.5 mm elements at the exposed faces" in coarse_layers_warning(0.5, 0.5)
+    assert "0.25 mm elements" in coarse_layers_warning(0.25, 0.5)     # min_size >= size: no layers
+    assert "0.0625 mm elements" in coarse_layers_warning(2.0)
+    assert main(["mesh", "movie_s2_strip", "--out", str(tmp_path / "m"), "--size", "0.5mm", "--min-size", "0.5mm"]) == 0
+    assert "not resolved" in capsys.readouterr().err
+
+
 def test_a_dip_within_five_percent_of_the_peak_is_not_a_reversal():
     from groovemorph.analysis.results import bending_reversed
     from groovemorph.cli.run_design import _most_negative

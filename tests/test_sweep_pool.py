@@ -133,7 +133,8 @@ def failing_runner(task):
     out = mark_started(task)
     with open(Path(task.out).parents[1] / "calls.log", "a") as fh:
         fh.write(task.case_id + "\n")
-    s = {"status": "failed", "error": "Newton gave up at t = 3 s", "dim": 2}
+    s = {"status": "failed", "error": "Newton gave up at t = 3 s", "dim": 2, "steps": 7, "reached_time_s": 3.0,
+         "peak_curvature_per_mm": 0.15, "time_of_peak_s": 2.9}   # the truncated history's "peak"
     write_summary(out, s)
     return s
 
@@ -146,6 +147,9 @@ def test_failed_cases_are_reused_unless_asked_and_duplicates_run_once(tmp_path):
     res = run_sweep(s, out, workers=0, quiet=True, runner=failing_runner)
     assert len(res.table) == 2 and res.table["case"].nunique() == 1 and len(calls(out)) == 1
     assert list(res.table["error_type"]) == ["ConvergenceError"] * 2
+    # a failed case has no peak of its own: empty, while how far it got stays
+    assert res.table["peak_curvature_per_mm"].isna().all() and res.table["time_of_peak_s"].isna().all()
+    assert list(res.table["reached_time_s"]) == [3.0, 3.0] and list(res.table["steps"]) == [7.0, 7.0]
     res = run_sweep(s, out, workers=0, quiet=True, runner=healthy_runner)
     assert res.computed == [] and list(res.table["status"]) == ["failed"] * 2
     res = run_sweep(s, out, workers=0, quiet=True, runner=healthy_runner, rerun_failed=True)

@@ -114,6 +114,10 @@ def test_example_sweep_file_loads():
     s = load_sweep(REPO / "examples" / "sweeps" / "pasta_width_gap.toml")
     assert s.keys == ["grooves.0.width", "grooves.0.gap"]
     assert len(expand(s)) == 9 and all(c.error is None for c in expand(s))
+    # its section has boundary layers (a uniform 0.5 mm one tripled the pasta peak)
+    from groovemorph.mesh.mesh2d import coarse_layers_warning
+
+    assert s.run.dim == 2 and coarse_layers_warning(s.run.size, s.run.min_size) is None
 
 
 def test_cli_bad_sweep_file_is_one_line_error(tmp_path, capsys):

@@ -15,7 +15,7 @@ def __getattr__(name):
 
         return getattr(_sim, name)
     if name == "load_design":
-        from .design import load
+        from .design.io import load_design
 
-        return load
+        return load_design
     raise AttributeError(f"module 'groovemorph' has no attribute {name!r}")

@@ -1,7 +1,7 @@
 """Coordinate conventions shared by the measures (numpy only).
 
 Results store points with 3 components: a 3D mesh as (x, y, z), a 2D plane-strain section
-as (x, z, 0) (HELPERS.md). Solvers may also pass 2-column section arrays (x, z).
+as (x, z, 0) (docs/results.md). Solvers may also pass 2-column section arrays (x, z).
 """
 from __future__ import annotations
 

@@ -410,12 +410,16 @@ def analyze_results(res: Results, time: float | None = None, outdir=None) -> dic
     return json_safe(out)
 
 
+#: every PNG write_plots may write (a new analysis removes the earlier one's first)
+PLOT_FILES = ("curvature_vs_time.png", "helix_pitch_vs_time.png", "cone_height_vs_time.png", "disk_swelling.png",
+              "regions_polymer_fraction.png")
+#: helix_pitch_vs_time.png leaves out frames with fewer loops (a nearly flat strip's pitch diverges)
+HELIX_PLOT_MIN_LOOPS = 0.02
+
+
 def write_plots(report: dict, outdir) -> list[str]:
     """PNG plots of the time series in ``report`` into ``outdir``; returns the file names."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ..viz.figure import subplots
 
     outdir = Path(outdir)
     files = []
@@ -424,12 +428,11 @@ def write_plots(report: dict, outdir) -> list[str]:
     def save(fig, name):
         fig.tight_layout()
         fig.savefig(outdir / name, dpi=110)
-        plt.close(fig)
         files.append(name)
 
     sc = meas.get("strip_curvature")
     if sc:
-        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        fig, ax = subplots(figsize=(5.5, 3.6))
         ax.plot(sc["time_s"], sc["curvature_per_mm"], "o-", ms=3, label="end tangents (paper)")
         ax.plot(sc["time_s"], sc["curvature_fit_per_mm"], "--", label="circle fit")
         ax.axhline(0, color="0.7", lw=0.8)
@@ -439,14 +442,28 @@ def write_plots(report: dict, outdir) -> list[str]:
         save(fig, "curvature_vs_time.png")
     hx = meas.get("helix")
     if hx and hx["series"]["time_s"]:
-        fig, ax = plt.subplots(figsize=(5.5, 3.6))
-        ax.plot(hx["series"]["time_s"], hx["series"]["pitch_mm"], "o-", ms=3)
+        # frames that barely coil (the flat strip at t = 0: a pitch of ~1e5 mm) are left out
+        ser = hx["series"]
+        keep = [(t, p) for t, p, n in zip(ser["time_s"], ser["pitch_mm"], ser["loops"])
+                if p is not None and n is not None and math.isfinite(p) and abs(n) >= HELIX_PLOT_MIN_LOOPS]
+        fig, ax = subplots(figsize=(5.5, 3.6))
+        if keep:
+            ax.plot([t for t, _ in keep], [p for _, p in keep], "o-", ms=3, label="centre-line fit")
+            size = sorted(abs(p) for _, p in keep if p)
+            if size and size[-1] > 10 * abs(keep[-1][1] or size[-1]):   # early frames far above the last
+                ax.set_yscale("symlog", linthresh=max(abs(keep[-1][1]), 1e-3))   # linear up to the last pitch
+        eq1 = (hx.get("eq1") or {}).get("pitch_eq1_gamma_fit_mm")
+        if eq1 is not None and math.isfinite(eq1):
+            ax.axhline(eq1, ls="--", color="0.4", label=f"Eq. 1 at t = {hx['time_s']:.0f} s (fitted kappa_b, gamma)")
+        ax.axhline(0, color="0.8", lw=0.6)
         ax.set_xlabel("t [s]")
         ax.set_ylabel("helix pitch p [mm]")
+        ax.set_title(f"helix pitch (frames with at least {HELIX_PLOT_MIN_LOOPS:g} loops)", fontsize=9)
+        ax.legend(fontsize=8)
         save(fig, "helix_pitch_vs_time.png")
     cn = meas.get("cone")
     if cn:
-        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        fig, ax = subplots(figsize=(5.5, 3.6))
         ax.plot(cn["series"]["time_s"], cn["series"]["height_centre_mm"], "o-", ms=3, label=r"centre $\theta_a/2$")
         ax.plot(cn["series"]["time_s"], cn["series"]["height_edge_mm"], "s-", ms=3, label=r"edge $\theta=0$")
         ax.set_xlabel("t [s]")
@@ -455,7 +472,7 @@ def write_plots(report: dict, outdir) -> list[str]:
         save(fig, "cone_height_vs_time.png")
     dk = meas.get("disk_swelling")
     if dk:
-        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        fig, ax = subplots(figsize=(5.5, 3.6))
         x = dk.get("t_over_tau") or dk["time_s"]
         ax.plot(x, dk["R_over_R0"], "o-", ms=3)
         ax.set_xlabel(r"$t/\tau$" if "t_over_tau" in dk else "t [s]")
@@ -463,7 +480,7 @@ def write_plots(report: dict, outdir) -> list[str]:
         save(fig, "disk_swelling.png")
     rg = meas.get("regions")
     if rg and "polymer_fraction" in rg:
-        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        fig, ax = subplots(figsize=(5.5, 3.6))
         for name, vals in rg["polymer_fraction"].items():
             ax.plot(rg["time_s"], vals, label=name.replace("_", " "))
         ax.set_xlabel("t [s]")

@@ -1,4 +1,4 @@
-"""Read a results folder written by ``groovemorph simulate`` (format: HELPERS.md): pure
+"""Read a results folder written by ``groovemorph simulate`` (format: docs/results.md): pure
 reading, no solver. Frames come from fields.pvd + fields_NNNNN.vtu (meshio)."""
 from __future__ import annotations
 
@@ -187,7 +187,7 @@ def read_design(path):
     if not f.exists():
         return None, None
     try:
-        from ..design import load  # provided by the design stage once it lands
+        from ..design import load
     except ImportError:
         load = None
     if load is not None:

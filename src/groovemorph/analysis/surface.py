@@ -316,7 +316,7 @@ def _plane_faces(p, tet, level, tol):
 
 def mid_surface(points_ref, displacement, tetra, *, z_mid=None, face: str = "auto") -> MidSurface:
     """Deformed mid-surface of a thin sheet meshed with tetrahedra (reference (x, y, z) with
-    0 <= z <= thickness, HELPERS.md).
+    0 <= z <= thickness, docs/results.md).
 
     Topology: the boundary triangles of one flat face (z = min or z = max of the reference;
     ``face="auto"`` takes the one of larger area, i.e. the ungrooved face for one-sided

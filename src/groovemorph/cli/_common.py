@@ -63,27 +63,11 @@ def optional_length(text, flag: str):
     return None if text is None else parse_positive(text, "length", flag)
 
 
-def resolve_design(name) -> "Path":
-    """The design file ``name`` as given if it exists, else the built-in example of that bare
-    name ("pasta_strip", or "pasta_strip.toml"), else the path (loading it then reports 'no such file')."""
-    from pathlib import Path
-
-    from ..examples import example_path, list_examples
-
-    path = Path(name)
-    if path.exists():
-        return path
-    stem = name[:-5] if name.endswith(".toml") else name
-    if "/" not in name and stem in list_examples():
-        return example_path(stem)
-    return path
-
-
 def load_design(name):
     """Load the design a command was given: a file or a built-in example's bare name."""
-    from ..design import load
+    from ..design.io import load_design as load
 
-    return load(resolve_design(name))
+    return load(name)
 
 
 #: help text of every DESIGN argument (see :func:`load_design`)
@@ -176,6 +160,17 @@ def design_dim(design, dim=None) -> int:
 
 #: `mesh` and `simulate` refuse --groove-size in 2D with this
 GROOVE_SIZE_2D = "--groove-size is for --dim 3 (in 2D, --min-size grades toward every exposed face)"
+
+
+def warn_coarse_layers(size=None, min_size=None) -> None:
+    """On stderr, :func:`groovemorph.mesh.mesh2d.coarse_layers_warning` if it has one (2D)."""
+    import sys
+
+    from ..mesh.mesh2d import coarse_layers_warning
+
+    warning = coarse_layers_warning(size, min_size)
+    if warning:
+        print(warning, file=sys.stderr)
 
 
 def warn_coarse_grooves(design, groove_size=None, size=None) -> None:

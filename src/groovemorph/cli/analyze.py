@@ -115,12 +115,14 @@ def _print_text(rep):
 
 
 def run(args) -> int:
-    from ..analysis.report import analyze_results, write_plots
+    from ..analysis.report import PLOT_FILES, analyze_results, write_plots
     from ..analysis.results import open_results
 
     outdir = Path(args.results)
     res = open_results(outdir)
     rep = analyze_results(res, time=_time(args.time), outdir=outdir)
+    for name in PLOT_FILES:   # an earlier analysis's plots (of another time, or before --no-plots) go
+        (outdir / name).unlink(missing_ok=True)
     files = ["analysis.json"] + ([rep["measures"]["surface"]["file"]] if "file" in rep["measures"].get("surface", {}) else [])
     if not args.no_plots:
         files += write_plots(rep, outdir)

@@ -68,7 +68,8 @@ def run(args) -> int:
     if not args.quiet:
         print(f"groovemorph demo: {design.name}: PDMS strip 25.5 x 5 x 2 mm, grooves 1.5 mm wide, 1.5 mm apart, "
               f"1 mm deep; {' then '.join(f'{s.kind} {s.duration:.0f} s' for s in design.protocol.stages)} "
-              f"(2D half model, coarse mesh, {args.threads} thread(s): about 15-30 s on a 2-core machine)")
+              f"(2D half model, coarse mesh, groove corners rounded by {DEMO_CORNER_RADIUS:g} mm -- movie_s2_strip's are "
+              f"0.1 mm and it peaks ~23 % higher --, {args.threads} thread(s): about 15-30 s on a 2-core machine)")
     result = run_design(design, args.out, dim=2, size=DEMO_SIZE, min_size=DEMO_MIN_SIZE, quiet=args.quiet,
                         stepping=demo_stepping(), **run_options(args))
     return report(result, as_json=args.json)

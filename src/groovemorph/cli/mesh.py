@@ -41,7 +41,7 @@ def run(args) -> int:
     from ..mesh import dof_count, mesh_2d, mesh_3d, mesh_summary, write_vtu
     from ..units import parse
     from ..viz.design_plot import plot_design
-    from ._common import GROOVE_SIZE_2D, design_dim, load_design, mesh_length as _length, warn_coarse_grooves
+    from ._common import GROOVE_SIZE_2D, design_dim, load_design, mesh_length as _length, warn_coarse_grooves, warn_coarse_layers
 
     size = _length(args.size, "--size")
     min_size = _length(args.min_size, "--min-size")
@@ -63,6 +63,8 @@ def run(args) -> int:
     seconds = time.perf_counter() - t0
     if dim == 3:
         warn_coarse_grooves(design, groove_size, size)
+    else:
+        warn_coarse_layers(size, min_size)
     out = Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)

@@ -43,10 +43,12 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
                                                                 precision=precision, width=width,
                                                                 assembly=assembly))
     dim = settings.dim
-    if dim == 3:
-        from ._common import warn_coarse_grooves
+    from ._common import warn_coarse_grooves, warn_coarse_layers
 
+    if dim == 3:
         warn_coarse_grooves(design, size=settings.size)
+    else:
+        warn_coarse_layers(settings.size, settings.min_size)
     result = simulate(design, settings, out=out, resume=resume, quiet=quiet)
     starts = boundary_potential(design.material, design.protocol).stage_starts()[1:]
     plot_curvature(result.times, result.curvature, result.curvature_fit, path=f"{out}/curvature.png",

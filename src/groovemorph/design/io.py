@@ -35,6 +35,14 @@ def load(path) -> Design:
     return loads(text, base_dir=path.parent, default_name=path.stem, source=str(path))
 
 
+def load_design(name) -> Design:
+    """Read and validate a design file, or a built-in example by its bare name ("pasta_strip":
+    ``groovemorph.examples.list_examples()``); a file of that name in the working folder wins."""
+    from ..examples import resolve
+
+    return load(resolve(name))
+
+
 def loads(text: str, base_dir=None, default_name: str = "design", source: str = "design") -> Design:
     """Parse and validate design TOML text; files named in it are relative to ``base_dir``."""
     try:
@@ -46,8 +54,8 @@ def loads(text: str, base_dir=None, default_name: str = "design", source: str = 
 
 
 def from_dict(data: dict, base_dir=None) -> Design:
-    """Build and validate a design from TOML tables (see the issue's format); raises
-    DesignError with every problem found."""
+    """Build and validate a design from TOML tables (the format of README.md, "Design files",
+    and examples/README.md); raises DesignError with every problem found."""
     from .validate import collect_problems
 
     r = Reader()

@@ -171,8 +171,13 @@ class Design:
 
 
 def shorten(design: Design, end: float) -> Design:
-    """The design with its protocol cut at ``end`` seconds (later stages dropped)."""
+    """The design with its protocol cut at ``end`` seconds (later stages dropped; an ``end`` at or
+    past the protocol's end keeps it whole). ValueError unless ``end`` is a positive number."""
     import dataclasses
+    import math
+
+    if isinstance(end, bool) or not isinstance(end, (int, float)) or not math.isfinite(end) or end <= 0:
+        raise ValueError(f"shorten: end = {end!r} must be a positive time in s")
 
     stages, t = [], 0.0
     for st in design.protocol.stages:

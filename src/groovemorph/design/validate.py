@@ -54,8 +54,17 @@ def _tinies(*problems):
 
 
 def validate(design: Design) -> list[str]:
-    """Every rule broken by ``design``, as one-line messages (empty list if valid)."""
-    return collect_problems(design)
+    """Every rule broken by ``design``, as one-line messages (empty list if valid); for a design
+    built in Python also its material's (``Material.check``; a file's reader checks that itself)."""
+    from ..materials import MaterialError
+
+    problems = collect_problems(design)
+    if not any(p.startswith("design.material") for p in problems):   # non-finite ones are reported already
+        try:
+            design.material.check()
+        except MaterialError as exc:
+            problems = [str(exc)] + problems
+    return problems
 
 
 def collect_problems(design: Design, indices=None, sheet_ok=True, thickness=None,

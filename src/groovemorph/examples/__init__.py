@@ -16,6 +16,19 @@ def list_examples() -> list[str]:
     return sorted(p.stem for p in _HERE.glob("*.toml"))
 
 
+def resolve(name) -> Path:
+    """The design file ``name`` as given if it exists, else the built-in example of that bare
+    name ("pasta_strip", or "pasta_strip.toml"), else the path (loading it then reports 'no such file')."""
+    path = Path(name)
+    if path.exists():
+        return path
+    text = str(name)
+    stem = text[:-5] if text.endswith(".toml") else text
+    if "/" not in text and stem in list_examples():
+        return example_path(stem)
+    return path
+
+
 def example_path(name: str) -> Path:
     """Path of the built-in example ``name`` (with or without ``.toml``)."""
     stem = name[:-5] if name.endswith(".toml") else name

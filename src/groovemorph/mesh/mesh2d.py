@@ -31,6 +31,8 @@ LAYER_FILL = 0.4
 DEFAULT_SIZE_2D = 0.25
 #: default ratio size / min_size of the 2D section (0.25 mm / 32 = 1/128 mm)
 DEFAULT_SIZE_RATIO = 32.0
+#: exposed-face element size [mm] above which a 2D section warns (coarse_layers_warning)
+COARSE_FACE_2D = 1.0 / 32.0
 
 
 def default_size_2d(design: Design) -> float:
@@ -61,6 +63,25 @@ def _check_positive(**kw):
     for key, v in kw.items():
         if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise MeshError(f"mesh: {key} = {v!r} must be a positive length in mm")
+
+
+def coarse_layers_warning(size: float | None = None, min_size: float | None = None) -> str | None:
+    """A warning when a 2D section's elements at the exposed faces -- ``min_size``, else
+    size / DEFAULT_SIZE_RATIO, and the bulk ``size`` where it is smaller (no layers) -- exceed
+    COARSE_FACE_2D: the swelling front and the dried skin are then not resolved, and the
+    bending can be far off (the pasta strip on a uniform 0.5 mm section peaked at 0.154 /mm
+    with its ends passing through each other, against 0.053 on the default mesh, 2026-12-25;
+    layers from 1/32 mm: PDMS -6 %, docs/convergence.md). None when the default sizes apply."""
+    if size is None and min_size is None:
+        return None
+    face = min_size if min_size is not None else size / DEFAULT_SIZE_RATIO
+    if size is not None:
+        face = min(face, size)
+    if face <= COARSE_FACE_2D * (1 + 1e-9):
+        return None
+    return (f"warning: {face:g} mm elements at the exposed faces (coarser than {COARSE_FACE_2D:g} mm): the swelling "
+            "front and the skin are not resolved and the 2D bending can be far off (a uniform 0.5 mm pasta section: "
+            "3x the default mesh's peak); --min-size sets them (default: size/32)")
 
 
 def mesh_2d(design: Design, size: float | None = None, min_size: float | None = None,

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..materials import Material
+from ..materials import Material, preset
 
 
 def network_energy(mat: Material, I1, J, log=np.log):
@@ -122,14 +122,16 @@ class Equilibrium:
                 "chemical_potential_MPa": self.chemical_potential}
 
 
-def free_swelling(mat: Material, mu: float = 0.0) -> Equilibrium:
+def free_swelling(mat: Material | str, mu: float = 0.0) -> Equilibrium:
     """Free swelling equilibrium: T = 0 and mu~ = ``mu`` (0 = pure solvent, mu = mu0).
+    ``mat``: a Material (checked: MaterialError if a parameter is out of range) or a preset's name.
 
     T = 0 with F = lambda I gives G (lambda^2 - 1) + K ln(lambda^3 / J^s) = 0, solved for lambda
     at each J^s; then mu~(J^s) = mu is solved in the variable ln(J^s - phi0) (monotone).
     """
     from scipy.optimize import brentq
 
+    mat = preset(mat) if isinstance(mat, str) else mat.check()
     G, K, phi0 = mat.shear_modulus, mat.bulk_modulus, mat.phi0
 
     def lam_of(js):

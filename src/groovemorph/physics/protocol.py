@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass
 
 from ..design.model import Protocol
+from ..errors import GroovemorphError
 from ..materials import Material
 from .gel import as_made_potential
 
@@ -65,6 +66,8 @@ def boundary_potential(material: Material, protocol: Protocol) -> BoundaryPotent
     laws, widths, t = [], [], 0.0
     for stage in protocol.stages:
         t_d = stage.t_d if stage.t_d is not None else material.t_d
+        if stage.kind not in ("swell", "deswell"):
+            raise GroovemorphError(f"protocol stage kind {stage.kind!r}: swell or deswell")
         target = 0.0 if stage.kind == "swell" else dry
         laws.append(StageLaw(t, t + stage.duration, target, t_d, stage.kind))
         widths.append(protocol.switch_width if protocol.switch_width is not None else t_d / 8.0)

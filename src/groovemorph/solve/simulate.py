@@ -209,14 +209,76 @@ def key_settings_dict(settings: SolverSettings) -> dict:
     return without_roundoff(settings_dict(settings))
 
 
+def _positive(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
+
+
+def _count(value, least: int) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= least
+
+
+def settings_problems(settings: SolverSettings) -> list[str]:
+    """What is wrong with ``settings`` (one line each; empty if nothing): the checks the CLI's
+    options make, for settings built in Python."""
+    if not isinstance(settings, SolverSettings):
+        return [f"settings: expected a SolverSettings, got {type(settings).__name__}"]
+    out = []
+    if settings.dim not in (2, 3) or isinstance(settings.dim, bool):
+        out.append(f"settings.dim = {settings.dim!r}: 2 (a section) or 3 (the solid)")
+    for key in ("size", "min_size"):
+        v = getattr(settings, key)
+        if v is not None and not _positive(v):
+            out.append(f"settings.{key} = {v!r}: a positive length in mm, or None for the mesher's default")
+    if not _count(settings.frames, 0):
+        out.append(f"settings.frames = {settings.frames!r}: a whole number >= 0 (0: the first and last only)")
+    if not _count(settings.checkpoint_every, 0):
+        out.append(f"settings.checkpoint_every = {settings.checkpoint_every!r}: a whole number >= 0 (0 = no checkpoints)")
+    step = settings.stepping
+    for key in ("u_tol", "js_tol", "dt_initial", "dt_max"):
+        v = getattr(step, key)
+        if v is not None and not _positive(v):
+            out.append(f"settings.stepping.{key} = {v!r}: positive, or None for the default")
+    if not _positive(step.dt_min):
+        out.append(f"settings.stepping.dt_min = {step.dt_min!r}: positive [s]")
+    if not (_positive(step.grow_max) and step.grow_max > 1):
+        out.append(f"settings.stepping.grow_max = {step.grow_max!r}: above 1")
+    if not _count(step.max_rejections, 0):
+        out.append(f"settings.stepping.max_rejections = {step.max_rejections!r}: a whole number >= 0")
+    newton = step.newton
+    for key in ("tol", "rtol", "growth_allowed", "atol"):
+        if not _positive(getattr(newton, key)):
+            out.append(f"settings.stepping.newton.{key} = {getattr(newton, key)!r}: positive")
+    for key, least in (("max_iterations", 1), ("max_backtracks", 0)):
+        if not _count(getattr(newton, key), least):
+            out.append(f"settings.stepping.newton.{key} = {getattr(newton, key)!r}: a whole number >= {least}")
+    if not _count(settings.discretization.threads, 1):
+        out.append(f"settings.discretization.threads = {settings.discretization.threads!r}: a whole number >= 1")
+    return out
+
+
 def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=None, resume: bool = False,
              quiet: bool = True, mesh=None) -> Result:
     """Run the design's protocol and return the Result; with ``out``, write the results folder
-    (summary.json, design.toml, curvature.csv, fields.pvd + VTU frames, checkpoint.npz)."""
+    (summary.json, design.toml, curvature.csv, fields.pvd + VTU frames, checkpoint.npz).
+
+    The design is validated first (``design.validate``, as reading a file does: a design built
+    or changed in Python gets the same DesignError listing every problem), and so are the
+    settings (:func:`settings_problems`). An interruption (Ctrl-C, a notebook's "interrupt")
+    raises KeyboardInterrupt carrying the run so far as its ``result`` attribute."""
+    from ..design.validate import validate
     from ..io import checkpoint as ckpt
     from ..io.frames import FrameWriter
     from ..io.results import CurvatureLog, write_design, write_summary
 
+    if not isinstance(design, Design):
+        hint = " (read a file with groovemorph.load_design)" if isinstance(design, (str, Path)) else ""
+        raise GroovemorphError(f"simulate takes a Design, got {type(design).__name__}{hint}")
+    bad = settings_problems(settings)
+    if bad:
+        raise GroovemorphError("; ".join(bad))
+    problems = validate(design)
+    if problems:
+        raise DesignError(problems)
     wall0 = time.perf_counter()
     out = Path(out) if out is not None else None
     identity = _resume_identity(design, settings)
@@ -323,10 +385,14 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     if out is not None:
         log.write(out)
         write_summary(out, summary)
-    if status == "interrupted":
-        raise KeyboardInterrupt(error + (f"; {out}/ holds the run so far (--resume continues it)" if out is not None else ""))
     t_arr, k_arr, kf_arr = log.arrays()
-    return Result(t_arr, k_arr, kf_arr, summary, out, state, problem, log.orders())
+    result = Result(t_arr, k_arr, kf_arr, summary, out, state, problem, log.orders())
+    if status == "interrupted":
+        stop = KeyboardInterrupt(error + (f"; {out}/ holds the run so far (--resume continues it)" if out is not None
+                                          else "; the exception's .result holds the run so far"))
+        stop.result = result
+        raise stop
+    return result
 
 
 def _corner_radius(design, dim):

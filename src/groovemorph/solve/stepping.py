@@ -154,7 +154,11 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
     """Yield (t, State) from ``start`` (default: the as-made state at t = 0, yielded first)
     to ``end_time``. To continue a run exactly (checkpoint/resume), pass the last three states
     as ``start``, ``previous`` and ``previous2``: the step sequence is then the same as without
-    the break.
+    the break. ``stops``: times [s] the steps land on exactly (the protocol's stage switches:
+    ``bc.stage_starts()[1:]``). ``thickness`` [mm]: the sheet's, the length scale of the
+    displacement tolerance (``StepSettings.tolerances``: the default u_tol is a fraction of it)
+    and of the dofs' scaling -- pass the design's (``design.sheet.thickness``); the default 1 mm
+    suits a 1 mm sheet only.
     Raises ConvergenceError (with .time and .reason) if it gives up; every state yielded
     before stays valid."""
     settings = settings.resolved(problem.dim)

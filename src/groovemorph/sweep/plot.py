@@ -33,10 +33,7 @@ def _fmt_fixed(fixed: dict) -> str:
 
 def plot_design_map(spec, table, path) -> Path | None:
     """Write the design map PNG; None when no varied key is numeric."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ..viz.figure import subplots
 
     axes, fixed = map_axes(spec, table)
     measure = spec.map.measure
@@ -47,7 +44,7 @@ def plot_design_map(spec, table, path) -> Path | None:
         sel = sel[sel[col] == val]
     ok = sel[sel["status"] == "ok"]
     bad = sel[sel["status"] != "ok"]
-    fig, ax = plt.subplots(figsize=(6.0, 4.6), dpi=120)
+    fig, ax = subplots(figsize=(6.0, 4.6), dpi=120)
     if len(axes) == 1:
         x = axes[0]
         o = ok.sort_values(x)
@@ -82,7 +79,6 @@ def plot_design_map(spec, table, path) -> Path | None:
     fig.tight_layout()
     path = Path(path)
     fig.savefig(path)
-    plt.close(fig)
     return path
 
 

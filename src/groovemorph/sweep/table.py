@@ -10,10 +10,12 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-#: summary.json scalars, always present as columns (None/NaN for failed cases)
-MEASURES = ("peak_curvature_per_mm", "time_of_peak_s", "final_curvature_per_mm",
-            "peak_curvature_fit_per_mm", "time_of_peak_fit_s", "min_curvature_per_mm", "time_of_min_s",
-            "dim", "dofs", "vertices", "elements", "corner_radius_mm", "corner_segments", "steps", "newton_iterations", "chord_iterations",
+#: the shape measures of summary.json: empty (NaN) unless the case finished ("ok"): a run that
+#: stopped early has no peak or final curvature of its own (reached_time_s says how far it got)
+SHAPE = ("peak_curvature_per_mm", "time_of_peak_s", "final_curvature_per_mm",
+         "peak_curvature_fit_per_mm", "time_of_peak_fit_s", "min_curvature_per_mm", "time_of_min_s")
+#: summary.json scalars, always present as columns (None/NaN where a case has none)
+MEASURES = (*SHAPE, "dim", "dofs", "vertices", "elements", "corner_radius_mm", "corner_segments", "steps", "newton_iterations", "chord_iterations",
             "rejected_steps",
             "factorizations", "krylov_iterations", "jacobian_assemblies", "precision_fallbacks",
             "end_time_s", "reached_time_s")
@@ -44,6 +46,8 @@ def case_row(case, result: dict | None, case_dir, out) -> dict:
     if row["status"] == "ok":
         row["error_type"] = row["error"] = None
     row.update({k: result.get(k) for k in MEASURES})
+    if row["status"] != "ok":
+        row.update(dict.fromkeys(SHAPE))
     extra = {k: v for k, v in result.items() if k not in row and k not in TAIL}
     row.update(dict(sorted(extra.items())))
     row["wall_time_s"] = result.get("wall_time_s")

@@ -6,28 +6,19 @@ from pathlib import Path
 
 import numpy as np
 
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+from ..viz.figure import figure, subplots
 
 
 def _save(fig, out, name):
     fig.tight_layout()
     fig.savefig(Path(out) / name, dpi=100)
-    _plt().close(fig)
     return name
 
 
 def histories(out, name, series, *, xlabel="t [s]", ylabel=r"$\kappa_b$ [1/mm]", title=None, hlines=(),
               vlines=(), xscale=1.0, zero_line=True):
     """Line plot of [(label, x, y)]; hlines/vlines: [(value, label)] reference lines."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(6, 3.8))
+    fig, ax = subplots(figsize=(6, 3.8))
     for label, x, y in series:
         ax.plot(np.asarray(x) * xscale, y, "-", lw=1.5, label=label)
     for v, label in hlines:
@@ -40,8 +31,7 @@ def histories(out, name, series, *, xlabel="t [s]", ylabel=r"$\kappa_b$ [1/mm]",
 
 
 def trend(out, name, params, values, *, xlabel, ylabel=r"peak $\kappa_b$ [1/mm]", title=None):
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(4.5, 3.4))
+    fig, ax = subplots(figsize=(4.5, 3.4))
     order = np.argsort(params)
     ax.plot(np.asarray(params)[order], np.asarray(values)[order], "o-")
     ax.set_xlabel(xlabel)
@@ -53,9 +43,8 @@ def trend(out, name, params, values, *, xlabel, ylabel=r"peak $\kappa_b$ [1/mm]"
 
 def inverse_period(out, name, gaps, width, kappas, A, r2, *, title=None):
     """kappa_b vs 1/(g + w) with the fitted line kappa = A / (g + w) (Fig. 4B, Eq. 2)."""
-    plt = _plt()
     x = 1.0 / (np.asarray(gaps, float) + width)
-    fig, ax = plt.subplots(figsize=(5, 3.6))
+    fig, ax = subplots(figsize=(5, 3.6))
     ax.plot(x, kappas, "o", label="simulated strips")
     xx = np.linspace(0, x.max() * 1.05, 50)
     ax.plot(xx, A * xx, "-", label=f"fit A/(g+w): A = {A:.4g}, $R^2$ = {r2:.3f}")
@@ -72,8 +61,7 @@ def inverse_period(out, name, gaps, width, kappas, A, r2, *, title=None):
 def points_vs_model(out, name, sim, model, *, xlabel="t [s]", ylabel, title=None, logy=False):
     """Simulated marks vs model dashed lines (Fig. 3D / 4D style): sim, model = [(label, x, y)];
     ``logy`` for quantities spanning decades (a helix pitch diverges as the strip starts to coil)."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    fig, ax = subplots(figsize=(5.5, 3.8))
     if logy:
         ax.set_yscale("log")
     for i, (label, x, y) in enumerate(sim):
@@ -83,13 +71,17 @@ def points_vs_model(out, name, sim, model, *, xlabel="t [s]", ylabel, title=None
     return _finish(fig, ax, xlabel, ylabel, title, out, name)
 
 
-def surface_map(out, name, points, triangles, values, *, label, title=None):
+#: under every surface_map: what the colours are and what the verdict uses instead
+SURFACE_NOTE = ("colours: K of the discrete mid-surface per triangle, noisy on these coarse meshes; "
+                "the row's verdict uses the quadric fitted over the patch")
+
+
+def surface_map(out, name, points, triangles, values, *, label, title=None, note=SURFACE_NOTE):
     """Deformed surface coloured by ``values`` (3D view, symmetric colour range)."""
-    plt = _plt()
     p = np.asarray(points, float)
     v = np.asarray(values, float)
     lim = float(np.nanpercentile(np.abs(v), 95)) or 1.0
-    fig = plt.figure(figsize=(5.5, 4.2))
+    fig = figure(figsize=(5.5, 4.2))
     ax = fig.add_subplot(projection="3d")
     tri = np.asarray(triangles)
     face = np.nanmean(v[tri], axis=1)
@@ -107,9 +99,11 @@ def surface_map(out, name, points, triangles, values, *, label, title=None):
     ax.set_ylabel("y [mm]")
     ax.set_zlabel("z [mm]")
     m = cm.ScalarMappable(norm=norm, cmap="coolwarm")
-    fig.colorbar(m, ax=ax, shrink=0.6, label=label)
+    fig.colorbar(m, ax=ax, shrink=0.6, pad=0.16, label=label)   # pad: clear of the z label
     if title:
         ax.set_title(title, fontsize=10)
+    if note:
+        fig.text(0.5, 0.01, note, ha="center", va="bottom", fontsize=6.5, wrap=True)
     return _save(fig, out, name)
 
 

@@ -73,11 +73,9 @@ def plot_design(design: Design, path, section_y: float | None = None, dpi: int =
     """Write a PNG of ``design``: top view (outline grey, top grooves blue, bottom grooves
     orange, symmetry cuts dashed) above the x-z section at ``section_y`` (default: the
     middle of the outline's y-range; the section line is drawn dash-dotted). Returns the path."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from matplotlib.patches import Patch
+
+    from .figure import subplots
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -89,8 +87,8 @@ def plot_design(design: Design, path, section_y: float | None = None, dpi: int =
     fig_w = 8.0
     top_h = fig_w * (ymax - ymin) / span
     sec_h = max(1.2, fig_w * T / span * 3)
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(fig_w, min(10.0, top_h + sec_h + 1.5)),
-                                   gridspec_kw={"height_ratios": [max(top_h, 1.0), sec_h]})
+    fig, (ax1, ax2) = subplots(2, 1, figsize=(fig_w, min(10.0, top_h + sec_h + 2.0)), layout="constrained",
+                               gridspec_kw={"height_ratios": [max(top_h, 1.0), sec_h]})
     _patches(ax1, poly, facecolor="0.85", edgecolor="k", lw=0.8)
     for gr, fp in footprints(design):
         _patches(ax1, fp, facecolor=SIDE_COLOURS[gr.side], edgecolor="none",
@@ -109,9 +107,11 @@ def plot_design(design: Design, path, section_y: float | None = None, dpi: int =
     ax1.set_xlabel("x [mm]")
     ax1.set_ylabel("y [mm]")
     sides = sorted({gr.side for gr in grooves(design)})
+    # the legend beside the title, above the axes: never over a groove
     ax1.legend(handles=[Patch(color=SIDE_COLOURS[s], alpha=0.55, label=f"{s} grooves") for s in sides],
-               loc="upper right", fontsize=8, framealpha=0.8)
-    ax1.set_title(f"{design.name}: top view", fontsize=10)
+               loc="lower right", bbox_to_anchor=(1.0, 1.0), ncols=max(len(sides), 1), fontsize=8, frameon=False,
+               borderaxespad=0.2)
+    ax1.set_title(f"{design.name}: top view", fontsize=10, loc="left")
     for xs, bot, top in section_profile(design, y0):
         ax2.fill_between(xs, bot, top, color="0.75", edgecolor="k", lw=0.6)
     ax2.set_xlim(*ax1.get_xlim())
@@ -119,8 +119,7 @@ def plot_design(design: Design, path, section_y: float | None = None, dpi: int =
     ax2.set_aspect("equal" if T / span > 0.02 else "auto")
     ax2.set_xlabel("x [mm]")
     ax2.set_ylabel("z [mm]")
-    ax2.set_title(f"section y = {y0:.4g} mm (thickness {T:.4g} mm)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
+    ax2.set_yticks([0.0, T])   # the faces: a thin section at equal aspect has room for two ticks only
+    ax2.set_title(f"section y = {y0:.4g} mm (thickness {T:.4g} mm)", fontsize=10, loc="left")
+    fig.savefig(path, dpi=dpi, bbox_inches="tight", pad_inches=0.05)   # no empty band of the equal aspect
     return path

@@ -3,15 +3,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from .figure import subplots
 
 
 def plot_curvature(times, curvature, curvature_fit=None, path=None, title=None, stage_starts=()):
     """Bending curvature vs time; stage switches as dotted lines. Returns the figure."""
-    fig, ax = plt.subplots(figsize=(6.4, 3.6), dpi=120)
+    fig, ax = subplots(figsize=(6.4, 3.6), dpi=120)
     ax.plot(times, curvature, lw=2, label="end tangents / length (paper)")
     if curvature_fit is not None:
         ax.plot(times, curvature_fit, lw=1.2, ls="--", label="circle fit")
@@ -26,5 +23,4 @@ def plot_curvature(times, curvature, curvature_fit=None, path=None, title=None, 
     fig.tight_layout()
     if path is not None:
         fig.savefig(Path(path))
-        plt.close(fig)
     return fig

@@ -7,14 +7,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.tri import Triangulation
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.tri import Triangulation  # noqa: E402
-
-from ..io.frames import read_pvd, read_vtu  # noqa: E402
+from ..io.frames import read_pvd, read_vtu
+from .figure import figure, subplots
 
 
 #: a quadratic triangle (corners 0-2, midpoints 3: 01, 4: 12, 5: 20) drawn as 4 flat ones
@@ -73,7 +70,7 @@ def snapshot_sheet(out, times=None, path=None, zoom=None, field="polymer_fractio
     if s.get("dim") == 3:
         return snapshot_3d(out, chosen, picks, path, field, sym)
     n = len(chosen)
-    fig, axes = plt.subplots(n, 1, figsize=(7.0, (2.4 if zoom else 1.7) * n + 0.8), dpi=130, squeeze=False,
+    fig, axes = subplots(n, 1, figsize=(7.0, (2.4 if zoom else 1.7) * n + 0.8), dpi=130, squeeze=False,
                              layout="constrained")
     vmin, vmax = None, None
     data = []
@@ -117,7 +114,6 @@ def snapshot_sheet(out, times=None, path=None, zoom=None, field="polymer_fractio
     fig.colorbar(pc, ax=axes[:, 0].tolist(), shrink=0.8, label=_LABELS.get(field, field))
     if path is not None:
         fig.savefig(path, bbox_inches="tight", pad_inches=0.05)   # no axis label cut at the edge
-        plt.close(fig)
     return fig
 
 
@@ -144,7 +140,7 @@ def snapshot_3d(out, chosen, picks, path=None, field="polymer_fraction", symmetr
     mean of ``field`` at their corners and shaded by their tilt to a light, seen from one
     camera (elevation 25 deg, azimuth -60 deg), equal axes in mm; half and quarter models
     mirrored about their symmetry planes (the reference maximum x / y)."""
-    from matplotlib import cm, colors
+    from matplotlib import cm, colormaps, colors
     from matplotlib.ticker import MaxNLocator
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
@@ -170,9 +166,9 @@ def snapshot_3d(out, chosen, picks, path=None, field="polymer_fraction", symmetr
         vmin = v.min() if vmin is None else min(vmin, v.min())
         vmax = v.max() if vmax is None else max(vmax, v.max())
     n = len(shapes)
-    fig = plt.figure(figsize=(4.2 * n + 1.0, 3.8), dpi=130, layout="constrained")
+    fig = figure(figsize=(4.2 * n + 1.0, 3.8), dpi=130, layout="constrained")
     norm = colors.Normalize(vmin, vmax)
-    cmap = plt.get_cmap("viridis")
+    cmap = colormaps["viridis"]
     light = np.array([-0.4, -0.5, 0.77])
     light /= np.linalg.norm(light)
     axes = []
@@ -202,5 +198,4 @@ def snapshot_3d(out, chosen, picks, path=None, field="polymer_fraction", symmetr
     fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes, shrink=0.6, pad=0.14, label=_LABELS.get(field, field))
     if path is not None:
         fig.savefig(path, bbox_inches="tight", pad_inches=0.05)
-        plt.close(fig)
     return fig

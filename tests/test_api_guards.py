@@ -1,0 +1,131 @@
+"""The Python API checks what the CLI's readers check: a design built or changed in Python,
+solver settings, a material, a protocol; an interruption keeps the run; the plotting modules
+leave pyplot's backend alone (a notebook's inline backend and open figures survive)."""
+import dataclasses
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from groovemorph.design import Protocol, Stage, Symmetry, load_design, shorten, validate
+from groovemorph.errors import DesignError, GroovemorphError, MaterialError
+from groovemorph.materials import preset
+from groovemorph.physics.gel import free_swelling
+from groovemorph.physics.protocol import boundary_potential
+from groovemorph.solve.simulate import SolverSettings, simulate
+from groovemorph.solve.stepping import StepSettings
+
+COARSE = SolverSettings(dim=2, size=0.5, min_size=0.5)
+
+
+@pytest.fixture(scope="module")
+def strip():
+    return load_design("movie_s2_strip")
+
+
+def test_load_design_takes_a_bare_example_name(tmp_path, monkeypatch):
+    # reference: the example file itself, read from another working folder
+    from groovemorph.design import load
+    from groovemorph.examples import example_path
+
+    monkeypatch.chdir(tmp_path)
+    assert load_design("pasta_strip") == load(example_path("pasta_strip"))
+    with pytest.raises(DesignError, match="no such file"):
+        load_design("no_such_design")
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda d: dataclasses.replace(d, grooves=(dataclasses.replace(d.grooves[0], offset=0.5),),
+                                   symmetry=Symmetry(x=True)), "mirror-symmetric"),
+    (lambda d: dataclasses.replace(d, protocol=Protocol((Stage("swelling", 20.0),))), "'swelling' is not swell or deswell"),
+    (lambda d: dataclasses.replace(d, protocol=Protocol((Stage("swell", -1.0),))), "must be positive"),
+    (lambda d: dataclasses.replace(d, protocol=Protocol(())), "at least one stage"),
+    (lambda d: dataclasses.replace(d, material=d.material.replace(diffusivity=-1.0)), "diffusivity"),
+])
+def test_simulate_validates_a_design_built_in_python(strip, change, message):
+    # each of these ran to status "ok" (flat, no steps or a wrong half model) before 0.8.2
+    bad = change(strip)
+    assert any(message in p for p in validate(bad))
+    with pytest.raises(DesignError, match=message):
+        simulate(bad, COARSE)
+
+
+@pytest.mark.parametrize("settings, message", [
+    (SolverSettings(dim=4), "settings.dim"),
+    (SolverSettings(dim="2"), "settings.dim"),
+    (SolverSettings(size=-1.0), "settings.size"),
+    (SolverSettings(frames=-1), "settings.frames"),
+    (SolverSettings(stepping=StepSettings(u_tol=-1.0, js_tol=-1.0)), "stepping.u_tol"),
+    (SolverSettings(stepping=StepSettings(dt_max=0.0)), "stepping.dt_max"),
+    ({"dim": 2}, "expected a SolverSettings"),
+])
+def test_simulate_refuses_bad_settings(strip, settings, message):
+    with pytest.raises(GroovemorphError, match=message):
+        simulate(strip, settings)
+
+
+def test_simulate_wants_a_design_not_a_path():
+    with pytest.raises(GroovemorphError, match="load_design"):
+        simulate("movie_s2_strip.toml", COARSE)
+
+
+def test_shorten_refuses_an_end_that_is_not_a_positive_time(strip):
+    assert shorten(strip, 1e9).protocol == strip.protocol    # past the end: the whole protocol
+    for end in (0.0, -5.0, float("nan")):
+        with pytest.raises(ValueError, match="positive time"):
+            shorten(strip, end)
+
+
+def test_protocol_law_refuses_an_unknown_stage_kind():
+    with pytest.raises(GroovemorphError, match="swell or deswell"):
+        boundary_potential(preset("pdms"), Protocol((Stage("soak", 10.0),)))
+
+
+def test_free_swelling_checks_its_material():
+    # reference: the preset by name equals the preset object's (docs/model.md: PDMS lambda 1.75299)
+    assert free_swelling("pdms").stretch == pytest.approx(1.75299, abs=1e-5)
+    assert free_swelling("pdms") == free_swelling(preset("pdms"))
+    with pytest.raises(MaterialError, match="phi0"):
+        free_swelling(preset("pdms").replace(phi0=1.2))
+
+
+def test_an_interrupted_run_keeps_its_result(strip, monkeypatch):
+    # a notebook's "interrupt kernel" (KeyboardInterrupt) at the fourth measured state (t = 0 and
+    # two steps recorded): the
+    # exception carries the Result so far -- its rows are the steps taken (invariant: t rising
+    # from 0, status "interrupted", the state at the last row's time)
+    import groovemorph.solve.simulate as sim
+
+    class Stop(sim.MeasureLine):
+        calls = 0
+
+        def curvatures(self, x):
+            Stop.calls += 1
+            if Stop.calls == 4:
+                raise KeyboardInterrupt
+            return super().curvatures(x)
+
+    monkeypatch.setattr(sim, "MeasureLine", Stop)
+    with pytest.raises(KeyboardInterrupt) as info:
+        simulate(shorten(strip, 30.0), COARSE)
+    result = info.value.result
+    assert result.summary["status"] == "interrupted"
+    assert len(result.times) == 3 and result.times[0] == 0.0 and np.all(np.diff(result.times) > 0)
+    assert result.final_state.t == pytest.approx(result.times[-1])
+    assert "result" in str(info.value)
+
+
+def test_plotting_leaves_the_pyplot_backend_alone(tmp_path):
+    # reference: matplotlib.get_backend() before and after; the PNG is written all the same
+    code = f"""
+import matplotlib
+matplotlib.use("svg")
+import groovemorph.viz.plots as p, groovemorph.viz.snapshots, groovemorph.viz.design_plot
+import groovemorph.analysis.report, groovemorph.sweep.plot, groovemorph.validation.plots
+p.plot_curvature([0, 1, 2], [0, 0.1, 0.05], path={str(tmp_path / 'k.png')!r})
+print(matplotlib.get_backend())
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "svg"
+    assert (tmp_path / "k.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
