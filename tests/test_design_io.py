@@ -72,7 +72,7 @@ def test_round_trip_awkward_values():
                                      region=Region(xmin=-30.0, ymax=float("inf")), inner_radius=13.0),
                          GrooveGroup("parallel", "top", 0.5, 0.15, gap=0.7, angle=math.radians(33.3))),
                 protocol=Protocol((Stage("swell", 100.0 / 7.0, t_d=5.5), Stage("deswell", 60.0)),
-                                  switch_width=2.5),
+                                  switch_width=0.5),
                 mesh=MeshSettings(0.25, 0.05, 0.07, corner_segments=12), name="awkward", min_wall=0.05)
     assert from_dict(to_dict(d1)) == d1
     assert loads(dumps(d1)) == d1
@@ -263,3 +263,30 @@ def test_dxf_without_ezdxf_says_how_to_install(tmp_path, monkeypatch):
     probs = problems_of(S2.replace('outline = "rectangle"\nlength = "25.5 mm"\nwidth = "5 mm"',
                                    'outline = "file"\npath = "a.dxf"'), base_dir=tmp_path)
     assert len(probs) == 1 and "pip install ezdxf" in probs[0]
+
+
+def test_svg_with_a_hole_or_an_unreadable_attribute_is_refused(tmp_path):
+    # a ring drawn as an outer and an inner square read as the solid outer one (600 instead of
+    # 450 mm^3): refused; attributes that crashed the reader are one clear problem each
+    ring = ('<svg xmlns="http://www.w3.org/2000/svg" width="20mm" viewBox="0 0 20 20">'
+            '<path d="M0,0 H20 V20 H0 Z M5,5 H15 V15 H5 Z"/></svg>')
+    with pytest.raises(DesignError, match=r"1 closed shape\(s\) inside the outline"):
+        file_design(tmp_path, ring)
+    for bad in ('width="10mm" viewBox="0 0 0 10"', 'viewBox="a b c d"'):
+        svg = f'<svg xmlns="http://www.w3.org/2000/svg" {bad}><rect width="10" height="4"/></svg>'
+        with pytest.raises(DesignError, match="cannot read the drawing"):
+            file_design(tmp_path, svg, name="bad.svg")
+    with pytest.raises(DesignError, match="cannot read the drawing"):
+        file_design(tmp_path, '<svg xmlns="http://www.w3.org/2000/svg"><g transform="translate()">'
+                    '<rect width="10" height="4"/></g></svg>', name="t.svg")
+
+
+def test_dxf_with_an_unknown_drawing_unit_is_refused(tmp_path):
+    ezdxf = pytest.importorskip("ezdxf")
+    doc = ezdxf.new()
+    doc.header["$INSUNITS"] = 7   # kilometres: read as mm before 0.8.2
+    doc.modelspace().add_lwpolyline([(0, 0), (10, 0), (10, 5), (0, 5)], close=True)
+    doc.saveas(tmp_path / "km.dxf")
+    with pytest.raises(DesignError, match=r"\$INSUNITS = 7"):
+        loads(S2.replace('outline = "rectangle"\nlength = "25.5 mm"\nwidth = "5 mm"',
+                         'outline = "file"\npath = "km.dxf"'), base_dir=tmp_path)

@@ -347,3 +347,15 @@ def test_radial_grooves_past_the_cap_are_refused_before_they_are_listed():
     text = BASE.replace('pattern = "parallel"', 'pattern = "radial"\ncenter = ["-1 mm", "2.5 mm"]\ncount = 100000000')
     msg = one_problem(text)
     assert "100,000,000 grooves" in msg
+
+
+def test_a_switch_width_against_its_stages():
+    # reference: the rule SWITCH_WIDTH_MAX_FRACTION = 0.05 of the shortest stage (a 300 s width on
+    # 600 s stages kept the boundary dry throughout: the sheet never swelled)
+    from groovemorph.design import Protocol, Stage
+    from groovemorph.design.validate import _protocol
+
+    stages = (Stage("swell", 600.0), Stage("deswell", 600.0))
+    assert _protocol(Protocol(stages, switch_width=30.0)) == []
+    assert any("several widths early" in p for p in _protocol(Protocol(stages, switch_width=300.0)))
+    assert _protocol(Protocol(stages[:1], switch_width=300.0)) == []     # one stage: no switch

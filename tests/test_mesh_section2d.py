@@ -219,7 +219,10 @@ def test_rounded_corner_centres_and_the_fold_hint():
     on_arc = (1.6 - r * math.cos(math.radians(37.5)), 1.1 - r * math.sin(math.radians(37.5)))
     hint = corner_fold_hint(half, on_arc)
     assert hint is not None and "rounded groove corner (radius 0.1 mm, 6 segments per 90 deg)" in hint
-    assert "fewer mesh.corner_segments (the default 6 ran through there)" in hint
+    # at the default 6 segments the hint does not offer the default as the cure (it is what ran)
+    assert "finer boundary layers at the faces (--min-size)" in hint and "the default 6 ran" not in hint
+    finer = corner_fold_hint(movie_s2(half=True, corner_radius=r, corner_segments=12), on_arc)
+    assert "fewer mesh.corner_segments (the default 6 ran through there on the default mesh)" in finer
     assert corner_fold_hint(half, (6.0, 0.0)) is None                 # the smooth bottom face
     assert corner_fold_hint(movie_s2(half=True), on_arc) is None      # sharp corners
     assert corner_fold_hint(half, None) is None

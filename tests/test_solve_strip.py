@@ -189,7 +189,7 @@ def test_cli_simulate_stopped_by_sigterm_keeps_its_results(tmp_path, monkeypatch
     argv = ["simulate", str(example_path("movie_s2_strip")), "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
             "--end", "20s", "--quiet"]
     assert main(argv) == 143   # 128 + SIGTERM, as a shell reports it (Ctrl-C: 130)
-    err = capsys.readouterr().err
+    err = capsys.readouterr().err.splitlines()[-1]   # after the coarse-layers warning of this test mesh
     assert err.startswith("interrupted: interrupted after t =") and "--resume" in err
     s = json.loads((out / "summary.json").read_text())
     rows = (out / "curvature.csv").read_text().splitlines()[1:]

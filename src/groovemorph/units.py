@@ -67,11 +67,14 @@ def parse(value, kind: str, key: str = "value") -> float:
         raise UnitError(f"{key}: {value!r} has no unit; write it with one, e.g. \"{value} {_example_unit(kind)}\"")
     if not isinstance(value, str):
         raise UnitError(f"{key}: expected a quantity with a unit as a string, got {value!r}")
-    text = value.strip()
+    # a minus sign pasted from a PDF (U+2212) is a minus: pint would drop it, silently
+    text = value.strip().replace("\u2212", "-")
+    if re.fullmatch(r"[-+]?\d+,\d+\b.*", text):
+        raise UnitError(f"{key}: {value!r}: write the decimal point as '.', e.g. {text.replace(',', '.', 1)!r}")
     if kind == "temperature":
         text = text.replace("°C", "degC").replace("° C", "degC")
     try:
-        m = re.fullmatch(r"\s*([-+0-9.eE]+|nan|inf)\s*(.*)", text, flags=re.I)
+        m = re.fullmatch(r"\s*([-+]?(?:nan|inf)|[-+0-9.eE]+)\s*(.*)", text, flags=re.I)
         unit_text = m.group(2).strip() if m else ""
         if unit_text.startswith("/"):  # "0.078/mm" means 0.078 (1/mm)
             unit_text = "1" + unit_text

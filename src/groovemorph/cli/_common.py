@@ -84,18 +84,25 @@ def threads_arg(text):
         n = 0
     if n < 1:
         raise argparse.ArgumentTypeError(f"--threads must be a whole number >= 1, got {text!r}")
+    cores = available_cores()
+    if n > cores:   # more threads than cores only slow the run (8 on 2 cores: 2.5x; 1000 did not finish)
+        raise argparse.ArgumentTypeError(f"--threads {n}: this process may use {cores} core(s); give at most {cores}")
     return n
+
+
+def available_cores() -> int:
+    """Cores this process may run on (its CPU affinity where the system has one)."""
+    import os
+
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
 
 
 def free_cores(cap: int = 4) -> int:
     """Cores this process may use, at most ``cap`` (assembly of 2D sections gains little beyond)."""
-    import os
-
-    try:
-        n = len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        n = os.cpu_count() or 1
-    return max(1, min(cap, n))
+    return max(1, min(cap, available_cores()))
 
 
 def add_threads_option(p, default: int = 1, scope: str = "a single run may use every free core") -> None:

@@ -18,7 +18,10 @@ def run(args) -> int:
     from ._common import print_json
 
     m = materials.load(args.material) if Path(args.material).suffix == ".toml" else materials.preset(args.material)
-    eq = free_swelling(m, 0.0)
+    try:
+        eq = free_swelling(m, 0.0)
+    except ValueError as exc:   # an extreme (valid) parameter set: brentq finds no bracket
+        raise materials.MaterialError(str(exc)) from None
     out = {"material": m.name, "stretch": eq.stretch, "volume_ratio": eq.volume_ratio,
            "swelling_ratio": eq.swelling_ratio, "polymer_fraction": eq.polymer_fraction,
            "as_made_chemical_potential_MPa": as_made_potential(m), "temperature_K": m.temperature}

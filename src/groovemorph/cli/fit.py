@@ -82,12 +82,13 @@ def _run_compression(args) -> int:
 
 
 def _add_swelling(p):
-    from ._common import quantity
+    from ._common import mesh_quantity
 
     p.add_argument("data", metavar="DATA.csv", help="columns time_s (or time_min) and radius_ratio (R/R0)")
     p.add_argument("--material", required=True, help="starting material: preset name or material TOML")
-    p.add_argument("--thickness", required=True, type=quantity("length", "--thickness", positive=True), help="disk thickness H")
-    p.add_argument("--radius", type=quantity("length", "--radius", positive=True), default=5.0, help="disk radius R0 (default 5 mm)")
+    # at least 1 um, as every length the geometry kernel builds (1e-9 mm: "BRep_API: command not done")
+    p.add_argument("--thickness", required=True, type=mesh_quantity("--thickness"), help="disk thickness H")
+    p.add_argument("--radius", type=mesh_quantity("--radius"), default=5.0, help="disk radius R0 (default 5 mm)")
     p.add_argument("--fit-td", action="store_true", help="fit t_d (Eq. 6) as well as D")
     p.add_argument("--material-out", metavar="TOML", help="write the fitted material")
     p.add_argument("--quiet", action="store_true", help="no progress lines (one per disk simulation)")

@@ -45,6 +45,15 @@ def run(args) -> int:
     from ._common import design_dim, load_design, run_options
     from .run_design import report, run_design
 
+    from pathlib import Path
+
+    from ..errors import GroovemorphError
+
+    given = Path(args.design)
+    if not args.resume and given.is_file() and given.resolve() == (Path(args.out) / "design.toml").resolve():
+        # the run writes its normalized (and --end shortened) design there: the file given would be lost
+        raise GroovemorphError(f"--out {args.out}: the design given is that folder's design.toml, which the run "
+                               "writes over; run into another folder (or copy the file first)")
     design = load_design(args.design)
     settings = _settings_from(args) if args.settings_from else None
     dim = design_dim(design, args.dim)

@@ -39,9 +39,14 @@ def run(args) -> int:
             print(f"{c.case_id:20s} {c.figure:18s} {'3D' if c.three_d else '2D'}  {c.claim[:70]}")
         return 0
     if args.report_only:
+        from ..errors import GroovemorphError
         from ..validation import rewrite_report
 
-        print(f"report: {rewrite_report(args.out)}")
+        try:
+            print(f"report: {rewrite_report(args.out)}")
+        except (ValueError, TypeError, KeyError, AttributeError) as exc:   # JSONDecodeError is a ValueError
+            raise GroovemorphError(f"--report-only: the stored rows in {args.out} are not readable "
+                                   f"({type(exc).__name__}: {exc}); run validate without --report-only") from None
         return 0
     log = None if (args.quiet or args.json) else (lambda msg: print(msg, file=sys.stderr, flush=True))
     results, stored, md, ctx = run_validation(args.out, quick=args.quick, only=args.only, keep_raw=args.keep_raw,

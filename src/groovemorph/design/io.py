@@ -27,7 +27,7 @@ def load(path) -> Design:
     """Read and validate a design file; ``name`` defaults to the file's stem."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")   # a byte-order mark (some Windows editors) is no TOML
     except FileNotFoundError:
         raise DesignError(f"{path}: no such file") from None
     except (OSError, UnicodeDecodeError) as exc:

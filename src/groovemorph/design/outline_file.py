@@ -43,7 +43,12 @@ def read_outline(path, scale: float = 1.0) -> tuple[tuple[float, float], ...]:
         raise OutlineFileError(f"{path}: is not a file")
     suffix = path.suffix.lower()
     if suffix == ".svg":
-        rings = _svg_rings(path)
+        try:
+            rings = _svg_rings(path)
+        except (ValueError, ZeroDivisionError, IndexError, KeyError) as exc:   # an attribute we cannot read
+            raise OutlineFileError(f"{path}: cannot read the drawing ({type(exc).__name__}: {exc}); a viewBox of "
+                                   "four numbers with positive size, lengths in mm, cm, in, pt, pc, px or user "
+                                   "units, and transforms with their numbers are what it reads") from None
     elif suffix == ".dxf":
         rings = _dxf_rings(path)
     else:
@@ -53,7 +58,20 @@ def read_outline(path, scale: float = 1.0) -> tuple[tuple[float, float], ...]:
     if not rings:
         raise OutlineFileError(f"{path}: no closed path, polygon or polyline found")
     best = max(rings, key=lambda r: abs(signed_area(r)))
+    holes = _inside(best, [r for r in rings if r is not best])
+    if holes:
+        raise OutlineFileError(f"{path}: {holes} closed shape(s) inside the outline (holes, or details drawn on it): "
+                               "the outline is the largest closed shape and a sheet has no holes here; remove "
+                               "them from the drawing (a ring: outline = \"annulus_sector\" with angle = \"360 deg\")")
     return counter_clockwise((x * scale, y * scale) for x, y in best)
+
+
+def _inside(outer, rings) -> int:
+    """How many of ``rings`` lie inside ``outer`` (by a point of each that is inside itself)."""
+    from shapely.geometry import Polygon
+
+    shell = Polygon(outer).buffer(0)
+    return sum(1 for r in rings if shell.contains(Polygon(r).buffer(0).representative_point()))
 
 
 def _clean(ring):
@@ -204,7 +222,11 @@ def _dxf_rings(path):
         doc = ezdxf.readfile(str(path))
     except Exception as exc:  # ezdxf raises IOError or DXFStructureError
         raise OutlineFileError(f"{path}: not a readable DXF file ({type(exc).__name__}: {exc})") from None
-    k = _DXF_UNITS.get(int(doc.header.get("$INSUNITS", 0) or 0), 1.0)
+    code = int(doc.header.get("$INSUNITS", 0) or 0)
+    if code not in _DXF_UNITS:
+        raise OutlineFileError(f"{path}: $INSUNITS = {code}, a drawing unit groovemorph does not read (known: "
+                               f"{', '.join(str(c) for c in sorted(_DXF_UNITS))}; 0 = unitless, read as mm, 4 = mm)")
+    k = _DXF_UNITS[code]
     rings = []
     for e in doc.modelspace().query("LWPOLYLINE POLYLINE SPLINE CIRCLE ELLIPSE"):
         try:

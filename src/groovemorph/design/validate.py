@@ -343,6 +343,12 @@ def _offset(gr, x, y):
 # ---------------------------------------------------------------- protocol, mesh, symmetry
 
 
+#: the shortest stage [s]
+MIN_STAGE_DURATION = 1e-3
+#: the largest switch_width as a fraction of the shortest stage (docs/model.md, "Balance laws")
+SWITCH_WIDTH_MAX_FRACTION = 0.05
+
+
 def _protocol(p):
     out = []
     if not p.stages:
@@ -353,10 +359,21 @@ def _protocol(p):
             out.append(f"{where}.kind: {s.kind!r} is not swell or deswell")
         if s.duration is not None and s.duration <= 0:
             out.append(f"{where}.duration: {format_quantity(s.duration, 'time')} must be positive")
+        elif s.duration is not None and s.duration < MIN_STAGE_DURATION:   # (--end 1e-13 s crashed the stepper)
+            out.append(f"{where}.duration: {format_quantity(s.duration, 'time')} is shorter than "
+                       f"{format_quantity(MIN_STAGE_DURATION, 'time')}, the shortest stage (time steps stop at 1 us)")
         if s.t_d is not None and s.t_d <= 0:
             out.append(f"{where}.t_d: {format_quantity(s.t_d, 'time')} must be positive")
     if p.switch_width is not None and p.switch_width <= 0:
         out.append(f"protocol.switch_width: {format_quantity(p.switch_width, 'time')} must be positive")
+    durations = [s.duration for s in p.stages if s.duration is not None and s.duration > 0]
+    if (p.switch_width is not None and p.switch_width > 0 and len(durations) > 1
+            and p.switch_width > SWITCH_WIDTH_MAX_FRACTION * min(durations)):
+        # the Fermi-Dirac smoothing is centred on the switch: the next stage starts a few widths
+        # early (a 300 s width on 600 s stages never let the sheet swell)
+        out.append(f"protocol.switch_width: {format_quantity(p.switch_width, 'time')} is more than "
+                   f"{SWITCH_WIDTH_MAX_FRACTION:g} of the shortest stage ({format_quantity(min(durations), 'time')}): "
+                   "the smoothing would start the next stage several widths early (default: t_d / 8)")
     return out
 
 

@@ -41,10 +41,16 @@ def load(out_dir):
     path = Path(out_dir) / FILE
     if not path.exists():
         return None
-    with np.load(path) as data:
-        meta = json.loads(str(data["meta"]))
-        states = [State(x=data[f"x{i}"].copy(), **m) for i, m in enumerate(meta["states"])]
-    return states, meta["history"], meta["ndof"], [tuple(f) for f in meta["frames"]], meta.get("identity")
+    try:
+        with np.load(path) as data:
+            meta = json.loads(str(data["meta"]))
+            states = [State(x=data[f"x{i}"].copy(), **m) for i, m in enumerate(meta["states"])]
+        return states, meta["history"], meta["ndof"], [tuple(f) for f in meta["frames"]], meta.get("identity")
+    except Exception as exc:  # noqa: BLE001 -- truncated, empty or foreign: zipfile, EOF, key, value errors
+        from ..errors import GroovemorphError
+
+        raise GroovemorphError(f"{path}: not a readable checkpoint ({type(exc).__name__}: {exc}); run without "
+                               "--resume to start the run afresh") from None
 
 
 def mismatch(saved: dict | None, now: dict) -> list[str]:

@@ -260,10 +260,12 @@ def corner_fold_hint(design: Design, point) -> str | None:
     x, z = float(point[0]), float(point[1])
     if not any(math.hypot(x - cx, z - cz) <= 2 * r for cx, cz in centres):
         return None
-    return (f"this is at a rounded groove corner (radius {r:g} mm, {corner_segments(design)} segments per 90 deg), "
+    n = corner_segments(design)
+    fewer = (f"fewer mesh.corner_segments (the default {DEFAULT_CORNER_SEGMENTS} ran through there on the default mesh)"
+             if n > DEFAULT_CORNER_SEGMENTS else "finer boundary layers at the faces (--min-size) or fewer corner segments")
+    return (f"this is at a rounded groove corner (radius {r:g} mm, {n} segments per 90 deg), "
             "which folds as the groove closes, and on finely resolved corners the run cannot follow the fold "
-            f"(docs/convergence.md, \"Session 16\"); fewer mesh.corner_segments (the default {DEFAULT_CORNER_SEGMENTS} "
-            "ran through there) or a larger mesh.corner_radius make the fold blunter")
+            f"(docs/convergence.md, \"Session 16\"); {fewer} or a larger mesh.corner_radius make the fold blunter")
 
 
 def build_section(design: Design):

@@ -136,7 +136,11 @@ def free_swelling(mat: Material | str, mu: float = 0.0) -> Equilibrium:
 
     def lam_of(js):
         f = lambda ll: G * (np.exp(2 * ll) - 1.0) + K * (3 * ll - np.log(js))
-        return float(np.exp(brentq(f, -5.0, 5.0, xtol=1e-16, rtol=1e-15)))
+        try:
+            return float(np.exp(brentq(f, -5.0, 5.0, xtol=1e-16, rtol=1e-15)))
+        except ValueError:   # no stretch within e^-5..e^5 (or NaN): an extreme parameter set
+            raise ValueError(f"no free-swelling equilibrium for mu = {mu} MPa: material {mat.name!r} "
+                             f"(chi = {mat.chi:g}, phi0 = {mat.phi0:g}) swells beyond a stretch of e^5") from None
 
     def residual(x):
         js = phi0 + np.exp(x)

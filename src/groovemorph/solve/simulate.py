@@ -209,6 +209,10 @@ def key_settings_dict(settings: SolverSettings) -> dict:
     return without_roundoff(settings_dict(settings))
 
 
+#: the smallest element size settings may ask for [mm] (the CLI's size options refuse below it too)
+MIN_ELEMENT_SIZE = 1e-3
+
+
 def _positive(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
 
@@ -227,8 +231,9 @@ def settings_problems(settings: SolverSettings) -> list[str]:
         out.append(f"settings.dim = {settings.dim!r}: 2 (a section) or 3 (the solid)")
     for key in ("size", "min_size"):
         v = getattr(settings, key)
-        if v is not None and not _positive(v):
-            out.append(f"settings.{key} = {v!r}: a positive length in mm, or None for the mesher's default")
+        if v is not None and not (_positive(v) and v >= MIN_ELEMENT_SIZE):
+            out.append(f"settings.{key} = {v!r}: a length in mm of at least {MIN_ELEMENT_SIZE:g} (1 um), "
+                       "or None for the mesher's default")
     if not _count(settings.frames, 0):
         out.append(f"settings.frames = {settings.frames!r}: a whole number >= 0 (0: the first and last only)")
     if not _count(settings.checkpoint_every, 0):
@@ -251,8 +256,17 @@ def settings_problems(settings: SolverSettings) -> list[str]:
     for key, least in (("max_iterations", 1), ("max_backtracks", 0)):
         if not _count(getattr(newton, key), least):
             out.append(f"settings.stepping.newton.{key} = {getattr(newton, key)!r}: a whole number >= {least}")
-    if not _count(settings.discretization.threads, 1):
-        out.append(f"settings.discretization.threads = {settings.discretization.threads!r}: a whole number >= 1")
+    disc = settings.discretization
+    if not _count(disc.threads, 1):
+        out.append(f"settings.discretization.threads = {disc.threads!r}: a whole number >= 1")
+    if not _count(disc.order, 2):
+        # P1 displacements lock in bending (a run with order 1 bent the wrong way)
+        out.append(f"settings.discretization.order = {disc.order!r}: a whole number >= 2 (the order of u)")
+    if disc.quadrature_degree is not None and not _count(disc.quadrature_degree, 1):
+        out.append(f"settings.discretization.quadrature_degree = {disc.quadrature_degree!r}: a whole number >= 1, or None")
+    if not (isinstance(disc.stabilization, (int, float)) and not isinstance(disc.stabilization, bool)
+            and math.isfinite(disc.stabilization) and disc.stabilization >= 0):
+        out.append(f"settings.discretization.stabilization = {disc.stabilization!r}: a number >= 0")
     return out
 
 
@@ -380,7 +394,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
                    "assembly_used": problem.assembly},
         "version": __version__,
         "provenance": {"python": platform.python_version(), "ngsolve": _ngsolve_version(), "machine": platform.machine(),
-                       "node": platform.node()},
+                       "node": platform.node(), "source": source_revision()},
     }
     if out is not None:
         log.write(out)
@@ -456,6 +470,27 @@ def _material_dict(material):
     from ..materials import to_dict
 
     return to_dict(material)
+
+
+def source_revision() -> str | None:
+    """``git describe --always --dirty`` of the checkout the package runs from (a "-dirty" suffix:
+    uncommitted changes, so the version alone does not name the code), or None when it is not a
+    git checkout (an installed wheel) or git is missing."""
+    import subprocess
+
+    global _REVISION
+    if _REVISION is False:
+        here = Path(__file__).resolve().parent
+        try:
+            done = subprocess.run(["git", "-C", str(here), "describe", "--always", "--dirty"], capture_output=True,
+                                  text=True, timeout=10)
+            _REVISION = done.stdout.strip() or None if done.returncode == 0 else None
+        except (OSError, subprocess.SubprocessError):
+            _REVISION = None
+    return _REVISION
+
+
+_REVISION = False   # not looked up yet (once per process)
 
 
 def _ngsolve_version():

@@ -115,7 +115,7 @@ def run_dask(tasks, scheduler, on_result, runner=run_case) -> None:
     if own:
         try:
             client = Client(scheduler, timeout="30s")
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, ValueError) as exc:   # ValueError: an address without its port
             raise SweepError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
     else:
         client = scheduler

@@ -270,6 +270,10 @@ def _parameter(key, spec, base):
     if len(kinds) > 1:
         raise SweepError(f"[vary] {key}: values of different kinds ({', '.join(map(repr, values))})")
     kind = kinds.pop()
+    if kind is None and len({"number" if isinstance(v, (int, float)) and not isinstance(v, bool) else type(v).__name__
+                             for v in values}) > 1:
+        # plain values of mixed types ("rubber" and 5, true and "yes") make no table column
+        raise SweepError(f"[vary] {key}: values of different types ({', '.join(map(repr, values))})")
     _check_kind(key, kind, base, values)
     return Axis(key, kind, values)
 
@@ -389,6 +393,8 @@ def _run(t) -> RunSettings:
             q[key] = parse(t[key], kind, f"[run] {key}")
             if not q[key] > 0:
                 raise SweepError(f"[run] {key}: must be positive, got {t[key]!r}")
+            if kind == "length" and q[key] < 1e-3:   # as simulate's --size (a 1e-9 mm size hung the mesher)
+                raise SweepError(f"[run] {key}: {t[key]!r} is below the smallest element size, 1 um")
     ints = {}
     for key, lo in (("frames", 1), ("workers", 0)):
         v = t.get(key)

@@ -163,8 +163,9 @@ def snapshot_3d(out, chosen, picks, path=None, field="polymer_fraction", symmetr
                 ref = np.vstack([ref, ref])
                 p, v, faces = _mirrored(p, v, faces, axis, plane)   # the plane stays in place
         shapes.append((p, v, faces))
-        vmin = v.min() if vmin is None else min(vmin, v.min())
-        vmax = v.max() if vmax is None else max(vmax, v.max())
+        drawn = v[np.unique(faces)]   # the colour scale of what is seen: the boundary's values, not the core's
+        vmin = drawn.min() if vmin is None else min(vmin, drawn.min())
+        vmax = drawn.max() if vmax is None else max(vmax, drawn.max())
     n = len(shapes)
     fig = figure(figsize=(4.2 * n + 1.0, 3.8), dpi=130, layout="constrained")
     norm = colors.Normalize(vmin, vmax)

@@ -1,0 +1,94 @@
+"""Bad input found by the session-26 fuzzing: each was a silent wrong answer or a traceback and
+is now one clear error (exit 2 from the CLI) or read right."""
+import pytest
+
+from groovemorph.cli import main
+from groovemorph.errors import GroovemorphError, UnitError
+from groovemorph.units import parse
+
+
+def test_a_unicode_minus_is_a_minus_and_a_decimal_comma_is_refused():
+    # reference: the same value written with '-' (pint dropped U+2212's sign: xmin -5 read as 5)
+    assert parse("\u22125 mm", "length", "x") == parse("-5 mm", "length", "x") == -5.0
+    with pytest.raises(UnitError, match="write the decimal point as '.'"):
+        parse("1,5 mm", "length", "x")
+    with pytest.raises(UnitError, match="not finite"):
+        parse("-inf mm", "length", "x")
+
+
+def test_a_design_file_with_a_byte_order_mark_reads(tmp_path):
+    from groovemorph.design import load
+    from groovemorph.examples import example_path
+
+    text = example_path("movie_s2_strip").read_text(encoding="utf-8")
+    (tmp_path / "bom.toml").write_bytes(b"\xef\xbb\xbf" + text.encode())
+    assert load(tmp_path / "bom.toml").sheet == load(example_path("movie_s2_strip")).sheet
+
+
+def test_simulate_refuses_to_write_over_the_design_it_was_given(tmp_path, capsys):
+    from groovemorph.examples import example_path
+
+    (tmp_path / "design.toml").write_text(example_path("movie_s2_strip").read_text())
+    assert main(["simulate", str(tmp_path / "design.toml"), "--out", str(tmp_path), "--end", "1s"]) == 2
+    assert "writes over" in capsys.readouterr().err
+    assert (tmp_path / "design.toml").read_text() == example_path("movie_s2_strip").read_text()
+
+
+def test_more_threads_than_cores_and_too_short_an_end_are_refused(tmp_path, capsys):
+    from groovemorph.cli._common import available_cores
+
+    n = available_cores() + 1
+    with pytest.raises(SystemExit) as stop:   # an option's type: argparse's exit 2
+        main(["simulate", "movie_s2_strip", "--out", str(tmp_path / "a"), "--threads", str(n)])
+    assert stop.value.code == 2
+    assert f"--threads {n}: this process may use" in capsys.readouterr().err
+    assert main(["simulate", "movie_s2_strip", "--out", str(tmp_path / "b"), "--end", "1e-13s"]) == 2
+    assert "shorter than 0.001 s" in capsys.readouterr().err
+
+
+def test_an_unreadable_checkpoint_is_one_error(tmp_path):
+    from groovemorph.io.checkpoint import load
+
+    (tmp_path / "checkpoint.npz").write_bytes(b"PK\x03\x04 truncated")
+    with pytest.raises(GroovemorphError, match="not a readable checkpoint"):
+        load(tmp_path)
+
+
+def test_equilibrium_of_an_extreme_material_is_one_error(tmp_path, capsys):
+    (tmp_path / "m.toml").write_text('[material]\nname = "pdms"\nchi = 30\n')
+    assert main(["equilibrium", "--material", str(tmp_path / "m.toml")]) == 2
+    assert "no free-swelling equilibrium" in capsys.readouterr().err
+
+
+def test_settings_order_quadrature_and_sizes_are_checked():
+    from dataclasses import replace
+
+    from groovemorph.solve.problem import Discretization
+    from groovemorph.solve.simulate import SolverSettings, settings_problems
+
+    assert settings_problems(SolverSettings()) == []
+    for disc, key in ((Discretization(order=1), "order"), (Discretization(quadrature_degree=-2), "quadrature_degree"),
+                      (Discretization(stabilization=-1.0), "stabilization")):
+        assert any(key in p for p in settings_problems(SolverSettings(discretization=disc)))
+    assert any("1 um" in p for p in settings_problems(replace(SolverSettings(), size=1e-9)))
+
+
+def test_sweep_run_sizes_below_a_micron_are_refused():
+    from groovemorph.sweep.spec import SweepError
+    from groovemorph.sweep import sweep_from_dict
+
+    with pytest.raises(SweepError, match="below the smallest element size"):
+        sweep_from_dict({"base": "builtin:pasta_strip", "vary": {"grooves.0.width": ["1 mm"]},
+                         "run": {"size": "1e-9 mm"}})
+
+
+def test_sweep_values_of_mixed_plain_types_are_refused():
+    # ["rubber", 5] ran every case, then the table's parquet could not be written (ArrowTypeError)
+    from groovemorph.sweep import sweep_from_dict
+    from groovemorph.sweep.spec import SweepError
+
+    with pytest.raises(SweepError, match="values of different types"):
+        sweep_from_dict({"base": "builtin:pasta_strip", "vary": {"material.name": ["pasta", 5]}})
+    with pytest.raises(SweepError, match="values of different types"):
+        sweep_from_dict({"base": "builtin:pasta_strip", "vary": {"symmetry.x": [True, "yes"]}})
+    assert sweep_from_dict({"base": "builtin:pasta_strip", "vary": {"material.name": ["pasta", "pdms"]}})
