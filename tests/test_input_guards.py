@@ -10,7 +10,7 @@ from groovemorph.units import parse
 def test_a_unicode_minus_is_a_minus_and_a_decimal_comma_is_refused():
     # reference: the same value written with '-' (pint dropped U+2212's sign: xmin -5 read as 5)
     assert parse("\u22125 mm", "length", "x") == parse("-5 mm", "length", "x") == -5.0
-    with pytest.raises(UnitError, match="write the decimal point as '.'"):
+    with pytest.raises(UnitError, match="decimal point"):
         parse("1,5 mm", "length", "x")
     with pytest.raises(UnitError, match="not finite"):
         parse("-inf mm", "length", "x")
@@ -92,3 +92,41 @@ def test_sweep_values_of_mixed_plain_types_are_refused():
     with pytest.raises(SweepError, match="values of different types"):
         sweep_from_dict({"base": "builtin:pasta_strip", "vary": {"symmetry.x": [True, "yes"]}})
     assert sweep_from_dict({"base": "builtin:pasta_strip", "vary": {"material.name": ["pasta", "pdms"]}})
+
+
+def test_unitless_values_read_a_unicode_minus_and_refuse_a_decimal_comma():
+    # the dimensionless branch (chi, phi0, scale, --growth) skipped the normalization: '0,5' read 0.0
+    from groovemorph import materials
+    from groovemorph.errors import MaterialError
+
+    assert materials.from_dict({"name": "pdms", "chi": "\u22120.3"}).chi == -0.3
+    with pytest.raises(MaterialError, match="decimal point"):
+        materials.from_dict({"name": "pdms", "chi": "0,5"})
+
+
+def test_the_last_stage_and_the_default_width_are_not_limited():
+    # --end cuts the last stage short: the switch-width rule looks at the stages before a switch
+    from groovemorph.design import Protocol, Stage, load_design, shorten, validate
+    import dataclasses
+
+    d = load_design("movie_s2_strip")
+    d = dataclasses.replace(d, protocol=Protocol(d.protocol.stages, switch_width=2.0))
+    assert validate(d) == [] and validate(shorten(d, d.protocol.stages[0].duration + 30.0)) == []
+    assert validate(dataclasses.replace(d, protocol=Protocol((Stage("swell", 20.0), Stage("deswell", 20.0))))) == []
+
+
+def test_an_outline_drawn_twice_is_no_hole(tmp_path):
+    from groovemorph.design.outline_file import read_outline
+
+    svg = ('<svg xmlns="http://www.w3.org/2000/svg" width="20mm" viewBox="0 0 20 10">'
+           '<rect width="20" height="10"/><rect width="20" height="10"/></svg>')
+    (tmp_path / "twice.svg").write_text(svg)
+    assert len(read_outline(tmp_path / "twice.svg")) == 4
+
+
+def test_a_folder_named_like_an_example_does_not_hide_it(tmp_path, monkeypatch):
+    from groovemorph.design import load_design
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "pasta_strip").mkdir()          # e.g. simulate pasta_strip --out pasta_strip
+    assert load_design("pasta_strip").name == "pasta_strip"

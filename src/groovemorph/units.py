@@ -52,6 +52,12 @@ def parse(value, kind: str, key: str = "value") -> float:
 
     if kind not in INTERNAL:
         raise ValueError(f"unknown quantity kind {kind!r}")
+    if isinstance(value, str):
+        # a minus sign pasted from a PDF (U+2212) is a minus: pint would drop it, silently
+        value = value.replace("\u2212", "-")
+        if re.fullmatch(r"\s*[-+]?\d+,\d+\b.*", value):
+            raise UnitError(f"{key}: {value.strip()!r}: write numbers with a decimal point and without thousands "
+                            f"separators (e.g. {value.strip().replace(',', '.', 1)!r} for a decimal comma)")
     if kind == "dimensionless":
         if isinstance(value, bool) or not isinstance(value, (int, float, str)):
             raise UnitError(f"{key}: expected a number, got {value!r}")
@@ -67,10 +73,7 @@ def parse(value, kind: str, key: str = "value") -> float:
         raise UnitError(f"{key}: {value!r} has no unit; write it with one, e.g. \"{value} {_example_unit(kind)}\"")
     if not isinstance(value, str):
         raise UnitError(f"{key}: expected a quantity with a unit as a string, got {value!r}")
-    # a minus sign pasted from a PDF (U+2212) is a minus: pint would drop it, silently
-    text = value.strip().replace("\u2212", "-")
-    if re.fullmatch(r"[-+]?\d+,\d+\b.*", text):
-        raise UnitError(f"{key}: {value!r}: write the decimal point as '.', e.g. {text.replace(',', '.', 1)!r}")
+    text = value.strip()
     if kind == "temperature":
         text = text.replace("°C", "degC").replace("° C", "degC")
     try:

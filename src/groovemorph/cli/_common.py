@@ -109,7 +109,7 @@ def add_threads_option(p, default: int = 1, scope: str = "a single run may use e
     """--threads: NGSolve task-manager threads (results agree to round-off)."""
     p.add_argument("--threads", type=threads_arg, default=default,
                    help=f"threads of NGSolve's task manager: its assembly (--assembly ngsolve) and the "
-                        f"factorizations (default {default}; {scope})")
+                        f"factorizations (default {default}; {scope}; at most the cores available)")
 
 
 def add_run_options(p, default_threads: int = 1) -> None:
@@ -169,13 +169,13 @@ def design_dim(design, dim=None) -> int:
 GROOVE_SIZE_2D = "--groove-size is for --dim 3 (in 2D, --min-size grades toward every exposed face)"
 
 
-def warn_coarse_layers(size=None, min_size=None) -> None:
+def warn_coarse_layers(size=None, min_size=None, option: str = "--min-size") -> None:
     """On stderr, :func:`groovemorph.mesh.mesh2d.coarse_layers_warning` if it has one (2D)."""
     import sys
 
     from ..mesh.mesh2d import coarse_layers_warning
 
-    warning = coarse_layers_warning(size, min_size)
+    warning = coarse_layers_warning(size, min_size, option)
     if warning:
         print(warning, file=sys.stderr)
 

@@ -32,7 +32,7 @@ def _warn_coarse(path) -> None:
     except GroovemorphError:
         return
     if spec.run.dim == 2:
-        warn_coarse_layers(spec.run.size, spec.run.min_size)
+        warn_coarse_layers(spec.run.size, spec.run.min_size, "[run] min_size")
 
 
 def run(args) -> int:

@@ -44,7 +44,7 @@ def run(args) -> int:
 
         try:
             print(f"report: {rewrite_report(args.out)}")
-        except (ValueError, TypeError, KeyError, AttributeError) as exc:   # JSONDecodeError is a ValueError
+        except (ValueError, KeyError) as exc:   # JSONDecodeError is a ValueError
             raise GroovemorphError(f"--report-only: the stored rows in {args.out} are not readable "
                                    f"({type(exc).__name__}: {exc}); run validate without --report-only") from None
         return 0

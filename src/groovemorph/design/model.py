@@ -175,8 +175,9 @@ def shorten(design: Design, end: float) -> Design:
     past the protocol's end keeps it whole). ValueError unless ``end`` is a positive number."""
     import dataclasses
     import math
+    import numbers
 
-    if isinstance(end, bool) or not isinstance(end, (int, float)) or not math.isfinite(end) or end <= 0:
+    if isinstance(end, bool) or not isinstance(end, numbers.Real) or not math.isfinite(end) or end <= 0:
         raise ValueError(f"shorten: end = {end!r} must be a positive time in s")
 
     stages, t = [], 0.0

@@ -67,11 +67,21 @@ def read_outline(path, scale: float = 1.0) -> tuple[tuple[float, float], ...]:
 
 
 def _inside(outer, rings) -> int:
-    """How many of ``rings`` lie inside ``outer`` (by a point of each that is inside itself)."""
+    """How many of ``rings`` lie inside ``outer`` and are not ``outer`` itself drawn again (a fill
+    and a stroke, a cut layer): within the shell shrunk by 1e-6 of its size."""
     from shapely.geometry import Polygon
 
     shell = Polygon(outer).buffer(0)
-    return sum(1 for r in rings if shell.contains(Polygon(r).buffer(0).representative_point()))
+    tol = 1e-6 * max(shell.area, 1e-300) ** 0.5
+    inner = shell.buffer(-tol)
+    count = 0
+    for r in rings:
+        ring = Polygon(r).buffer(0)
+        if ring.symmetric_difference(shell).area <= tol * shell.length:   # the outline again
+            continue
+        if inner.contains(ring.representative_point()):
+            count += 1
+    return count
 
 
 def _clean(ring):

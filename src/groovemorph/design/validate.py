@@ -366,14 +366,16 @@ def _protocol(p):
             out.append(f"{where}.t_d: {format_quantity(s.t_d, 'time')} must be positive")
     if p.switch_width is not None and p.switch_width <= 0:
         out.append(f"protocol.switch_width: {format_quantity(p.switch_width, 'time')} must be positive")
-    durations = [s.duration for s in p.stages if s.duration is not None and s.duration > 0]
-    if (p.switch_width is not None and p.switch_width > 0 and len(durations) > 1
-            and p.switch_width > SWITCH_WIDTH_MAX_FRACTION * min(durations)):
+    # the stages a switch eats into: every one but the last (--end may cut the last one short)
+    before = [s.duration for s in p.stages[:-1] if s.duration is not None and s.duration > 0]
+    if p.switch_width is not None and p.switch_width > 0 and before \
+            and p.switch_width > SWITCH_WIDTH_MAX_FRACTION * min(before):
         # the Fermi-Dirac smoothing is centred on the switch: the next stage starts a few widths
         # early (a 300 s width on 600 s stages never let the sheet swell)
         out.append(f"protocol.switch_width: {format_quantity(p.switch_width, 'time')} is more than "
-                   f"{SWITCH_WIDTH_MAX_FRACTION:g} of the shortest stage ({format_quantity(min(durations), 'time')}): "
-                   "the smoothing would start the next stage several widths early (default: t_d / 8)")
+                   f"{SWITCH_WIDTH_MAX_FRACTION:g} of the shortest stage before a switch "
+                   f"({format_quantity(min(before), 'time')}): the smoothing would start the next stage several "
+                   "widths early (leave it out for the default, t_d / 8 of each stage)")
     return out
 
 

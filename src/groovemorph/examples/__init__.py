@@ -20,7 +20,7 @@ def resolve(name) -> Path:
     """The design file ``name`` as given if it exists, else the built-in example of that bare
     name ("pasta_strip", or "pasta_strip.toml"), else the path (loading it then reports 'no such file')."""
     path = Path(name)
-    if path.exists():
+    if path.is_file():   # a results folder named like an example does not hide the example
         return path
     text = str(name)
     stem = text[:-5] if text.endswith(".toml") else text

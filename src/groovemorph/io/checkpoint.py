@@ -49,8 +49,8 @@ def load(out_dir):
     except Exception as exc:  # noqa: BLE001 -- truncated, empty or foreign: zipfile, EOF, key, value errors
         from ..errors import GroovemorphError
 
-        raise GroovemorphError(f"{path}: not a readable checkpoint ({type(exc).__name__}: {exc}); run without "
-                               "--resume to start the run afresh") from None
+        raise GroovemorphError(f"{path}: not a readable checkpoint ({type(exc).__name__}: {exc}); remove it, or run "
+                               "without --resume, to start the run afresh") from None
 
 
 def mismatch(saved: dict | None, now: dict) -> list[str]:

@@ -65,7 +65,8 @@ def _check_positive(**kw):
             raise MeshError(f"mesh: {key} = {v!r} must be a positive length in mm")
 
 
-def coarse_layers_warning(size: float | None = None, min_size: float | None = None) -> str | None:
+def coarse_layers_warning(size: float | None = None, min_size: float | None = None,
+                          option: str = "--min-size") -> str | None:
     """A warning when a 2D section's elements at the exposed faces -- ``min_size``, else
     size / DEFAULT_SIZE_RATIO, and the bulk ``size`` where it is smaller (no layers) -- exceed
     COARSE_FACE_2D: the swelling front and the dried skin are then not resolved, and the
@@ -81,7 +82,7 @@ def coarse_layers_warning(size: float | None = None, min_size: float | None = No
         return None
     return (f"warning: {face:g} mm elements at the exposed faces (coarser than {COARSE_FACE_2D:g} mm): the swelling "
             "front and the skin are not resolved and the 2D bending can be far off (a uniform 0.5 mm pasta section: "
-            "3x the default mesh's peak); --min-size sets them (default: size/32)")
+            f"3x the default mesh's peak); {option} sets them (default: size/32)")
 
 
 def mesh_2d(design: Design, size: float | None = None, min_size: float | None = None,

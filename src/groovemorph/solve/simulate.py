@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import numbers
 import platform
 import sys
 import time
@@ -209,16 +210,12 @@ def key_settings_dict(settings: SolverSettings) -> dict:
     return without_roundoff(settings_dict(settings))
 
 
-#: the smallest element size settings may ask for [mm] (the CLI's size options refuse below it too)
-MIN_ELEMENT_SIZE = 1e-3
-
-
 def _positive(value) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value) and value > 0
 
 
 def _count(value, least: int) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool) and value >= least
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool) and value >= least
 
 
 def settings_problems(settings: SolverSettings) -> list[str]:
@@ -227,6 +224,8 @@ def settings_problems(settings: SolverSettings) -> list[str]:
     if not isinstance(settings, SolverSettings):
         return [f"settings: expected a SolverSettings, got {type(settings).__name__}"]
     out = []
+    from ..design.validate import MIN_FEATURE as MIN_ELEMENT_SIZE   # the 1 um the CLI's size options keep too
+
     if settings.dim not in (2, 3) or isinstance(settings.dim, bool):
         out.append(f"settings.dim = {settings.dim!r}: 2 (a section) or 3 (the solid)")
     for key in ("size", "min_size"):
@@ -264,7 +263,7 @@ def settings_problems(settings: SolverSettings) -> list[str]:
         out.append(f"settings.discretization.order = {disc.order!r}: a whole number >= 2 (the order of u)")
     if disc.quadrature_degree is not None and not _count(disc.quadrature_degree, 1):
         out.append(f"settings.discretization.quadrature_degree = {disc.quadrature_degree!r}: a whole number >= 1, or None")
-    if not (isinstance(disc.stabilization, (int, float)) and not isinstance(disc.stabilization, bool)
+    if not (isinstance(disc.stabilization, numbers.Real) and not isinstance(disc.stabilization, bool)
             and math.isfinite(disc.stabilization) and disc.stabilization >= 0):
         out.append(f"settings.discretization.stabilization = {disc.stabilization!r}: a number >= 0")
     return out
@@ -448,13 +447,15 @@ def _resume_identity(design, settings) -> dict:
 #: io.checkpoint, viz, analysis.report, sweep.runner), removed before a fresh run
 OUTPUTS = ("summary.json", "curvature.csv", "curvature.png", "snapshots.png", "fields.pvd", "checkpoint.npz",
            "analysis.json", "analysis_surface.vtu", "sweep_measures.json")
-OUTPUT_PATTERNS = ("fields_*.vtu", "*_vs_time.png", "disk_swelling.png", "regions_polymer_fraction.png", "*.tmp")
+OUTPUT_PATTERNS = ("fields_*.vtu", "*.tmp")
 
 
 def _clear_outputs(out: Path) -> None:
     """Remove an earlier run's outputs from ``out`` (its frames and analysis would otherwise
     outlive the new run's, and its checkpoint could be resumed by mistake); other files stay."""
-    files = [out / n for n in OUTPUTS] + [f for pat in OUTPUT_PATTERNS for f in sorted(out.glob(pat))]
+    from ..analysis.report import PLOT_FILES
+
+    files = [out / n for n in OUTPUTS + PLOT_FILES] + [f for pat in OUTPUT_PATTERNS for f in sorted(out.glob(pat))]
     for f in files:
         if f.is_file():
             f.unlink()
@@ -480,13 +481,19 @@ def source_revision() -> str | None:
 
     global _REVISION
     if _REVISION is False:
-        here = Path(__file__).resolve().parent
+        _REVISION = None
+        package = Path(__file__).resolve().parent.parent
         try:
-            done = subprocess.run(["git", "-C", str(here), "describe", "--always", "--dirty"], capture_output=True,
-                                  text=True, timeout=10)
-            _REVISION = done.stdout.strip() or None if done.returncode == 0 else None
+            def git(*args):
+                done = subprocess.run(["git", "-C", str(package), *args], capture_output=True, text=True, timeout=10)
+                return done.stdout.strip() if done.returncode == 0 else ""
+
+            top = git("rev-parse", "--show-toplevel")
+            # the checkout must be groovemorph's own (src layout), not a project the package sits in
+            if top and (Path(top) / "src" / "groovemorph").resolve() == package:
+                _REVISION = git("describe", "--always", "--dirty") or None
         except (OSError, subprocess.SubprocessError):
-            _REVISION = None
+            pass
     return _REVISION
 
 

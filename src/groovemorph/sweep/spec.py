@@ -387,13 +387,15 @@ def _run(t) -> RunSettings:
     dim = t.get("dim", 2)
     if dim not in (2, 3) or isinstance(dim, bool):
         raise SweepError(f"[run] dim: expected 2 or 3, got {dim!r}")
+    from ..design.validate import MIN_FEATURE
+
     q = {}
     for key, kind in (("size", "length"), ("min_size", "length"), ("end", "time")):
         if key in t:
             q[key] = parse(t[key], kind, f"[run] {key}")
             if not q[key] > 0:
                 raise SweepError(f"[run] {key}: must be positive, got {t[key]!r}")
-            if kind == "length" and q[key] < 1e-3:   # as simulate's --size (a 1e-9 mm size hung the mesher)
+            if kind == "length" and q[key] < MIN_FEATURE:   # as simulate's --size (a 1e-9 mm size hung the mesher)
                 raise SweepError(f"[run] {key}: {t[key]!r} is below the smallest element size, 1 um")
     ints = {}
     for key, lo in (("frames", 1), ("workers", 0)):
