@@ -21,30 +21,20 @@ def add_args(p):
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def _warn_coarse(path) -> None:
-    """The 2D coarse-layers warning of the sweep's [run] sizes, once (run_sweep reports a bad file)."""
-    from ..errors import GroovemorphError
-    from ..sweep.spec import load_sweep
-    from ._common import warn_coarse_layers
-
-    try:
-        spec = load_sweep(path)
-    except GroovemorphError:
-        return
-    if spec.run.dim == 2:
-        warn_coarse_layers(spec.run.size, spec.run.min_size, "[run] min_size")
-
-
 def run(args) -> int:
     from ..errors import GroovemorphError
     from ..sweep import run_sweep
+    from ..sweep.spec import load_sweep
+    from ._common import warn_coarse_layers
 
     if args.workers is not None and args.workers < 0:
         raise GroovemorphError(f"--workers: expected a number >= 0, got {args.workers}")
     if args.workers is not None and args.scheduler:
         raise GroovemorphError("--workers and --scheduler exclude each other (Dask workers are started with `dask worker`)")
-    _warn_coarse(args.sweep)
-    res = run_sweep(args.sweep, args.out, workers=args.workers, scheduler=args.scheduler, quiet=args.quiet,
+    spec = load_sweep(args.sweep)   # read once: the warning below and the run take the same spec
+    if spec.run.dim == 2:
+        warn_coarse_layers(spec.run.size, spec.run.min_size, "[run] min_size")
+    res = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler, quiet=args.quiet,
                     rerun_failed=args.rerun_failed, cases_dir=args.cases)
     n = len(res.table)
     print(f"sweep {res.spec.name}: {n} case{'s' if n != 1 else ''} ({len(res.computed)} run now, "
