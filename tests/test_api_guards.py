@@ -38,10 +38,17 @@ def test_load_design_takes_a_bare_example_name(tmp_path, monkeypatch):
 @pytest.mark.parametrize("change, message", [
     (lambda d: dataclasses.replace(d, grooves=(dataclasses.replace(d.grooves[0], offset=0.5),),
                                    symmetry=Symmetry(x=True)), "mirror-symmetric"),
-    (lambda d: dataclasses.replace(d, protocol=Protocol((Stage("swelling", 20.0),))), "'swelling' is not swell or deswell"),
+    (lambda d: dataclasses.replace(d, protocol=Protocol((Stage("swelling", 20.0),))), "'swelling' is not 'swell' or 'deswell'"),
     (lambda d: dataclasses.replace(d, protocol=Protocol((Stage("swell", -1.0),))), "must be positive"),
     (lambda d: dataclasses.replace(d, protocol=Protocol(())), "at least one stage"),
     (lambda d: dataclasses.replace(d, material=d.material.replace(diffusivity=-1.0)), "diffusivity"),
+    # wrong Python types (a TypeError or AttributeError inside the rules before 0.8.3)
+    (lambda d: dataclasses.replace(d, grooves=(dataclasses.replace(d.grooves[0], depth="1 mm"),)),
+     "grooves[0].depth: '1 mm' is not a number"),
+    (lambda d: dataclasses.replace(d, mesh=None), "design.mesh: None is not a MeshSettings"),
+    (lambda d: dataclasses.replace(d, grooves=(dataclasses.replace(d.grooves[0], side="left"),)),
+     "grooves[0].side: 'left' is not 'top' or 'bottom'"),
+    (lambda d: dataclasses.replace(d, material="pdms"), "design.material: 'pdms' is not a Material"),
 ])
 def test_simulate_validates_a_design_built_in_python(strip, change, message):
     # each of these ran to status "ok" (flat, no steps or a wrong half model) before 0.8.2
@@ -129,3 +136,23 @@ print(matplotlib.get_backend())
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "svg"
     assert (tmp_path / "k.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_summary_records_the_mesh_sizes_it_meshed_with(strip):
+    # reference: the mesher's documented defaults (2D: bulk min(0.25 mm, thickness / 8), the
+    # exposed faces size / 32; 3D: the grooves' size never coarser than the bulk); a mesh
+    # handed to simulate is recorded as not built from the design and settings
+    from groovemorph.mesh import mesh_2d
+    from groovemorph.solve.simulate import mesh_sizes
+
+    assert mesh_sizes(strip, SolverSettings(dim=2)) == {"size": 0.25, "min_size": 0.25 / 32}
+    assert mesh_sizes(strip, SolverSettings(dim=2, size=0.5)) == {"size": 0.5, "min_size": 0.5 / 32}
+    coarse = dataclasses.replace(strip, mesh=dataclasses.replace(strip.mesh, size=0.4))
+    assert mesh_sizes(coarse, SolverSettings(dim=2)) == {"size": 0.4, "min_size": 0.4 / 32}
+    s3 = mesh_sizes(strip, SolverSettings(dim=3, size=0.6))
+    assert s3["size"] == 0.6 and 0 < s3["groove_size"] <= 0.6
+    run = simulate(shorten(strip, 2.0), dataclasses.replace(COARSE, min_size=0.125))
+    assert run.summary["mesh_sizes_mm"] == {"size": 0.5, "min_size": 0.125}
+    mesh = mesh_2d(strip, size=0.5, min_size=0.5)
+    given = simulate(shorten(strip, 2.0), COARSE, mesh=mesh)
+    assert given.summary["mesh_sizes_mm"] is None

@@ -190,7 +190,7 @@ def test_stage_kind_and_durations():
     d = Design(material=preset("pdms"), sheet=Sheet(Rectangle(25.5, 5.0), 2.0))
     bad = Design(material=d.material, sheet=d.sheet,
                  protocol=type(d.protocol)((Stage("cook", 1.0),)))
-    assert validate(bad) == ["protocol.stages[0].kind: 'cook' is not swell or deswell"]
+    assert validate(bad) == ["protocol.stages[0].kind: 'cook' is not 'swell' or 'deswell'"]
     assert one_problem(BASE.replace('stages = [ { kind = "swell", duration = "600 s" } ]', 'stages = []')) == \
         "protocol.stages: needs at least one stage (swell or deswell)"
 
@@ -359,3 +359,11 @@ def test_a_switch_width_against_its_stages():
     assert _protocol(Protocol(stages, switch_width=30.0)) == []
     assert any("several widths early" in p for p in _protocol(Protocol(stages, switch_width=300.0)))
     assert _protocol(Protocol(stages[:1], switch_width=300.0)) == []     # one stage: no switch
+
+
+def test_a_long_list_of_grooves_is_shortened():
+    # a problem naming 62 grooves listed every index (one line of ~250 characters)
+    from groovemorph.design.validate import _index_list
+
+    assert _index_list([0, 3, 5]) == "0, 3, 5"
+    assert _index_list(list(range(62))) == "0, 1, 2, 3, 4, 5, 6, 7, ... (62 in all)"

@@ -25,6 +25,20 @@ def test_a_design_file_with_a_byte_order_mark_reads(tmp_path):
     assert load(tmp_path / "bom.toml").sheet == load(example_path("movie_s2_strip")).sheet
 
 
+def test_material_and_sweep_files_with_a_byte_order_mark_read(tmp_path):
+    # reference: the same files without the mark
+    from groovemorph.materials import load as load_material
+    from groovemorph.sweep.spec import load_sweep
+
+    material = 'name = "pdms"\nshear_modulus = "0.2 MPa"\n'
+    sweep = 'name = "s"\nbase = "builtin:pasta_strip"\n[vary]\n"grooves.0.width" = ["1 mm", "1.5 mm"]\n'
+    for name, text in (("m.toml", material), ("s.toml", sweep)):
+        (tmp_path / name).write_text(text, encoding="utf-8")
+        (tmp_path / f"bom_{name}").write_bytes(b"\xef\xbb\xbf" + text.encode())
+    assert load_material(tmp_path / "bom_m.toml") == load_material(tmp_path / "m.toml")
+    assert load_sweep(tmp_path / "bom_s.toml") == load_sweep(tmp_path / "s.toml")
+
+
 def test_simulate_refuses_to_write_over_the_design_it_was_given(tmp_path, capsys):
     from groovemorph.examples import example_path
 
@@ -71,6 +85,19 @@ def test_settings_order_quadrature_and_sizes_are_checked():
                       (Discretization(stabilization=-1.0), "stabilization")):
         assert any(key in p for p in settings_problems(SolverSettings(discretization=disc)))
     assert any("1 um" in p for p in settings_problems(replace(SolverSettings(), size=1e-9)))
+
+
+def test_recorded_settings_get_the_same_checks_as_built_ones():
+    # settings read back from a summary's "solver" block (simulate --settings-from) are
+    # checked by settings_problems, as settings built in Python are: each problem named by its place
+    from groovemorph.solve.simulate import SolverSettings, settings_dict, settings_from_dict
+
+    good = settings_dict(SolverSettings())
+    assert settings_from_dict(good) == SolverSettings(stepping=SolverSettings().stepping.resolved(2))
+    with pytest.raises(GroovemorphError, match=r"run: solver\.size = 1e-09: a length in mm of at least"):
+        settings_from_dict({**good, "size": 1e-9}, where="run: solver")
+    with pytest.raises(GroovemorphError, match=r"solver\.frames = -1: a whole number >= 0"):
+        settings_from_dict({**good, "frames": -1})
 
 
 def test_sweep_run_sizes_below_a_micron_are_refused():
@@ -130,3 +157,23 @@ def test_a_folder_named_like_an_example_does_not_hide_it(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "pasta_strip").mkdir()          # e.g. simulate pasta_strip --out pasta_strip
     assert load_design("pasta_strip").name == "pasta_strip"
+
+
+def test_a_bow_tie_outline_is_named_as_one(tmp_path):
+    # a symmetric bow-tie has signed area 0 and was reported as "no closed path"
+    from groovemorph.design.outline_file import OutlineFileError, read_outline
+
+    (tmp_path / "bow.svg").write_text('<svg xmlns="http://www.w3.org/2000/svg" width="40mm" viewBox="0 0 40 20">'
+                                      '<path d="M0 0 L40 20 L40 0 L0 20 Z"/></svg>')
+    with pytest.raises(OutlineFileError, match="crosses itself"):
+        read_outline(tmp_path / "bow.svg")
+
+
+def test_a_helix_beyond_floating_point_and_an_empty_case_list_are_refused(tmp_path, capsys):
+    # model helix with kappa_b = 1e-320 printed radius inf (--json wrote Infinity, not JSON);
+    # validate --only "" ran nothing and exited 0
+    assert main(["model", "helix", "--length", "80mm", "--angle", "30deg", "--curvature", "1e-320 1/mm",
+                 "--json"]) == 2
+    assert "too small" in capsys.readouterr().err
+    assert main(["validate", "--only", "", "--out", str(tmp_path / "v")]) == 2
+    assert "--only: no case named" in capsys.readouterr().err

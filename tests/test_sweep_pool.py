@@ -166,3 +166,18 @@ def test_two_sweeps_share_a_case_cache(tmp_path):
     assert len(a.computed) == 2 and len(b.computed) == 1 and b.reused == [a.table.loc[1, "case"]]
     assert b.table.loc[0, "case_dir"] == str((cache / b.table.loc[0, "case"]).resolve())
     assert len((tmp_path / "calls.log").read_text().split()) == 3   # the log lives beside the cache
+
+
+def test_an_unexpected_error_is_named_once(tmp_path, monkeypatch, capsys):
+    # an error that is not the package's (here an OSError from the run) is reported, not cached:
+    # its type in the error_type column and its message in error, not "OSError: OSError: ..."
+    import groovemorph.solve.simulate as sim
+
+    def disk_full(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(sim, "simulate", disk_full)
+    res = run_sweep(sweep(["1.0 mm"], ["1.5 mm"]), tmp_path / "s", workers=0, quiet=True)
+    row = res.table.iloc[0]
+    assert (row["status"], row["error_type"]) == ("failed", "OSError")
+    assert row["error"] == "[Errno 28] No space left on device"

@@ -113,9 +113,14 @@ class GrooveGroup:
         return self.width - 2.0 * self.depth * math.tan(self.wall_tilt)
 
 
+StageKind = Literal["swell", "deswell"]
+#: the stage kinds a protocol knows (Eq. 6's target: the bath's potential 0, or the as-made one)
+STAGE_KINDS: tuple[str, ...] = StageKind.__args__
+
+
 @dataclass(frozen=True)
 class Stage:
-    kind: Literal["swell", "deswell"]
+    kind: StageKind
     duration: float
     #: surface time scale t_d of Eq. 6 for this stage; None = the material's
     t_d: float | None = None

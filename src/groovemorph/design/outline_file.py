@@ -53,9 +53,12 @@ def read_outline(path, scale: float = 1.0) -> tuple[tuple[float, float], ...]:
         rings = _dxf_rings(path)
     else:
         raise OutlineFileError(f"{path}: unknown outline file type {suffix!r} (use .svg or .dxf)")
-    rings = [_clean(r) for r in rings]
-    rings = [r for r in rings if len(r) >= 3 and abs(signed_area(r)) > 0]
+    drawn = [r for r in (_clean(r) for r in rings) if len(r) >= 3]
+    rings = [r for r in drawn if abs(signed_area(r)) > 0]
     if not rings:
+        if any(_crosses_itself(r) for r in drawn):   # a symmetric bow-tie: its signed area is 0
+            raise OutlineFileError(f"{path}: the closed shape crosses itself (a figure of eight or bow-tie): "
+                                   "an outline must not cross itself")
         raise OutlineFileError(f"{path}: no closed path, polygon or polyline found")
     best = max(rings, key=lambda r: abs(signed_area(r)))
     holes = _inside(best, [r for r in rings if r is not best])
@@ -82,6 +85,12 @@ def _inside(outer, rings) -> int:
         if inner.contains(ring.representative_point()):
             count += 1
     return count
+
+
+def _crosses_itself(ring) -> bool:
+    from shapely.geometry import LinearRing
+
+    return not LinearRing(ring).is_simple
 
 
 def _clean(ring):

@@ -7,8 +7,8 @@ import math
 from pathlib import Path
 
 from ..errors import GroovemorphError
-from .model import (AnnulusSector, GrooveGroup, MeshSettings, Polygon, Protocol, Rectangle, Region,
-                    Sheet, Stage, Symmetry)
+from .model import (STAGE_KINDS, AnnulusSector, GrooveGroup, MeshSettings, Polygon, Protocol, Rectangle,
+                    Region, Sheet, Stage, Symmetry)
 from .reader import Reader
 from .shapes import counter_clockwise
 
@@ -181,7 +181,7 @@ def read_protocol(r: Reader, t: dict | None) -> tuple[Protocol, bool]:
                 stages.append(Stage(None, None))   # placeholder: keeps the stage count for the rules
                 continue
             r.keys(st, STAGE_KEYS, where)
-            kind = r.choice(st, "kind", ("swell", "deswell"), where)
+            kind = r.choice(st, "kind", STAGE_KINDS, where)
             dur = r.quantity(st, "duration", "time", where, required=True)
             t_d = r.quantity(st, "t_d", "time", where)
             stages.append(Stage(kind, dur, t_d))

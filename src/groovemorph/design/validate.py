@@ -11,7 +11,7 @@ from shapely.validation import explain_validity
 
 from ..units import format_quantity
 from .layout import _bands, footprint, label, layout_group
-from .model import AnnulusSector, Design, GrooveGroup, Polygon, Rectangle
+from .model import STAGE_KINDS, AnnulusSector, Design, GrooveGroup, Polygon, Rectangle
 from .shapes import circle_through, outline_polygon, signed_area
 
 _AREA_EPS = 1e-9
@@ -57,7 +57,13 @@ def validate(design: Design) -> list[str]:
     """Every rule broken by ``design``, as one-line messages (empty list if valid); for a design
     built in Python also its material's (``Material.check``; a file's reader checks that itself)."""
     from ..materials import MaterialError
+    from .field_types import type_problems
 
+    if not isinstance(design, Design):
+        return [f"design: expected a Design, got {type(design).__name__}"]
+    problems = [_short(p) for p in type_problems(design)]
+    if problems:   # the rules below would fail on them (a TypeError deep inside)
+        return problems
     problems = collect_problems(design)
     if not any(p.startswith("design.material") for p in problems):   # non-finite ones are reported already
         try:
@@ -116,9 +122,14 @@ def _non_finite(obj, where="design"):
             out += _non_finite(v, f"{where}[{k}]")
     elif isinstance(obj, float) and not math.isfinite(obj):
         out.append(f"{where}: {obj} is not finite")
-    return [p.replace("design.grooves[", "grooves[").replace("design.sheet.outline.", "sheet.")
+    return [_short(p) for p in out]
+
+
+def _short(problem):
+    """A problem's field path as the design file names it (``grooves[0].depth``, ``sheet.length``)."""
+    return (problem.replace("design.grooves[", "grooves[").replace("design.sheet.outline.", "sheet.")
             .replace("design.sheet.", "sheet.").replace("design.protocol.", "protocol.")
-            .replace("design.mesh.", "mesh.") for p in out]
+            .replace("design.mesh.", "mesh."))
 
 
 # ---------------------------------------------------------------- sheet
@@ -260,7 +271,7 @@ def _layout(design, indices, good):
         fps = [footprint(design, gr) for gr in lay.grooves]
         missing = [gr.index for gr, fp in zip(lay.grooves, fps) if fp.area <= _AREA_EPS]
         if missing:
-            out.append(f"{label(i, g)}: groove(s) {', '.join(map(str, missing))} miss the outline")
+            out.append(f"{label(i, g)}: groove(s) {_index_list(missing)} miss the outline")
         if g.pattern == "radial" and len(fps) > 1:
             pairs = list(zip(fps[:-1], fps[1:])) + ([(fps[-1], fps[0])] if lay.full_circle else [])
             wall = min(a.distance(b) for a, b in pairs)
@@ -274,6 +285,13 @@ def _layout(design, indices, good):
         prints[i] = (g, lay.grooves, fps)
     out += _between_groups(design, prints)
     return out
+
+
+def _index_list(indices, shown: int = 8) -> str:
+    """'0, 1, 2' -- or, for a long list, its first ``shown`` and how many more ('0, 1, ... (62 in all)')."""
+    if len(indices) <= shown:
+        return ", ".join(map(str, indices))
+    return f"{', '.join(map(str, indices[:shown]))}, ... ({len(indices)} in all)"
 
 
 def _between_groups(design, prints):
@@ -355,8 +373,8 @@ def _protocol(p):
         out.append("protocol.stages: needs at least one stage (swell or deswell)")
     for k, s in enumerate(p.stages):
         where = f"protocol.stages[{k}]"
-        if s.kind is not None and s.kind not in ("swell", "deswell"):
-            out.append(f"{where}.kind: {s.kind!r} is not swell or deswell")
+        if s.kind is not None and s.kind not in STAGE_KINDS:
+            out.append(f"{where}.kind: {s.kind!r} is not 'swell' or 'deswell'")
         if s.duration is not None and s.duration <= 0:
             out.append(f"{where}.duration: {format_quantity(s.duration, 'time')} must be positive")
         elif s.duration is not None and s.duration < MIN_STAGE_DURATION:   # (--end 1e-13 s crashed the stepper)

@@ -47,11 +47,11 @@ def helix_target(loops: float, pitch: float, length: float) -> HelixTarget:
     the targets again (inverse o forward = identity)."""
     problems = []
     if not (math.isfinite(loops) and loops > 0):
-        problems.append(f"--loops = {loops!r} must be positive")
+        problems.append(f"loops (--loops) = {loops!r} must be positive")
     if not (math.isfinite(pitch) and pitch >= 0):
-        problems.append(f"--pitch = {pitch!r} mm must be a non-negative length")
+        problems.append(f"pitch (--pitch) = {pitch!r} mm must be a non-negative length")
     if not (math.isfinite(length) and length > 0):
-        problems.append(f"--length = {length!r} mm must be positive")
+        problems.append(f"length (--length) = {length!r} mm must be positive")
     if problems:
         raise GroovemorphError("helix target: " + "; ".join(problems))
     axial = loops * pitch

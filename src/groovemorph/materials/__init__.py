@@ -135,8 +135,8 @@ def load(path) -> Material:
     import tomllib
 
     try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
+        with open(path, encoding="utf-8-sig") as fh:   # a byte-order mark (some Windows editors) is no TOML
+            data = tomllib.loads(fh.read())
     except FileNotFoundError:
         raise MaterialError(f"material file {path} not found (or name a preset: {', '.join(PRESETS)})") from None
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:

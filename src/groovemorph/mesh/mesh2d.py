@@ -43,6 +43,13 @@ def default_size_2d(design: Design) -> float:
     return min(DEFAULT_SIZE_2D, design.sheet.thickness / 8)
 
 
+def section_sizes(design: Design, size: float | None = None, min_size: float | None = None) -> tuple[float, float]:
+    """The bulk size and exposed-face size [mm] :func:`mesh_2d` meshes with for the given
+    ones (None: :func:`default_size_2d`, and size / 32)."""
+    size = default_size_2d(design) if size is None else size
+    return size, (size / DEFAULT_SIZE_RATIO if min_size is None else min_size)
+
+
 def layer_heights(min_size: float, size: float, growth: float = 1.35,
                   max_total: float = math.inf) -> list[float]:
     """Boundary-layer heights [mm]: min_size * growth**k while below ``size`` and while the
@@ -102,7 +109,7 @@ def mesh_2d(design: Design, size: float | None = None, min_size: float | None = 
     _check_positive(size=size, min_size=min_size)
     if not (isinstance(growth, (int, float)) and math.isfinite(growth) and growth > 1):
         raise MeshError(f"mesh: growth = {growth!r} must be a ratio > 1 (of successive layer heights; 1.35 by default)")
-    min_size = size / DEFAULT_SIZE_RATIO if min_size is None else min_size
+    size, min_size = section_sizes(design, size, min_size)
     face = build_section(design)
     heights = layer_heights(min_size, size, growth, LAYER_FILL * feature_size(design)) if min_size < size else []
     kwargs = {}

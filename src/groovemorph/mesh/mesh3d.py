@@ -47,6 +47,14 @@ def default_groove_size(design: Design, size: float) -> float:
     return min([size / 1.5] + [f / 2 for f in feats])
 
 
+def solid_sizes(design: Design, size: float | None = None, groove_size: float | None = None) -> tuple[float, float]:
+    """The bulk size and groove size [mm] :func:`mesh_3d` meshes with for the given ones
+    (None: :func:`default_size_3d`, :func:`default_groove_size`; grooves never coarser than the bulk)."""
+    size = default_size_3d(design) if size is None else size
+    groove_size = default_groove_size(design, size) if groove_size is None else groove_size
+    return size, min(groove_size, size)
+
+
 def coarse_grooves_warning(design: Design, groove_size: float | None = None, size: float | None = None) -> str | None:
     """A warning when the grooves' elements -- min(``groove_size``, else the design's [mesh]
     groove_size, and the bulk ``size``, else :func:`default_size_3d`), as mesh_3d makes them; the
@@ -90,8 +98,7 @@ def mesh_3d(design: Design, size: float | None = None, groove_size: float | None
 
     size = default_size_3d(design) if size is None else size
     _check_positive(size=size, groove_size=groove_size, min_size=min_size)
-    groove_size = default_groove_size(design, size) if groove_size is None else groove_size
-    groove_size = min(groove_size, size)
+    size, groove_size = solid_sizes(design, size, groove_size)
     solid = build_solid(design, groove_maxh=groove_size if design.grooves else None)
     solid.mat("sheet")
     mp = nm.MeshingParameters(maxh=size, grading=GRADING)

@@ -50,18 +50,20 @@ def check_sectionable(design: Design) -> Rectangle:
     o = design.sheet.outline
     problems = []
     if not isinstance(o, Rectangle):
-        problems.append(f"2D section needs a rectangle outline (a strip), not {o.kind}; use --dim 3")
+        problems.append(f"2D section needs a rectangle outline (a strip), not {o.kind}; "
+                        "use 3D (--dim 3, SolverSettings(dim=3))")
     for i, g in enumerate(design.grooves):
         if g.pattern != "parallel":
             problems.append(f"grooves[{i}]: 2D section needs parallel grooves at angle 90 deg, "
-                            f"not {g.pattern} ones; use --dim 3")
+                            f"not {g.pattern} ones; use 3D (--dim 3, SolverSettings(dim=3))")
         elif abs(math.cos(g.angle)) > 1e-9:
             problems.append(f"grooves[{i}]: 2D section needs beta = 90 deg (grooves across the width), "
-                            f"got angle {math.degrees(g.angle):.6g} deg; use --dim 3")
+                            f"got angle {math.degrees(g.angle):.6g} deg; use 3D (--dim 3, SolverSettings(dim=3))")
     if problems:
         raise DesignError(problems)
     if design.symmetry.y:
-        raise DesignError("symmetry.y: a 2D section has no y direction; use symmetry.x only, or --dim 3")
+        raise DesignError("symmetry.y: a 2D section has no y direction; use symmetry.x only, "
+                          "or 3D (--dim 3, SolverSettings(dim=3))")
     return o
 
 
@@ -78,7 +80,7 @@ def notches(design: Design) -> list[Notch]:
         if y0 > _TOL or y1 < o.width - _TOL or fp.area < (x1 - x0) * o.width * (1 - 1e-9):
             raise DesignError(f"grooves[{gr.group}]: groove {gr.index} does not run across the full width "
                               f"(y from {y0:.6g} to {y1:.6g} mm of 0 to {o.width:.6g} mm), so a 2D "
-                              f"plane-strain section does not represent it; use --dim 3")
+                              f"plane-strain section does not represent it; use 3D (--dim 3, SolverSettings(dim=3))")
         cx = gr.origin[0]
         clip = (-math.inf, math.inf)
         if gr.region is not None:

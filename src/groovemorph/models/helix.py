@@ -105,8 +105,13 @@ def predict_helix(length: float, groove_angle: float, kappa_b: float,
     elif abs(math.sin(groove_angle)) < 1e-9:
         problems.append(f"groove angle beta = {math.degrees(groove_angle):.6g} deg: grooves along the strip "
                         "make no helix (it twists about its own axis, radius 0); use 0 < beta < 180 deg")
-    if not (math.isfinite(kappa_b) and kappa_b != 0):
+    if not math.isfinite(kappa_b):
+        problems.append(f"curvature kappa_b = {kappa_b!r} 1/mm is not a finite number")
+    elif kappa_b == 0:
         problems.append(f"curvature kappa_b = {kappa_b!r} 1/mm must not be zero (a flat strip makes no helix)")
+    elif not math.isfinite(2.0 * math.pi / abs(kappa_b)):
+        problems.append(f"curvature kappa_b = {kappa_b!r} 1/mm is too small: the helix's radius and pitch "
+                        "are beyond floating point (the strip stays straight)")
     if helix_angle is not None:
         if not (math.isfinite(helix_angle) and abs(helix_angle) <= 0.5 * math.pi):
             problems.append(f"helix angle gamma = {math.degrees(helix_angle):.6g} deg must lie in [-90, 90] deg")

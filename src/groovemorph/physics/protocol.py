@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..design.model import Protocol
+from ..design.model import STAGE_KINDS, Protocol
 from ..errors import GroovemorphError
 from ..materials import Material
 from .gel import as_made_potential
@@ -66,7 +66,7 @@ def boundary_potential(material: Material, protocol: Protocol) -> BoundaryPotent
     laws, widths, t = [], [], 0.0
     for stage in protocol.stages:
         t_d = stage.t_d if stage.t_d is not None else material.t_d
-        if stage.kind not in ("swell", "deswell"):
+        if stage.kind not in STAGE_KINDS:
             raise GroovemorphError(f"protocol stage kind {stage.kind!r}: swell or deswell")
         target = 0.0 if stage.kind == "swell" else dry
         laws.append(StageLaw(t, t + stage.duration, target, t_d, stage.kind))

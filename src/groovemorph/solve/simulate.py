@@ -76,6 +76,18 @@ def build_mesh(design: Design, settings: SolverSettings):
     return meshing.mesh_3d(design, size=settings.size)
 
 
+def mesh_sizes(design: Design, settings: SolverSettings) -> dict:
+    """The element sizes [mm] build_mesh meshes the design with (the settings', else the
+    mesher's defaults): 2D the bulk and the exposed faces', 3D the bulk and the grooves'."""
+    from .. import mesh as meshing
+
+    if settings.dim == 2:
+        size, min_size = meshing.section_sizes(design, settings.size, settings.min_size)
+        return {"size": size, "min_size": min_size}
+    size, groove_size = meshing.solid_sizes(design, settings.size)
+    return {"size": size, "groove_size": groove_size}
+
+
 #: version of the curvature measure (solve/measure.py) in settings dicts, so summaries and cache
 #: keys made with another measure do not match: 4 (0.8) divides the angle between the end
 #: windows' lines by the deformed length, the paper's measure (the length their tangent points
@@ -125,7 +137,11 @@ def settings_from_dict(d: dict, where: str = "solver") -> SolverSettings:
     GroovemorphError naming it."""
     if not isinstance(d, dict):
         raise GroovemorphError(f"{where}: expected a table of solver settings, got {type(d).__name__}")
-    return _dataclass_from_dict(SolverSettings, {k: v for k, v in d.items() if k not in RECORDED_ONLY}, where)
+    settings = _dataclass_from_dict(SolverSettings, {k: v for k, v in d.items() if k not in RECORDED_ONLY}, where)
+    bad = settings_problems(settings)
+    if bad:
+        raise GroovemorphError("; ".join(f"{where}{b.removeprefix('settings')}" for b in bad))
+    return settings
 
 
 def _dataclass_from_dict(cls, data, where):
@@ -146,13 +162,6 @@ def _dataclass_from_dict(cls, data, where):
             value = tuple(value) if isinstance(default, tuple) and isinstance(value, list) else value
             _check_type(value, fields[name].type, f"{where}.{name}")
             values[name] = value
-    if cls is SolverSettings:
-        from ..design.validate import MIN_FEATURE
-
-        for name in ("size", "min_size"):
-            v = values.get(name)
-            if v is not None and not (math.isfinite(v) and v >= MIN_FEATURE):
-                raise GroovemorphError(f"{where}.{name}: {v!r} mm is not a mesh size (positive, at least 1 um)")
     try:
         return cls(**values)
     except (TypeError, ValueError) as exc:
@@ -302,7 +311,8 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             raise GroovemorphError(f"cannot resume from {out}: its checkpoint was made with a different "
                                    f"{', '.join(differ[:6])}{' ...' if len(differ) > 6 else ''}; "
                                    "run into a new folder (or without --resume to start this one afresh)")
-    mesh = mesh if mesh is not None else build_mesh(design, settings)
+    given_mesh = mesh is not None
+    mesh = mesh if given_mesh else build_mesh(design, settings)
     problem = GelProblem(mesh, design.material, settings.discretization)
     if not problem.has_exposed:
         raise GroovemorphError("the mesh has no boundary named 'exposed': nothing is in contact with solvent")
@@ -375,6 +385,8 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "status": status, "error": error, "dim": problem.dim,
         **log.measures(),
         "dofs": problem.ndof, "vertices": mesh.nv, "elements": mesh.ne,
+        # the sizes meshed with; None: a mesh handed to simulate, not built from design and settings
+        "mesh_sizes_mm": None if given_mesh else mesh_sizes(design, settings),
         "corner_radius_mm": radius,
         "corner_segments": corner_segments(design) if radius else None,
         "steps": state.step if state else 0,

@@ -36,7 +36,10 @@ def died(detail: str) -> dict:
 
 
 def crashed(exc) -> dict:
-    return {"status": "failed", "error_type": type(exc).__name__, "error": f"{type(exc).__name__}: {exc}"}
+    from .cases import one_line
+
+    # the type is its own column (error_type): the message alone here, or it reads twice
+    return {"status": "failed", "error_type": type(exc).__name__, "error": one_line(exc) or repr(exc)}
 
 
 def run_local(tasks, workers: int, on_result, runner=run_case) -> None:

@@ -83,7 +83,7 @@ def run_case(task: CaseTask) -> dict:
                             **_design_record(task.design),
                             "solver": settings_dict(task.settings), "version": __version__})
     except Exception as exc:  # noqa: BLE001 -- anything else: report, do not cache
-        return {"status": "failed", "error": f"{type(exc).__name__}: {exc}", "error_type": type(exc).__name__,
+        return {"status": "failed", "error": one_line(exc) or repr(exc), "error_type": type(exc).__name__,
                 "wall_time_s": time.perf_counter() - wall0}
     summary = finished(out) or {"status": "failed", "error": "no summary.json after the run",
                                 "error_type": "RuntimeError"}

@@ -122,7 +122,7 @@ def load_sweep(path) -> SweepSpec:
     """Read a SWEEP.toml file (``base`` relative to it)."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = tomllib.loads(path.read_text(encoding="utf-8-sig"))   # a byte-order mark is no TOML
     except FileNotFoundError:
         raise SweepError(f"{path}: no such file") from None
     except tomllib.TOMLDecodeError as exc:

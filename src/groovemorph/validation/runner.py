@@ -317,9 +317,11 @@ def _mesh_text(settings, summary, design) -> str:
 
 def select(cases, only=None, quick: bool = False):
     """The cases to run: all, or those named in ``only`` (ids, comma-separated or list)."""
-    if only:
+    if only is not None:
         ids = [s.strip() for part in ([only] if isinstance(only, str) else only) for s in part.split(",") if s.strip()]
         known = {c.case_id for c in cases}
+        if not ids:   # --only "" ran nothing and said so by exit 0
+            raise GroovemorphError(f"--only: no case named (cases: {', '.join(sorted(known))})")
         bad = [i for i in ids if i not in known]
         if bad:
             raise GroovemorphError(f"--only: unknown case {', '.join(bad)} (cases: {', '.join(sorted(known))})")

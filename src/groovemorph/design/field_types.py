@@ -1,0 +1,90 @@
+"""The Python types of a design's fields, checked against the dataclasses' annotations.
+
+A design read from a file has the right types by construction (the reader parses every value);
+one built or changed in Python may not (``GrooveGroup(depth="1 mm")``, ``mesh=None``), and the
+design rules would then fail with a TypeError deep inside. :func:`type_problems` lists such
+fields first, one line each, in the design rules' naming (``grooves[0].depth``)."""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import numbers
+import types
+import typing
+
+import numpy as np
+
+from ..materials import Material
+
+#: how an expected type reads in a message (a Material is not walked: Material.check checks it)
+_NAMES = {float: "a number", int: "a whole number", bool: "True or False", str: "a string",
+          type(None): "None"}
+
+
+@functools.cache
+def _hints(cls) -> dict:
+    return typing.get_type_hints(cls)
+
+
+def type_problems(obj, where: str = "design") -> list[str]:
+    """Fields of ``obj`` (a design dataclass) whose value does not have the annotated type."""
+    out = []
+    hints = _hints(type(obj))
+    for f in dataclasses.fields(obj):
+        out += _against(getattr(obj, f.name), hints[f.name], f"{where}.{f.name}")
+    return out
+
+
+def _describe(t) -> str:
+    origin, args = typing.get_origin(t), typing.get_args(t)
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_describe(a) for a in args)
+    if origin is typing.Literal:
+        return " or ".join(repr(a) for a in args)
+    if origin is tuple:
+        return "a sequence"
+    return _NAMES.get(t, f"a {getattr(t, '__name__', t)}")
+
+
+def _matches(v, t) -> bool:
+    if t is float:
+        return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
+    if t is int:
+        return isinstance(v, numbers.Integral) and not isinstance(v, (bool, np.bool_))
+    if t is bool:
+        return isinstance(v, (bool, np.bool_))
+    return isinstance(v, t)
+
+
+def _against(v, t, where) -> list[str]:
+    origin, args = typing.get_origin(t), typing.get_args(t)
+    if origin in (typing.Union, types.UnionType):
+        for a in args:
+            if not _against(v, a, where):
+                return []
+        if v is not None and type(None) in args and len(args) == 2:   # "float | None": say what is wrong inside
+            return _against(v, next(a for a in args if a is not type(None)), where)
+        return [f"{where}: {v!r} is not {_describe(t)}"]
+    if origin is typing.Literal:
+        return [] if isinstance(v, str) and v in args else [f"{where}: {v!r} is not {_describe(t)}"]
+    if origin is tuple:
+        if not isinstance(v, (tuple, list, np.ndarray)):
+            return [f"{where}: {v!r} is not a sequence ({_describe_items(args)})"]
+        items = args[:1] * len(v) if len(args) == 2 and args[1] is Ellipsis else args
+        if len(items) != len(v):
+            return [f"{where}: {len(v)} values where {len(items)} are needed"]
+        out = []
+        for k, (x, a) in enumerate(zip(v, items)):
+            out += _against(x, a, f"{where}[{k}]")
+        return out
+    if dataclasses.is_dataclass(t):
+        if not isinstance(v, t):
+            return [f"{where}: {v!r} is not a {t.__name__}"]
+        return [] if t is Material else type_problems(v, where)
+    return [] if _matches(v, t) else [f"{where}: {v!r} is not {_describe(t)}"]
+
+
+def _describe_items(args) -> str:
+    if len(args) == 2 and args[1] is Ellipsis:
+        return f"of {_describe(args[0])}"
+    return f"of {len(args)} values"
