@@ -2,6 +2,7 @@
 solver settings, a material, a protocol; an interruption keeps the run; the plotting modules
 leave pyplot's backend alone (a notebook's inline backend and open figures survive)."""
 import dataclasses
+import re
 import subprocess
 import sys
 
@@ -54,7 +55,7 @@ def test_simulate_validates_a_design_built_in_python(strip, change, message):
     # each of these ran to status "ok" (flat, no steps or a wrong half model) before 0.8.2
     bad = change(strip)
     assert any(message in p for p in validate(bad))
-    with pytest.raises(DesignError, match=message):
+    with pytest.raises(DesignError, match=re.escape(message)):
         simulate(bad, COARSE)
 
 

@@ -11,7 +11,7 @@ import trimesh
 
 from groovemorph.design import AnnulusSector, Design, GrooveGroup, Rectangle, Sheet
 from groovemorph.design.layout import grooves
-from groovemorph.errors import DesignError
+from groovemorph.errors import DesignError, GroovemorphError
 from groovemorph.fabricate.mould import cast_mould, cast_volume, save_mould, stamp_mould, stamp_volume
 from groovemorph.materials import preset
 
@@ -34,12 +34,12 @@ def assert_solid(mesh):
 
 
 def test_movie_s2_stamp_volume_by_hand():
-    mesh = stamp_mould(S2, plate_thickness=3.0, margin=2.0, stopper_width=3.0)
+    mesh = stamp_mould(S2, plate_thickness=3.0, margin=2.0, stopper_width=3.0, corner_radius=0.0)
     assert_solid(mesh)
     # plate (25.5 + 2*2) x (5 + 2*(2 + 3)) x 3 = 1327.5; stoppers 2 x 29.5 x 3 x 2 (sheet h) = 354;
     # ridges 8 x 1.5 x 1 x 5 = 60  ->  1741.5 mm^3 (tolerance 1e-6 relative)
     assert mesh.volume == pytest.approx(1327.5 + 354.0 + 60.0, rel=1e-6)
-    assert stamp_volume(S2) == pytest.approx(1741.5, rel=1e-12)
+    assert stamp_volume(S2, corner_radius=0.0) == pytest.approx(1741.5, rel=1e-12)
     # stoppers stand h = 2 mm above the plate face; ridges d = 1 mm
     assert mesh.extents == pytest.approx((29.5, 15.0, 3.0 + 2.0), rel=1e-12)
     tips = mesh.vertices[np.isclose(mesh.vertices[:, 2], 3.0 + 1.0)]
@@ -49,12 +49,39 @@ def test_movie_s2_stamp_volume_by_hand():
 
 
 def test_movie_s2_cast_volume_by_hand():
-    mesh = cast_mould(S2, wall=3.0, floor=2.0)
+    mesh = cast_mould(S2, wall=3.0, floor=2.0, corner_radius=0.0)
     assert_solid(mesh)
     # block (25.5 + 6) x (5 + 6) x (2 + 2) ... floor 2 + cavity depth 2: 31.5 x 11 x 4 = 1386;
     # cavity 25.5 x 5 x 2 = 255; ridges 60  ->  1191 mm^3
     assert mesh.volume == pytest.approx(1386.0 - 255.0 + 60.0, rel=1e-6)
-    assert cast_volume(S2, wall=3.0, floor=2.0) == pytest.approx(1191.0, rel=1e-12)
+    assert cast_volume(S2, wall=3.0, floor=2.0, corner_radius=0.0) == pytest.approx(1191.0, rel=1e-12)
+
+
+#: what one rounded tip corner takes off the Movie S2 ridges [mm^2]: a 90 deg corner rounded by
+#: r = 0.1 mm (the 2D section's default) as a polyline of 6 segments, r^2 (1 - 3 sin 15 deg)
+CORNER = 0.1 ** 2 * (1 - 3 * math.sin(math.radians(15)))
+
+
+def test_ridge_tips_are_rounded_as_the_section_is_simulated():
+    # reference: the sharp mould's volume by hand less 8 ridges x 2 corners x 5 mm x CORNER
+    # (1e-9 relative), and the tip's cross-section: the corner points of the simulated
+    # section's fillet (mesh/section2d.py), here on every ridge at its full height
+    from groovemorph.fabricate.mould import simulated_corner_radius
+
+    assert simulated_corner_radius(S2) == 0.1
+    mesh = stamp_mould(S2)
+    assert_solid(mesh)
+    assert mesh.metadata["corner_radius"] == 0.1
+    assert mesh.volume == pytest.approx(1741.5 - 16 * 5.0 * CORNER, rel=1e-9)
+    assert stamp_volume(S2) == pytest.approx(mesh.volume, rel=1e-12)
+    assert cast_mould(S2, wall=3.0, floor=2.0).volume == pytest.approx(1191.0 - 16 * 5.0 * CORNER, rel=1e-9)
+    tips = mesh.vertices[np.isclose(mesh.vertices[:, 2], 3.0 + 1.0)]
+    xs = np.unique(np.round(tips[:, 0] - 2.0, 9))     # the flat tip now ends r inside the groove's edges
+    assert xs == pytest.approx(np.sort(np.concatenate([1.6 + 3 * np.arange(8), 2.9 + 3 * np.arange(8)])))
+    # a design meshed in 3D has sharp corners, and so has its mould; a radius that does not fit is refused
+    assert simulated_corner_radius(tilted()) == 0.0
+    with pytest.raises(GroovemorphError, match="does not fit"):
+        stamp_mould(S2, corner_radius=0.8)
 
 
 def test_tilted_trapezoid_ridges_by_hand():
@@ -117,7 +144,7 @@ def test_double_sided_and_too_deep():
 
 
 def test_stl_and_3mf_files(tmp_path):
-    mesh = stamp_mould(S2)
+    mesh = stamp_mould(S2, corner_radius=0.0)
     save_mould(mesh, tmp_path / "m.stl")
     back = trimesh.load(tmp_path / "m.stl")
     assert back.is_watertight
@@ -142,7 +169,7 @@ def test_cli_mould(tmp_path, capsys):
     path.write_text(io.dumps(S2))
     out = tmp_path / "cast.stl"
     assert main(["mould", str(path), "--out", str(out), "--kind", "cast", "--wall", "3mm", "--floor", "2mm",
-                 "--json"]) == 0
+                 "--corner-radius", "0 mm", "--json"]) == 0
     info = json.loads(capsys.readouterr().out)
     assert info["volume_mm3"] == pytest.approx(1191.0, rel=1e-6) and info["watertight"]
     assert trimesh.load(out).volume == pytest.approx(1191.0, rel=1e-6)

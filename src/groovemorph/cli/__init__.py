@@ -38,8 +38,21 @@ def _subcommands():
     return sorted(mods, key=lambda m: m.NAME)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse reads an argument starting with "-" as an option unless it is a plain number:
+    ``--target -0.05/mm`` or ``--time -3min`` failed with "expected one argument" and the whole
+    usage. Here anything that starts like a negative number ("-0.05/mm", "-3 min", "-.5mm") is
+    a value (no option of ours starts with a digit); subparsers are made of this class too."""
+
+    def __init__(self, *args, **kwargs):
+        import re
+
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="groovemorph",
+    parser = _Parser(prog="groovemorph",
                                      description="Groove-driven morphing of swelling sheets: design, simulate, analyse, design back.")
     parser.add_argument("--version", action="version", version=f"groovemorph {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")

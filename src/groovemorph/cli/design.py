@@ -192,6 +192,10 @@ def _verify_mesh(args):
     return MeshSettings(groove_size=size)
 
 
+#: a cone design whose gaps overlap the strip law's less than this says so (docs/inverse.md)
+LOW_OVERLAP = 0.5
+
+
 def _write(args, out, design, report) -> int:
     from ..design import io, load
     from ..inverse.verify import write_report
@@ -235,6 +239,10 @@ def _write(args, out, design, report) -> int:
     if "A" in d:
         print(f"  A(t) = {d['A']:.4g} (Eq. 2), predicted cone angle {d['prediction']['cone_angle_deg']:.4g} deg, "
               f"height {d['prediction']['height_mm']:.4g} mm (Eq. 6)")
+        if d.get("gap_overlap_with_law", 1.0) < LOW_OVERLAP:
+            lo, hi = d["law_gaps_mm"]
+            print(f"  note: {100 * d['gap_overlap_with_law']:.0f} % of the grooves' gap range lies within the "
+                  f"simulated gaps ({lo:g}-{hi:g} mm); beyond them A(t) is Eq. 2's extrapolation")
     for k, i in enumerate(report["iterations"]):
         if "comparison" not in i:
             continue

@@ -1,8 +1,8 @@
 """``groovemorph mould DESIGN.toml --out mould.stl``: a stamp (dough) or casting (PDMS) mould.
 
     groovemorph mould design.toml --out stamp.stl [--kind stamp] [--side top|bottom]
-                      [--plate-thickness 3mm] [--margin 2mm] [--stopper-width 3mm]
-    groovemorph mould design.toml --out cast.3mf --kind cast [--wall 3mm] [--floor 3mm]
+                      [--plate-thickness 3mm] [--margin 2mm] [--stopper-width 3mm] [--corner-radius 0.1mm]
+    groovemorph mould design.toml --out cast.3mf --kind cast [--wall 3mm] [--floor 3mm] [--corner-radius 0.1mm]
 
 The file is ready to print (plate on z = 0, ridges up; top-face layouts mirrored so the
 pressed or turned-over sheet carries the design's grooves; see groovemorph.fabricate.mould).
@@ -33,6 +33,9 @@ def add_args(parser):
     parser.add_argument("--stopper-width", help="stamp: stopper bar width (default 3 mm)")
     parser.add_argument("--wall", help="cast: wall thickness (default 3 mm)")
     parser.add_argument("--floor", help="cast: floor thickness (default: the wall thickness)")
+    parser.add_argument("--corner-radius", help="radius of the ridges' tip corners, the grooves' bottom corners "
+                        "(default: as the design is simulated -- a 2D section's mesh.corner_radius, 0.1 mm unless "
+                        "set; 0 for designs meshed in 3D --; '0 mm': sharp)")
     parser.add_argument("--json", action="store_true", help="print JSON")
 
 
@@ -68,17 +71,21 @@ def run(args) -> int:
     from ._common import load_design
 
     design = load_design(args.design)
+    radius = None if args.corner_radius is None else parse(args.corner_radius, "length", "--corner-radius")
+    if radius is not None and radius < 0:
+        raise GroovemorphError(f"--corner-radius: {args.corner_radius!r} must not be negative")
     if args.kind == "stamp":
-        opts = {**_sizes(args, _STAMP, _CAST, "cast"), "side": args.side}
+        opts = {**_sizes(args, _STAMP, _CAST, "cast"), "side": args.side, "corner_radius": radius}
         mesh, volume = stamp_mould(design, **opts), stamp_volume(design, **opts)
     else:
         if args.side:
             raise GroovemorphError("--side applies to stamps; a casting mould moulds the only grooved face")
-        opts = _sizes(args, _CAST, _STAMP, "stamp")
+        opts = {**_sizes(args, _CAST, _STAMP, "stamp"), "corner_radius": radius}
         mesh, volume = cast_mould(design, **opts), cast_volume(design, **opts)
     save_mould(mesh, args.out)
     info = {"file": os.path.abspath(args.out), "kind": args.kind, "side": mesh.metadata["side"],
-            "mirrored_y": mesh.metadata["mirrored_y"], "volume_mm3": float(mesh.volume),
+            "mirrored_y": mesh.metadata["mirrored_y"], "corner_radius_mm": mesh.metadata["corner_radius"],
+            "volume_mm3": float(mesh.volume),
             "analytic_volume_mm3": volume, "extents_mm": [float(v) for v in mesh.extents],
             "watertight": bool(mesh.is_watertight), "triangles": int(len(mesh.faces))}
     if args.json:
@@ -88,6 +95,9 @@ def run(args) -> int:
     print(f"{args.kind} mould for {mesh.metadata['side']}-face grooves -> {args.out}")
     print(f"  size {ex[0]:.4g} x {ex[1]:.4g} x {ex[2]:.4g} mm, volume {mesh.volume:.6g} mm^3 "
           f"(analytic {volume:.6g}), {len(mesh.faces)} triangles, watertight: {mesh.is_watertight}")
+    r = info["corner_radius_mm"]
+    print(f"  ridge tip corners (the grooves' bottom corners) rounded by {r:g} mm, as simulated" if r > 0 and
+          args.corner_radius is None else f"  ridge tip corners {'sharp' if r == 0 else f'rounded by {r:g} mm'}")
     if info["mirrored_y"]:
         print("  layout mirrored in y: " + ("press it face down" if args.kind == "stamp"
                                             else "turn the cast sheet over") + " to get the design's grooves")

@@ -8,6 +8,12 @@ negative: the groove's trapezoid cross-section (``width`` at the face, ``bottom_
 ``depth``; tilted walls make a trapezoid ridge, Fig. 2C) swept along the centre line and
 clipped by the same vertical walls as the groove (outline, region, radial caps). A
 ridge's volume therefore equals the groove's, :func:`groovemorph.design.layout.groove_volume`.
+Its two tip edges -- the groove's bottom corners -- are rounded as the design is simulated
+(since 0.8.3): a 2D section rounds the groove-bottom corners by ``mesh.corner_radius``
+(default 0.1 mm, as a polyline of ``mesh.corner_segments`` per 90 deg), and 0.1 against
+0.2 mm moves the PDMS strip's peak by 17 %, so a sharp ridge would stamp another strip than
+the one predicted; designs meshed in 3D keep sharp corners, and so do their moulds
+(``corner_radius`` overrides either).
 
 Stamp (:func:`stamp_mould`). A plate ``plate_thickness`` thick whose face carries the
 ridges (height = groove depth d) over the outline, and two stopper bars, one each side in
@@ -36,6 +42,7 @@ pressed down with a flat board until the board rests on the stoppers.
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 
@@ -88,22 +95,52 @@ def _grooves_on(design, side):
     return [g for g in grooves(design) if g.side == side]
 
 
-def _ridge(groove, extent, embed):
-    """Convex ridge of one groove: face at z = 0, tip at z = depth, reaching ``embed`` below."""
+def simulated_corner_radius(design) -> float:
+    """Radius [mm] of the groove-bottom corners the design is simulated with: a 2D section's
+    rounded corners (``mesh.corner_radius``, default 0.1 mm capped by the groove's size:
+    :func:`groovemorph.mesh.section2d.corner_radius`), 0 for a design meshed in 3D (sharp)."""
+    from ..mesh import has_section
+    from ..mesh.section2d import corner_radius
+
+    return corner_radius(design) if has_section(design) else 0.0
+
+
+def _tip_profile(groove, r, segments):
+    """Cross-section of a ridge's tip in (offset s, height z): the groove bottom's corners
+    (+-b, d), each rounded by a polyline fillet of radius ``r`` as the 2D section rounds the
+    groove's (mesh/section2d.py); and the solid area the two fillets take off [mm^2]."""
+    from ..mesh.section2d import _fillet_geometry
+
+    w, b, d = groove.width / 2, groove.bottom_width / 2, groove.depth
+    if r <= 0:
+        return [(-b, d), (b, d)], 0.0
+    right, area, t, _ = _fillet_geometry((w, 0.0), (b, d), (-b, d), r, segments)
+    if t > b or t > math.hypot(w - b, d):
+        raise GroovemorphError(f"mould: corner radius {r:g} mm does not fit a groove {2 * b:g} mm wide at its "
+                               f"bottom and {d:g} mm deep (the fillet's tangent length {t:.3g} mm)")
+    left = [(-s, z) for s, z in reversed(right)]
+    return left + right, 2 * area
+
+
+def _ridge(groove, extent, embed, r=0.0, segments=6):
+    """Convex ridge of one groove: face at z = 0, tip at z = depth with its corners rounded by
+    ``r`` [mm], reaching ``embed`` below."""
     t0 = groove.t_start if groove.closed_start else groove.t_start - extent
     t1 = groove.t_end if groove.closed_end else groove.t_end + extent
-    w, b, d = groove.width / 2, groove.bottom_width / 2, groove.depth
+    w = groove.width / 2
+    profile = [(-w, -embed), (w, -embed), (-w, 0.0), (w, 0.0), *_tip_profile(groove, r, segments)[0]]
     pts = []
     for t in (t0, t1):
-        for s, z in ((-w, -embed), (w, -embed), (-w, 0.0), (w, 0.0), (-b, d), (b, d)):
+        for s, z in profile:
             x, y = groove.point(t, s)
             pts.append((x, y, z))
     return _manifold().Manifold.hull_points(np.array(pts))
 
 
-def _ridges(design, side, tol, base):
+def _ridges(design, side, tol, base, r=0.0):
     """Union of the ridges of every groove on ``side``, clipped like the grooves (vertical
-    walls of outline and region); face at z = 0, pointing +z, on a base ``base`` mm thick."""
+    walls of outline and region); face at z = 0, pointing +z, on a base ``base`` mm thick;
+    tip corners rounded by ``r`` [mm]."""
     from ..design.shapes import clipped_outline
 
     m3d = _manifold()
@@ -120,9 +157,24 @@ def _ridges(design, side, tol, base):
         x0, y0, x1, y1 = area.bounds
         extent = 1.0 + math.hypot(x1 - x0, y1 - y0)
         embed = min(_EMBED, 0.5 * base)
-        ridges = m3d.Manifold.batch_boolean([_ridge(g, extent, embed) for g in group], m3d.OpType.Add)
+        segments = _corner_segments(design)
+        ridges = m3d.Manifold.batch_boolean([_ridge(g, extent, embed, r, segments) for g in group], m3d.OpType.Add)
         parts.append(ridges ^ _prism(area, -2 * embed, top))
     return m3d.Manifold.batch_boolean(parts, m3d.OpType.Add)
+
+
+def _corner_segments(design):
+    from ..mesh.section2d import corner_segments
+
+    return corner_segments(design)
+
+
+def _radius(design, corner_radius):
+    """The tip corners' radius [mm]: ``corner_radius`` if given, else as simulated."""
+    if corner_radius is None:
+        return simulated_corner_radius(design)
+    _check_lengths("mould", not_negative={"corner_radius": corner_radius})
+    return float(corner_radius)
 
 
 def _sides(design):
@@ -169,23 +221,35 @@ def _finish(solid, side, kind, info):
     return out
 
 
+def _check_lengths(where, positive=(), not_negative=()) -> None:
+    """Each a finite length in mm (a string such as "3 mm", inf or NaN is refused: inf reached
+    the geometry kernel as "Manifold constructed with invalid parameters")."""
+    problems = []
+    for names, least, what in ((positive, None, "positive"), (not_negative, 0.0, "not negative")):
+        for name, v in dict(names).items():
+            number = isinstance(v, numbers.Real) and not isinstance(v, bool)
+            if not (number and math.isfinite(v) and (v > 0 if least is None else v >= least)):
+                problems.append(f"{name} = {v!r} must be a finite length in mm, {what}")
+    if problems:
+        raise GroovemorphError(f"{where}: " + "; ".join(problems))
+
+
 def stamp_mould(design, plate_thickness: float = 3.0, margin: float = 2.0, stopper_width: float = 3.0,
-                side: str | None = None, tol: float = 1e-3):
+                side: str | None = None, tol: float = 1e-3, corner_radius: float | None = None):
     """Stamping mould for the grooves on one face (``side``; default: the only grooved face).
 
     Plate ``plate_thickness`` [mm] under the outline's bounding box grown by ``margin`` [mm]
-    in x and by ``margin + stopper_width`` in y; ridges of groove depth; two stoppers
-    ``stopper_width`` wide and sheet-thickness high (see module docstring). Arcs of curved
-    outlines are polygons within ``tol`` [mm]. Returns a watertight trimesh [mm].
+    in x and by ``margin + stopper_width`` in y; ridges of groove depth, their tip corners
+    rounded by ``corner_radius`` [mm] (None: as the design is simulated,
+    :func:`simulated_corner_radius`; 0: sharp); two stoppers ``stopper_width`` wide and
+    sheet-thickness high (see module docstring). Arcs of curved outlines are polygons within
+    ``tol`` [mm]. Returns a watertight trimesh [mm].
     """
     from ..design.shapes import outline_polygon
 
     side = _stamp_side(design, side)
-    for name, v in (("plate_thickness", plate_thickness), ("stopper_width", stopper_width)):
-        if not v > 0:
-            raise GroovemorphError(f"stamp mould: {name} = {v!r} mm must be positive")
-    if not margin >= 0:
-        raise GroovemorphError(f"stamp mould: margin = {margin!r} mm must not be negative")
+    _check_lengths("stamp mould", positive={"plate_thickness": plate_thickness, "stopper_width": stopper_width,
+                                            "tol": tol}, not_negative={"margin": margin})
     _check_depths(design, side)
     h = design.sheet.thickness
     x0, y0, x1, y1 = outline_polygon(design.sheet.outline, tol).bounds
@@ -195,15 +259,18 @@ def stamp_mould(design, plate_thickness: float = 3.0, margin: float = 2.0, stopp
     embed = min(_EMBED, 0.5 * plate_thickness)
     stoppers = (_box(X0, Y0, -embed, X1, Y0 + stopper_width, h)
                 + _box(X0, Y1 - stopper_width, -embed, X1, Y1, h))
-    solid = plate + stoppers + _ridges(design, side, tol, plate_thickness)
+    r = _radius(design, corner_radius)
+    solid = plate + stoppers + _ridges(design, side, tol, plate_thickness, r)
     return _finish(solid, side, "stamp", {"plate_thickness": plate_thickness, "margin": margin,
-                                          "stopper_width": stopper_width, "stopper_height": h})
+                                          "stopper_width": stopper_width, "stopper_height": h, "corner_radius": r})
 
 
-def cast_mould(design, wall: float = 3.0, floor: float | None = None, tol: float = 1e-3):
+def cast_mould(design, wall: float = 3.0, floor: float | None = None, tol: float = 1e-3,
+               corner_radius: float | None = None):
     """Open casting mould: the outline's bounding box grown by ``wall`` [mm], a floor
     ``floor`` [mm] thick (default ``wall``), a cavity of the outline as deep as the sheet is
-    thick, ridges on the cavity floor (see module docstring for the orientation)."""
+    thick, ridges on the cavity floor with their tip corners rounded as :func:`stamp_mould`'s
+    (see module docstring for the orientation)."""
     from ..design.shapes import outline_polygon
 
     sides = _sides(design)
@@ -212,43 +279,56 @@ def cast_mould(design, wall: float = 3.0, floor: float | None = None, tol: float
                           "makes one face only (stamp each face, or make a two-part mould)")
     side = sides[0]
     floor = wall if floor is None else floor
-    for name, v in (("wall", wall), ("floor", floor)):
-        if not v > 0:
-            raise GroovemorphError(f"cast mould: {name} = {v!r} mm must be positive")
+    _check_lengths("cast mould", positive={"wall": wall, "floor": floor, "tol": tol})
     _check_depths(design, side)
     h = design.sheet.thickness
     poly = outline_polygon(design.sheet.outline, tol)
     x0, y0, x1, y1 = poly.bounds
     block = _box(x0 - wall, y0 - wall, -floor, x1 + wall, y1 + wall, h)
-    solid = block - _prism(poly, 0.0, h + 1.0) + _ridges(design, side, tol, floor)
-    return _finish(solid, side, "cast", {"wall": wall, "floor": floor, "cavity_depth": h})
+    r = _radius(design, corner_radius)
+    solid = block - _prism(poly, 0.0, h + 1.0) + _ridges(design, side, tol, floor, r)
+    return _finish(solid, side, "cast", {"wall": wall, "floor": floor, "cavity_depth": h, "corner_radius": r})
 
 
 # --- analytic volumes (for checks and for the material estimate) --------------------------
 
-def _ridge_volume(design, side):
-    from ..design.layout import groove_volume
+def _ridge_volume(design, side, r=0.0, tol=1e-3):
+    """The ridges' volume: each its groove's, less its two rounded tip corners (the fillets'
+    area times the mean clipped length over the band of offsets they span)."""
+    from ..design.layout import footprint, groove_volume
+    from ..mesh.section2d import _fillet_geometry
 
-    return sum(groove_volume(design, g) for g in _grooves_on(design, side))
+    total, segments = 0.0, _corner_segments(design)
+    for g in _grooves_on(design, side):
+        total += groove_volume(design, g)
+        if r > 0:
+            w, b, d = g.width / 2, g.bottom_width / 2, g.depth
+            pts, lost = _fillet_geometry((w, 0.0), (b, d), (-b, d), r, segments)[:2]   # one corner's
+            lo, hi = min(p[0] for p in pts), max(p[0] for p in pts)    # the offsets it spans
+            for a, c in ((lo, hi), (-hi, -lo)):
+                total -= lost * footprint(design, g, tol, half_lo=a, half_hi=c).area / (c - a)
+    return total
 
 
 def stamp_volume(design, plate_thickness: float = 3.0, margin: float = 2.0, stopper_width: float = 3.0,
-                 side: str | None = None, tol: float = 1e-3) -> float:
-    """Exact volume [mm^3] of :func:`stamp_mould` with the same arguments: plate + 2 stoppers
-    + ridges (each equal to its groove's volume)."""
+                 side: str | None = None, tol: float = 1e-3, corner_radius: float | None = None) -> float:
+    """Volume [mm^3] of :func:`stamp_mould` with the same arguments: plate + 2 stoppers
+    + ridges (each equal to its groove's volume, exact; less its rounded tip corners, whose
+    thin bands at oblique clipping walls are taken at their mean length: ~1e-7 relative)."""
     from ..design.shapes import outline_polygon
 
     side = _stamp_side(design, side)
     x0, y0, x1, y1 = outline_polygon(design.sheet.outline, tol).bounds
     lx, ly = x1 - x0 + 2 * margin, y1 - y0 + 2 * (margin + stopper_width)
     return (lx * ly * plate_thickness + 2 * lx * stopper_width * design.sheet.thickness
-            + _ridge_volume(design, side))
+            + _ridge_volume(design, side, _radius(design, corner_radius), tol))
 
 
-def cast_volume(design, wall: float = 3.0, floor: float | None = None, tol: float = 1e-3) -> float:
-    """Exact volume [mm^3] of :func:`cast_mould`: block - cavity + ridges (for curved
-    outlines the cavity is the arc polygon of the mould and the ridges use true arcs, which
-    differ by O(tol))."""
+def cast_volume(design, wall: float = 3.0, floor: float | None = None, tol: float = 1e-3,
+                corner_radius: float | None = None) -> float:
+    """Volume [mm^3] of :func:`cast_mould`: block - cavity + ridges (as :func:`stamp_volume`'s;
+    for curved outlines the cavity is the arc polygon of the mould and the ridges use true
+    arcs, which differ by O(tol))."""
     from ..design.shapes import outline_polygon
 
     floor = wall if floor is None else floor
@@ -256,7 +336,7 @@ def cast_volume(design, wall: float = 3.0, floor: float | None = None, tol: floa
     x0, y0, x1, y1 = poly.bounds
     h = design.sheet.thickness
     block = (x1 - x0 + 2 * wall) * (y1 - y0 + 2 * wall) * (floor + h)
-    return block - poly.area * h + _ridge_volume(design, _sides(design)[0])
+    return block - poly.area * h + _ridge_volume(design, _sides(design)[0], _radius(design, corner_radius), tol)
 
 
 # --- files ------------------------------------------------------------------------------------

@@ -248,6 +248,9 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
     morphed = np.asarray(chosen.points, float) + np.asarray(chosen.point_data["displacement"], float)[:, :3]
     dim = summary.get("dim") or (2 if not {"tetra", "tetra10"} & set(chosen.cells_dict) else 3)
     length, sheet_width, (sym_x, sym_y) = _sheet_size(results_dir, summary)
+    if dim == 3 and width is not None:   # (it was ignored without a word)
+        raise GroovemorphError(f"{results_dir}: a 3D result has its own width; the sheet width (--width) "
+                               "extrudes 2D sections only")
     if dim == 2:
         width = width if width is not None else sheet_width
         if width is None:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from ..design.model import AnnulusSector, Design, GrooveGroup, Protocol, Sheet, Stage
 from ..errors import DesignError, GroovemorphError
-from ..models import angle_period_for, predict_cone
+from ..models import angle_period_for, check_wrap, predict_cone
 from .limits import FabricationLimits
 from .strip_law import StripLaw
 
@@ -60,6 +60,7 @@ def cone_target(inner_radius: float, outer_radius: float, angle: float | None = 
         angle = math.asin(height / span)
     if not (math.isfinite(angle) and 0 < angle < 0.5 * math.pi):
         raise GroovemorphError(f"cone target: cone angle {math.degrees(angle):.6g} deg must lie in (0, 90) deg")
+    check_wrap(sector_angle, angle, "cone target")
     return ConeTarget(angle, inner_radius, outer_radius, sector_angle)
 
 
@@ -138,6 +139,12 @@ def design_cone(target: ConeTarget, law: StripLaw, limits: FabricationLimits = F
                 hints["sector"] = "a larger cone angle or a larger sector angle fits the grooves' period"
                 continue
             overlap = max(0.0, min(gap2, g_hi) - max(gap1, g_lo)) / (gap2 - gap1)
+            if overlap <= 0:   # no groove at a simulated gap: A(t) would be Eq. 2 extrapolated
+                rejected.append(f"w {w:g} mm, d {d:g} mm: Delta theta = {math.degrees(dtheta):.4g} deg gives gaps "
+                                f"{gap1:.3g}-{gap2:.3g} mm, none within the simulated {g_lo:g}-{g_hi:g} mm")
+                hints["law"] = ("the radii set the gaps (s Delta theta - w): a sector of smaller radii, or a strip "
+                                "law over wider gaps (design law --gaps)")
+                continue
             options.append((overlap, -abs(math.log(gap1 / g_lo)), w, d, A, t, dtheta, gap1, gap2, table))
     if not options:
         raise GroovemorphError(f"cone target {math.degrees(target.cone_angle):.4g} deg is out of reach within the "
@@ -149,7 +156,7 @@ def design_cone(target: ConeTarget, law: StripLaw, limits: FabricationLimits = F
     pred = predict_cone(A, dtheta, target.inner_radius, target.outer_radius)
     report = {"width_mm": w, "depth_mm": d, "angle_period_deg": math.degrees(dtheta), "time_s": t,
               "A": A, "A_key": table.key, "A_scale": A_scale, "gap_inner_mm": gap1, "gap_outer_mm": gap2,
-              "gap_overlap_with_law": overlap, "at_peak": time is None, "prediction": pred.to_dict(),
+              "gap_overlap_with_law": overlap, "law_gaps_mm": [g_lo, g_hi], "at_peak": time is None, "prediction": pred.to_dict(),
               "wrap_angle_deg": math.degrees(pred.wrap_angle(target.sector_angle)),
               "rejected": rejected}
     return design, report

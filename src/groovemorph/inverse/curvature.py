@@ -147,7 +147,10 @@ def solve_curvature(law: StripLaw, target: float, time: float | None = None,
             sols.append((nodes[-1], combo))
     if not sols:
         when = "at its peak" if time is None else f"at t = {time:g} s"
-        rng = f"{min(reach):.4g} to {max(reach):.4g} 1/mm" if reach else "nothing"
+        held = [f"{n} {fixed[n]:g} mm" for n in others if fixed[n] is not None]
+        rng = (f"{min(reach):.4g} to {max(reach):.4g} 1/mm" if reach else
+               "nothing" + (f" with the held {' and '.join(held)}, outside the grid it simulated (it "
+                            "interpolates between simulated strips, never extrapolates)" if held else ""))
         raise OutOfReach((min(reach), max(reach)) if reach else None,
                          f"target kappa_b = {target:.4g} 1/mm {when} is out of reach: within the fabrication "
                          f"limits the strip law ({_span(law)}) gives {rng}")

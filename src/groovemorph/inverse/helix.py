@@ -70,6 +70,14 @@ def helix_design(target: HelixTarget, law: StripLaw, solution: CurvatureSolution
     beta = target.groove_angle if groove_angle is None else groove_angle
     if not 0.0 < beta <= 0.5 * math.pi + 1e-12:
         raise GroovemorphError(f"helix design: groove angle {math.degrees(beta):.4g} deg outside (0, 90] deg")
+    if not strip_width < target.length:
+        raise GroovemorphError(f"helix design: a strip {strip_width:g} mm wide and {target.length:g} mm long is no "
+                               "strip: Eq. 1 coils a strip narrower than it is long (Fig. 3: 5 x 80 mm)")
+    axial_width = strip_width * math.cos(target.helix_angle)   # the width's extent along the helix axis
+    if target.loops > 1 and target.pitch < axial_width:
+        raise GroovemorphError(f"helix design: the pitch {target.pitch:g} mm is below the strip's width along the "
+                               f"axis, T cos(gamma) = {axial_width:.3g} mm: neighbouring turns would pass through "
+                               "each other (a narrower strip or a larger pitch)")
     h = law.spec.thickness
     design = Design(
         material=law.spec.material, sheet=Sheet(Rectangle(target.length, strip_width), h),

@@ -178,6 +178,8 @@ class StripCache:
 
     def __init__(self, path=None):
         self.path = Path(path) if path is not None else default_cache_dir()
+        if self.path.exists() and not self.path.is_dir():
+            raise GroovemorphError(f"{self.path}: the strip-law cache is a folder, this is a file (--cache DIR)")
 
     def file(self, key: str) -> Path:
         return self.path / f"strip_{key}.json"

@@ -72,10 +72,6 @@ def write_summary(out, summary: dict) -> None:
     os.replace(tmp, Path(out) / "summary.json")
 
 
-def read_summary(out) -> dict:
-    return json.loads((Path(out) / "summary.json").read_text())
-
-
 def write_design(out, design) -> None:
     from ..design.io import dumps
 

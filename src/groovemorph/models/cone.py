@@ -44,8 +44,9 @@ class ConePrediction:
 
     def wrap_angle(self, sector_angle: float) -> float:
         """Angle [rad] about the cone axis covered by a flat sector of ``sector_angle``
-        theta_a [rad]: theta_a / cos(alpha) (lengths are kept)."""
-        return sector_angle / math.cos(self.cone_angle)
+        theta_a [rad]: theta_a / cos(alpha) (lengths are kept); at most a full turn
+        (:func:`check_wrap`)."""
+        return check_wrap(sector_angle, self.cone_angle, "cone model")
 
     def to_dict(self) -> dict:
         return {
@@ -62,6 +63,22 @@ class ConePrediction:
         }
 
 
+def check_wrap(sector_angle: float, cone_angle: float, where: str) -> float:
+    """The wrap angle theta_a / cos(alpha) [rad] of a flat sector of ``sector_angle`` on a cone
+    of ``cone_angle`` alpha (lengths are kept: a circle of radius s becomes one of s cos alpha);
+    a GroovemorphError if the sector angle is not positive or the sector would wrap more than
+    a full turn, overlapping itself (the cone closes at 360 cos(alpha) deg)."""
+    if not (math.isfinite(sector_angle) and sector_angle > 0):
+        raise GroovemorphError(f"{where}: sector angle {math.degrees(sector_angle):.6g} deg must be positive")
+    wrap = sector_angle / math.cos(cone_angle)
+    if wrap > 2 * math.pi * (1 + 1e-9):
+        raise GroovemorphError(
+            f"{where}: a {math.degrees(sector_angle):.6g} deg sector wraps {math.degrees(wrap):.6g} deg about the "
+            f"axis of a {math.degrees(cone_angle):.4g} deg cone, more than a full turn (it would overlap itself); "
+            f"the cone closes at 360 cos(alpha) = {360 * math.cos(cone_angle):.4g} deg")
+    return wrap
+
+
 def _check_radii(s1, s2, problems):
     if not (math.isfinite(s1) and math.isfinite(s2) and 0.0 < s1 < s2):
         problems.append(f"radii must satisfy 0 < inner ({s1!r} mm) < outer ({s2!r} mm)")
@@ -74,7 +91,7 @@ def predict_cone(A: float, angle_period: float, inner_radius: float, outer_radiu
     if not (math.isfinite(A) and A >= 0):
         problems.append(f"A = {A!r} must be a non-negative number")
     if not (math.isfinite(angle_period) and 0 < angle_period < math.pi):
-        problems.append(f"angle period = {angle_period!r} rad must lie in (0, 180) deg")
+        problems.append(f"angle period = {math.degrees(angle_period):.6g} deg must lie in (0, 180) deg")
     _check_radii(inner_radius, outer_radius, problems)
     if problems:
         raise GroovemorphError("cone model: " + "; ".join(problems))
@@ -109,7 +126,7 @@ def angle_period_for(A: float, *, cone_angle: float | None = None, height: float
             raise GroovemorphError("cone model: " + "; ".join(problems))
         cone_angle = math.asin(height / (outer_radius - inner_radius))
     if not (math.isfinite(cone_angle) and 0 < cone_angle < 0.5 * math.pi):
-        raise GroovemorphError(f"cone model: target cone angle {cone_angle!r} rad must lie in (0, 90) deg")
+        raise GroovemorphError(f"cone model: target cone angle {math.degrees(cone_angle):.6g} deg must lie in (0, 90) deg")
     return A / math.tan(cone_angle)
 
 
@@ -259,6 +276,8 @@ def load_A_table(path, material: str, width: float, depth: float, thickness: flo
                  wall_tilt: float = 0.0) -> ATable:
     """The stored A(t) table for ``material`` and groove ``width``, ``depth``, sheet
     ``thickness`` [mm], ``wall_tilt`` [rad] (matched to 1e-6 relative)."""
+    if not os.path.exists(path):
+        raise GroovemorphError(f"{path}: no such A-table store (design law --cache DIR writes DIR/A_tables.json)")
     tables = _read_store(path)
     for t in tables:
         if t.matches(material, width, depth, thickness, wall_tilt):
