@@ -121,3 +121,23 @@ def test_cli_fit_compression(tmp_path, capsys):
 def test_cli_fit_reports_errors(tmp_path, capsys):
     assert main(["fit", "compression", str(tmp_path / "missing.csv")]) == 2
     assert "missing.csv" in capsys.readouterr().err
+
+
+def test_standard_error_and_interval_by_hand():
+    # reference: least squares through the origin in x = 2 (lambda - lambda^-2): se =
+    # sqrt(SS_res / (n - 1) / sum x^2), the half-width t_{0.975, n-1} se (1e-12)
+    import math
+
+    from scipy import stats
+
+    from groovemorph.calibrate.compression import CompressionData, fit_compression
+
+    strain = (-0.01, -0.02, -0.03, -0.04, -0.05)
+    stress = (-0.0031, -0.0058, -0.0095, -0.0118, -0.0152)     # compression written negative
+    fit = fit_compression(CompressionData(strain, stress, -1, -1), max_strain=0.08, confidence=0.95)
+    lam = 1.0 + np.asarray(strain)
+    x, y = 2.0 * (lam - lam ** -2), np.asarray(stress)
+    C1 = float(x @ y / (x @ x))
+    se = math.sqrt(float((y - C1 * x) @ (y - C1 * x)) / 4 / float(x @ x))
+    assert fit.C1 == pytest.approx(C1, rel=1e-12) and fit.std_error == pytest.approx(se, rel=1e-12)
+    assert fit.C1_ci[1] - fit.C1 == pytest.approx(stats.t.ppf(0.975, 4) * se, rel=1e-12)

@@ -133,3 +133,12 @@ def test_cli_cone_reads_A_from_a_table_store(tmp_path, capsys):
                  "--outer-radius", "36mm", "--cone-angle", "20deg"]) == 2
     err = capsys.readouterr().err
     assert "--a-table needs --width, --depth, --thickness" in err and "Traceback" not in err
+
+
+def test_fit_A_r2_is_about_the_mean_and_may_be_negative():
+    # by hand: gaps 1 and 3 mm, w = 1 mm, so x = 1/(g + w) = 0.5, 0.25; kappa 1.0, 1.1 /mm;
+    # A = sum x k / sum x^2 = 0.775 / 0.3125 = 2.48; SS_res = 0.24^2 + 0.48^2 = 0.288;
+    # SS_tot about the mean 1.05: 0.005; R^2 = 1 - 0.288 / 0.005 = -56.6 (an R^2 about zero: 0.870)
+    A, r2 = fit_A(np.array([1.0, 3.0]), 1.0, np.array([1.0, 1.1]))
+    assert A == pytest.approx(2.48, rel=1e-12)
+    assert r2 == pytest.approx(-56.6, rel=1e-12)

@@ -70,3 +70,15 @@ def test_stage_time_scale_width_and_three_stages():
     # the abrupt law is the limit of a vanishing width
     sharp = boundary_potential(mat, Protocol(prot.stages, switch_width=1e-9))
     assert sharp(300.0 + 5.0) == pytest.approx(stage2(305.0), rel=1e-9)
+
+
+def test_the_default_switch_width_is_the_stage_s_own():
+    # reference: Eq. 6 with the softplus switch (module doc): at the switch the elapsed time is
+    # ln 2 x width, and the default width is t_d / 8 of the stage that starts -- 40 / 8 = 5 s here,
+    # not the material's 16 / 8 = 2 s (1e-12 relative)
+    mat = PRESETS["pdms"]
+    bp = boundary_potential(mat, Protocol((Stage("swell", 300.0), Stage("deswell", 300.0, t_d=40.0))))
+    dry = as_made_potential(mat)
+    m300 = dry * math.exp(-300.0 / mat.t_d)
+    assert bp.switch_width == (mat.t_d / 8, 5.0)
+    assert bp(300.0) == pytest.approx(dry + (m300 - dry) * math.exp(-math.log(2.0) * 5.0 / 40.0), rel=1e-12)

@@ -110,3 +110,52 @@ def test_observed_orders_of_euler_and_bdf2(block):
     assert np.all(np.abs(orders["bdf2"] - 2.0) < 0.25), orders
     assert errors["bdf2"][1] < errors["euler"][1] / 20, errors
     assert [s.order for s in runs[0][:4]] == [1, 1, 1, 2]  # t = 0, two Euler steps, then BDF2
+
+
+class _Stub:
+    """Four displacement dofs and two of w, whose swelling ratio is 2 w (a linear stand-in)."""
+    range_u = range(0, 4)
+
+    @staticmethod
+    def swelling_ratio(x):
+        return 2.0 * x[4:]
+
+
+def test_local_error_weighs_u_and_js_by_their_own_tolerances():
+    # reference: weight |du| / u_tol and weight |dJ^s| / js_tol, the larger of the two (1e-14)
+    from groovemorph.solve.stepping import _local_error
+
+    ref = np.zeros(6)
+    only_u, only_w = ref.copy(), ref.copy()
+    only_u[2], only_w[5] = 3e-3, 1e-3
+    assert _local_error(_Stub, only_u, ref, 0.5, 1e-3, 1e-2) == pytest.approx(0.5 * 3e-3 / 1e-3, rel=1e-14)
+    assert _local_error(_Stub, only_w, ref, 0.5, 1e-3, 1e-2) == pytest.approx(0.5 * 2e-3 / 1e-2, rel=1e-14)
+
+
+def test_step_factor_is_the_controller_of_the_scheme_s_order():
+    # reference: 0.9 err^(-1/(p + 1)), at least 0.2: err 4 at order 1 and err 8 at order 2 both give 0.45
+    from groovemorph.solve.stepping import _step_factor
+
+    assert _step_factor(4.0, 1) == pytest.approx(0.45, rel=1e-15)
+    assert _step_factor(8.0, 2) == pytest.approx(0.45, rel=1e-15)
+    assert _step_factor(1e6, 1) == 0.2
+
+
+def test_the_given_tolerances_reach_the_error_test(block, monkeypatch):
+    # invariant: every local-error estimate of a run sees u_tol and js_tol as given (not swapped)
+    import groovemorph.solve.stepping as stepping
+
+    problem, mat = block
+    seen = []
+    real = stepping._local_error
+
+    def spy(problem, x_new, x_ref, weight, u_tol, js_tol):
+        seen.append((u_tol, js_tol))
+        return real(problem, x_new, x_ref, weight, u_tol, js_tol)
+
+    monkeypatch.setattr(stepping, "_local_error", spy)
+    bc = boundary_potential(mat, Protocol((Stage("swell", 20.0),)))
+    for scheme in ("euler", "bdf2"):
+        seen.clear()
+        list(run(problem, bc, 20.0, StepSettings(scheme=scheme, u_tol=3e-3, js_tol=7e-3), thickness=1.0))
+        assert seen and set(seen) == {(3e-3, 7e-3)}

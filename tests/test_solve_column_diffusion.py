@@ -91,3 +91,27 @@ def test_column_uptake_matches_the_1d_reduction(name, nz, tol):
     ref = column_1d_uptake(mat, bc, end)
     assert ref[0] > 0.05 and ref[1] > ref[0]     # well into the transient, not near equilibrium
     np.testing.assert_allclose(fe, ref, rtol=tol)
+
+
+def test_axisymmetric_column_uptake_matches_the_1d_reduction():
+    """The same column as a body of revolution: the (r, z) section of a cylinder of radius
+    H/40, its axis and its rim held at u_r = 0 and sealed ("axis"), so the hoop stretch u_r/r is
+    0 and the strain uniaxial again: the 1D reduction holds unchanged, and the uptake per unit
+    area (solvent volume per radian over r^2/2) is the 1D uptake. This checks the axisymmetric
+    storage and flux weights (the storage taken at each element's centre radius, so that the
+    axis vertices keep theirs). Tolerance 1.5e-3: measured -1.0e-4 / -9.8e-4 at tau/4 / tau/2
+    (2026-12-25; the plane column -6e-4 / -9e-4), and the storage weighted by each vertex's
+    radius instead reads -2.2e-3 / -1.6e-3."""
+    mat = PRESETS["pdms"]
+    end = TIMES[-1] * H * H / mat.diffusivity
+    bc = boundary_potential(mat, Protocol((Stage("swell", end),)))
+    a = H / 40
+    geo = SplineGeometry()
+    geo.AddRectangle((0, 0), (a, H), bcs=["bottom", "axis", "exposed", "axis"])
+    prob = GelProblem(ngs.Mesh(geo.GenerateMesh(maxh=a)), mat, axisymmetric=True)
+    stops = [f * end / TIMES[-1] for f in TIMES]
+    fe, v0 = {}, None
+    for t, st in run(prob, bc, end, StepSettings(dt_max=end / 200), stops=stops, thickness=H):
+        v0 = prob.solvent_volume(st.x) if v0 is None else v0
+        fe.update({s: (prob.solvent_volume(st.x) - v0) / (a * a / 2) for s in stops if abs(t - s) < 1e-9})
+    np.testing.assert_allclose([fe[s] for s in stops], column_1d_uptake(mat, bc, end), rtol=1.5e-3)

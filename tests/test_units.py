@@ -11,7 +11,7 @@ from groovemorph.units import GAS_CONSTANT, format_quantity, parse
     ("1.5 mm", "length", 1.5), ("0.15 cm", "length", 1.5), ("1 inch", "length", 25.4),
     ("90 deg", "angle", math.pi / 2), ("1 rad", "angle", 1.0), ("10 min", "time", 600.0),
     ("2e-9 m^2/s", "diffusivity", 2e-3), ("45 kPa", "stress", 0.045), ("1e-4 m^3/mol", "molar_volume", 1e5),
-    ("25 degC", "temperature", 298.15), ("0.078 1/mm", "curvature", 0.078),
+    ("25 degC", "temperature", 298.15), ("0.078 1/mm", "curvature", 0.078), ("0.078/mm", "curvature", 0.078),
 ])
 def test_parse_to_internal_units(text, kind, value):
     # internal system mm, s, MPa, mol, K, rad (exact conversions, tolerance 1e-12 relative)
