@@ -122,7 +122,8 @@ def test_analyze_2d_strip(strip2d, capsys):
     assert np.allclose(sc["curvature_per_mm"], [0.95 * kappa_of(t) for t in times], atol=1e-9)
     assert np.allclose(sc["curvature_fit_per_mm"], [kappa_of(t) for t in times], atol=1e-9)
     assert sc["peak_curvature_per_mm"] == pytest.approx(0.114, abs=1e-9)
-    assert sc["time_of_peak_s"] in (37.5, 112.5) and min(sc["curvature_per_mm"]) == pytest.approx(-0.114, abs=1e-9)
+    assert sc["time_of_peak_s"] == 37.5          # the largest signed value, as summary.json's
+    assert sc["min_curvature_per_mm"] == pytest.approx(-0.114, abs=1e-9) and sc["time_of_min_s"] == 112.5
     assert sc["max_abs_diff_vs_curvature_csv_per_mm"] < 1e-9
     assert sc["peak_curvature_csv_per_mm"] == pytest.approx(0.114, abs=1e-9) and sc["time_of_peak_csv_s"] == 37.5
     # Fig. 1E regions of a linear field phi = 0.9 + 0.01 z: top 0.92, bottom 0.90 (exact)

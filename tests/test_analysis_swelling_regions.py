@@ -103,3 +103,24 @@ def test_region_averages_of_linear_fields():
     assert 0.5 < avg["left_half"] < 0.7
     with pytest.raises(ValueError, match="nowhere: no vertex"):
         region_averages(pts, phi, {"nowhere": Box(xmin=100.0)})
+
+
+def test_a_half_model_takes_the_whole_strip_s_middle_protrusion():
+    # reference: the Movie S2 geometry -- 9 protrusions 1.5 mm wide between 8 grooves, the middle
+    # one at x = 12 .. 13.5 mm, cut in two by the half model's symmetry plane x = 12.75 mm: the
+    # box is centred on it, half-width a quarter of the protrusion (0.375 mm), at the grooves'
+    # mid-depth (z = 2 - 0.5 mm, half-height 0.25 mm), for the whole strip and the half model alike
+    # (until 0.8.3 the half model took the protrusion in the middle of its own half, x ~ 6.4 mm)
+    import dataclasses
+
+    from groovemorph.design import Symmetry, load_design
+    from groovemorph.mesh import mesh_2d, to_meshio
+
+    d = load_design("movie_s2_strip")
+    for half in (False, True):
+        m = to_meshio(mesh_2d(dataclasses.replace(d, symmetry=Symmetry(x=half)), size=0.5, min_size=0.5))
+        cells = m.cells_dict["triangle6"][:, :3] if "triangle6" in m.cells_dict else m.cells_dict["triangle"]
+        regions = strip_regions(m.points[:, :2], cells, groove_depth=1.0, symmetry_x=12.75 if half else None)
+        box = regions["protrusion_centre"]
+        assert (box.xmin, box.xmax) == pytest.approx((12.375, 13.125), abs=1e-9)
+        assert (box.zmin, box.zmax) == pytest.approx((1.25, 1.75), abs=1e-9)

@@ -1,6 +1,7 @@
 """``groovemorph check``: exit 0 and the normalised design for every example, exit 2 with every
 problem (one line each, no traceback) for a bad file."""
 import json
+import math
 import tomllib
 
 import pytest
@@ -30,6 +31,11 @@ def test_check_movie_s2_summary_json(capsys):
     data = json.loads(capsys.readouterr().out)
     # 25.5 * 5 * 2 - 8 * 1.5 * 1 * 5 = 195 mm^3
     assert data["summary"]["volume_mm3"] == pytest.approx(195.0, rel=1e-12)
+    # the 2D section's 16 corners rounded by 0.1 mm as a 6-segment polyline each add
+    # r^2 (1 - 3 sin 15 deg) = 2.23543e-3 mm^2 of solid over the 5 mm width
+    r2 = 0.1 ** 2 * (1 - 3 * math.sin(math.radians(15)))
+    assert data["summary"]["section_volume_mm3"] == pytest.approx(195.0 + 16 * 5.0 * r2, rel=1e-12)
+    assert data["summary"]["corner_radius_mm"] == 0.1
     assert data["summary"]["groups"] == [{"group": 0, "side": "top", "pattern": "parallel", "grooves": 8,
                                           "period_mm": 3.0}]
     assert data["design"]["sheet"] == {"outline": "rectangle", "length": "25.5 mm", "width": "5 mm",

@@ -120,13 +120,16 @@ def protrusion_tops(points_ref, cells, face: str = "top", tol: float | None = No
 
 
 def strip_regions(points_ref, cells, *, groove_depth: float, side: str = "top",
-                  skin: float | None = None) -> dict:
+                  skin: float | None = None, symmetry_x: float | None = None) -> dict:
     """Fig. 1E regions of a strip with grooves across it: ``"top"`` and ``"bottom"``
     surfaces (vertices within ``skin`` of z = max / z = min; default: exactly on them), and
     ``"protrusion_centre"``: a box around the centre of the protrusion nearest the middle of
     the strip, at mid-depth of the grooves (x half-width a quarter of the protrusion width,
     z half-height a quarter of the groove depth; always holds the nearest vertex).
-    groove_depth [mm]; side: the grooved face, "top" or "bottom"."""
+    groove_depth [mm]; side: the grooved face, "top" or "bottom"; ``symmetry_x`` [mm]: the
+    symmetry plane of a half model, x = L/2, whose middle protrusion is the whole strip's (a
+    protrusion cut by the plane counts whole: its box is centred on the plane; until 0.8.3 a
+    half model took the protrusion in the middle of its own half)."""
     xyz = design_xyz(points_ref)
     tol = default_tol(xyz)
     skin = tol if skin is None else skin
@@ -134,7 +137,9 @@ def strip_regions(points_ref, cells, *, groove_depth: float, side: str = "top",
     regions = {"top": Box(zmin=zmax - skin), "bottom": Box(zmax=zmin + skin)}
     tops = [t for t in protrusion_tops(points_ref, cells, side, tol) if t[1] - t[0] > tol]
     if tops:
-        xmid = 0.5 * (xyz[:, 0].min() + xyz[:, 0].max())
+        xmid = 0.5 * (xyz[:, 0].min() + xyz[:, 0].max()) if symmetry_x is None else symmetry_x
+        if symmetry_x is not None:   # the mirror image completes a protrusion the plane cuts
+            tops = [(a, 2 * symmetry_x - a) if abs(b - symmetry_x) <= tol else (a, b) for a, b in tops]
         a, b = min(tops, key=lambda t: abs(0.5 * (t[0] + t[1]) - xmid))
         xc, hw = 0.5 * (a + b), 0.25 * (b - a)
         zc = zmax - 0.5 * groove_depth if side == "top" else zmin + 0.5 * groove_depth

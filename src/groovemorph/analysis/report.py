@@ -73,11 +73,14 @@ def _cells(frame):
     raise ResultsError(f"{frame.path.name}: no triangle or tetra cells")
 
 
-def _peak(times, values):
+def _peak(times, values, lowest=False):
+    """(value, time) of the largest signed value (``lowest``: the smallest), as summary.json's
+    peak_curvature_per_mm and min_curvature_per_mm (until 0.8.3 the largest |value|: a strip
+    that only bends backwards read its negative extreme as its "peak" here, 0 in the summary)."""
     v = np.asarray(values, dtype=float)
     if not np.any(np.isfinite(v)):
         return None, None
-    i = int(np.nanargmax(np.abs(v)))
+    i = int(np.nanargmin(v) if lowest else np.nanargmax(v))
     return float(v[i]), float(times[i])
 
 
@@ -235,6 +238,7 @@ def _strip_series(res, frames, dim, info, notes):
                       + (", mirrored at the symmetry plane" if plane is not None else "")}
     out["peak_curvature_per_mm"], out["time_of_peak_s"] = _peak(times, k_end)
     out["peak_curvature_fit_per_mm"], _ = _peak(times, k_fit)
+    out["min_curvature_per_mm"], out["time_of_min_s"] = _peak(times, k_end, lowest=True)
     out["final_curvature_per_mm"] = k_end[-1]
     out.update(_csv_check(res, times, k_end, notes, k_mean))
     return out
@@ -345,8 +349,8 @@ def _regions_block(frames, info, dim):
     side = "bottom" if info.side == -1 else "top"
     depth = max(info.max_depth.values()) if info.grooves else 0.0
     pts = f0.points[:, :2] if dim == 2 else f0.points
-    regions = strip_regions(pts, cells, groove_depth=depth, side=side) if depth > 0 else \
-        strip_regions(pts, cells, groove_depth=1e-9, side=side)
+    plane = info.length / 2.0 if info.symmetry_x and info.length else None
+    regions = strip_regions(pts, cells, groove_depth=depth if depth > 0 else 1e-9, side=side, symmetry_x=plane)
     if depth <= 0 or info.inclined:   # protrusions are x-intervals only for grooves across x
         regions.pop("protrusion_centre", None)
     out = {"time_s": [fr.time for fr in frames]}

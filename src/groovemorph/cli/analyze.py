@@ -60,7 +60,8 @@ def _print_text(rep):
         here = (f"at {at} {_fmt(_at(sc['curvature_per_mm'], i), '1/mm')} (circle fit "
                 f"{_fmt(_at(sc['curvature_fit_per_mm'], i), '1/mm')}); ") if chosen else ""
         print(f"  bending curvature (end tangents, > 0 = grooved face concave): {here}peak over the frames "
-              f"{_fmt(sc['peak_curvature_per_mm'], '1/mm')} at {_fmt(sc['time_of_peak_s'], 's')}, final "
+              f"{_fmt(sc['peak_curvature_per_mm'], '1/mm')} at {_fmt(sc['time_of_peak_s'], 's')}, min "
+              f"{_fmt(sc['min_curvature_per_mm'], '1/mm')} at {_fmt(sc['time_of_min_s'], 's')}, final "
               f"{_fmt(sc['final_curvature_per_mm'], '1/mm')}; circle-fit peak {_fmt(sc['peak_curvature_fit_per_mm'], '1/mm')}")
         if "peak_curvature_csv_per_mm" in sc:
             print(f"  every step (curvature.csv): peak {_fmt(sc['peak_curvature_csv_per_mm'], '1/mm')} at "

@@ -3,6 +3,7 @@ normalised units plus a short summary (grooves per group, analytic volume), or e
 problem found (exit code 2)."""
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -36,8 +37,25 @@ def summary(design) -> dict:
         groups.append(entry)
     solid = analytic_volume(design)
     sheet = sheet_volume(design)
-    return {"groups": groups, "sheet_volume_mm3": sheet, "groove_volume_mm3": sheet - solid,
-            "volume_mm3": solid}
+    out = {"groups": groups, "sheet_volume_mm3": sheet, "groove_volume_mm3": sheet - solid,
+           "volume_mm3": solid}
+    rounded = _rounded_section_volume(design)
+    if rounded is not None:
+        out["section_volume_mm3"], out["corner_radius_mm"] = rounded
+    return out
+
+
+def _rounded_section_volume(design):
+    """(volume [mm^3], corner radius [mm]) of the 2D section a 2D run meshes, its groove-bottom
+    corners rounded (the whole strip, the width times the section's area), or None: no section
+    or sharp corners (then it is the volume above)."""
+    from ..mesh import has_section
+    from ..mesh.section2d import corner_radius, section_area
+
+    if not has_section(design) or corner_radius(design) <= 0:
+        return None
+    whole = dataclasses.replace(design, symmetry=dataclasses.replace(design.symmetry, x=False))
+    return section_area(whole) * design.sheet.outline.width, corner_radius(design)
 
 
 def _summary_lines(s) -> list[str]:
@@ -47,7 +65,10 @@ def _summary_lines(s) -> list[str]:
                   else f"angular period {g['angular_period_deg']:.6g} deg at r1 = {g['inner_radius_mm']:.6g} mm")
         lines.append(f"#   grooves[{g['group']}] ({g['side']}, {g['pattern']}): {g['grooves']} grooves, {period}")
     lines.append(f"#   volume {s['volume_mm3']:.10g} mm^3 (sheet {s['sheet_volume_mm3']:.10g} mm^3 "
-                 f"minus grooves {s['groove_volume_mm3']:.10g} mm^3)")
+                 f"minus grooves {s['groove_volume_mm3']:.10g} mm^3; sharp groove corners)")
+    if "section_volume_mm3" in s:
+        lines.append(f"#   a 2D run's section, its groove-bottom corners rounded by {s['corner_radius_mm']:g} mm: "
+                     f"{s['section_volume_mm3']:.10g} mm^3 over the sheet's width")
     return lines
 
 

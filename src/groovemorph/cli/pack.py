@@ -23,7 +23,9 @@ _LABEL = {"aabb": "axis-aligned box", "obb": "oriented box", "hull": "convex hul
 def add_args(parser):
     parser.add_argument("results", metavar="RESULTS_DIR", help="folder written by groovemorph simulate")
     parser.add_argument("--frame", default="last",
-                        help="morphed frame: last (default), first, peak (time of peak curvature) or an index")
+                        help="morphed frame: last (default), first, peak (the frame nearest summary.json's "
+                             "time_of_peak_s, the peak over every step; analyze's frame peak may be "
+                             "another frame) or an index")
     parser.add_argument("--width", help="sheet width for extruding a 2D section (default: from the design)")
     parser.add_argument("--json", action="store_true", help="print JSON")
 
