@@ -121,7 +121,7 @@ def test_an_interrupted_run_keeps_its_result(strip, monkeypatch):
     assert result.summary["status"] == "interrupted"
     assert len(result.times) == 3 and result.times[0] == 0.0 and np.all(np.diff(result.times) > 0)
     assert result.final_state.t == pytest.approx(result.times[-1])
-    assert "result" in str(info.value)
+    assert str(info.value) == f"interrupted after t = {result.times[-1]:.6g} s (step 2)"   # no CLI advice
 
 
 def test_plotting_leaves_the_pyplot_backend_alone(tmp_path):
@@ -157,3 +157,42 @@ def test_the_summary_records_the_mesh_sizes_it_meshed_with(strip):
     mesh = mesh_2d(strip, size=0.5, min_size=0.5)
     given = simulate(shorten(strip, 2.0), COARSE, mesh=mesh)
     assert given.summary["mesh_sizes_mm"] is None
+
+
+def test_a_full_disk_ends_the_run_as_failed_and_keeps_what_fits(strip, tmp_path, monkeypatch):
+    # a full disk (ENOSPC) while writing a frame: the run stops there, as a failure that says
+    # where and why; the history, summary and a checkpoint at the last step are written, and
+    # --resume continues to the same end as an uninterrupted run (reference: that run, 1e-9)
+    import groovemorph.io.frames as frames
+
+    design = shorten(strip, 20.0)
+    whole = simulate(design, COARSE, out=tmp_path / "whole")
+    calls = {"n": 0}
+    real = frames.FrameWriter.__call__
+
+    def full_disk(self, t, state, force=False):
+        calls["n"] += 1
+        if calls["n"] == 4:
+            raise OSError(28, "No space left on device", "fields_00003.vtu")
+        return real(self, t, state, force=force)
+
+    monkeypatch.setattr(frames.FrameWriter, "__call__", full_disk)
+    out = tmp_path / "full"
+    run = simulate(design, COARSE, out=out)
+    assert run.summary["status"] == "failed"
+    assert "cannot write the results folder after t = " in run.summary["error"]
+    assert "No space left on device (fields_00003.vtu)" in run.summary["error"]
+    assert (out / "summary.json").exists() and (out / "curvature.csv").exists() and (out / "checkpoint.npz").exists()
+    monkeypatch.setattr(frames.FrameWriter, "__call__", real)
+    again = simulate(design, COARSE, out=out, resume=True)
+    assert again.ok and again.times[-1] == pytest.approx(20.0)
+    np.testing.assert_allclose(again.curvature[-1], whole.curvature[-1], rtol=1e-9)
+
+    def nothing_fits(*args, **kwargs):
+        raise OSError(28, "No space left on device", "summary.json.tmp")
+
+    import groovemorph.io.results as results
+    monkeypatch.setattr(results, "write_summary", nothing_fits)
+    with pytest.raises(GroovemorphError, match="in memory only") as info:
+        simulate(design, COARSE, out=tmp_path / "none")
+    assert info.value.result.times[-1] == pytest.approx(20.0)

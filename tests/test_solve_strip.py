@@ -447,3 +447,16 @@ def test_cli_equilibrium_text_names_each_ratio(capsys):
     assert f"swelling ratio J^s  {out['swelling_ratio']:.6f}" in text
     assert f"J^e = {out['volume_ratio'] / out['swelling_ratio']:.6f}" in text
     assert f"volume ratio J      {out['volume_ratio']:.6f}" in text
+
+
+def test_newton_stops_on_stagnation_only_below_the_floor():
+    # the stagnation stop needs both: below the round-off floor, and less than halved by the
+    # last iteration (a residual shrinking 0.6x per iteration above the floor is not converged;
+    # one halving below it is still converging)
+    from groovemorph.solve.newton import _stagnated
+
+    floor = 1e-9
+    assert _stagnated(0.6e-9, 1e-9, floor)            # below the floor, fell by 0.6x: round-off
+    assert not _stagnated(0.6e-6, 1e-6, floor)        # the same rate above the floor
+    assert not _stagnated(0.4e-9, 1e-9, floor)        # below it but still halving
+    assert _stagnated(floor, floor, floor)

@@ -232,7 +232,7 @@ def _differentiated(material, F, js, dim, mesh, u, axisymmetric, p, width_stretc
     return psi_el.Diff(Fv), psi_mix.Diff(jsv), psi_el.Diff(jsv), extra
 
 
-def vertex_masses(X, axisymmetric: bool = False) -> "np.ndarray":
+def vertex_masses(X, axisymmetric: bool = False):
     """Lumped mass of each P1 vertex, int phi_i dX [mm^3, mm^2 or mm^3/rad]: the weights of the
     storage term."""
     import numpy as np

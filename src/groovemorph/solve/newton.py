@@ -149,6 +149,13 @@ def newton(problem, x: np.ndarray, scales: np.ndarray, settings: NewtonSettings 
         return _newton(problem, x, scales, settings)
 
 
+def _stagnated(r_new: float, r_old: float, floor: float) -> bool:
+    """Newton has reached round-off: the residual is below the floor (NewtonSettings.atol) and
+    fell by less than half in the last iteration. Both are needed: a residual below the floor
+    that still halves is converging, one above it that stalls is not converged."""
+    return r_new <= floor and r_new > 0.5 * r_old
+
+
 def _newton(problem, x, scales, settings):
     form = problem.form
     gvec = problem.gf.vec
@@ -202,7 +209,7 @@ def _newton(problem, x, scales, settings):
             residual_norm(x)  # ``res`` must hold R(x), the right-hand side of the next iteration
         history.append(r_new)
         inc = alpha * size
-        stagnated = r_new <= floor and r_new > 0.5 * history[-2]
+        stagnated = _stagnated(r_new, history[-2], floor)
         if alpha == 1.0 and (inc < settings.tol or r_new <= settings.rtol * r0 or stagnated):
             return x, report(True, it)
         exact = getattr(problem, "simplified_exact", True)   # else estimated with a lagged factorization

@@ -286,7 +286,10 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     The design is validated first (``design.validate``, as reading a file does: a design built
     or changed in Python gets the same DesignError listing every problem), and so are the
     settings (:func:`settings_problems`). An interruption (Ctrl-C, a notebook's "interrupt")
-    raises KeyboardInterrupt carrying the run so far as its ``result`` attribute."""
+    raises KeyboardInterrupt carrying the run so far as its ``result`` attribute. A results
+    folder that stops taking files (a full disk) ends the run as failed, with the history,
+    summary and a checkpoint at the last step written if they still fit (``resume`` continues
+    from there); if not even those can be written, a GroovemorphError carrying ``result``."""
     from ..design.validate import validate
     from ..io import checkpoint as ckpt
     from ..io.frames import FrameWriter
@@ -343,7 +346,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         bar = tqdm(total=round(end, 6), unit="s", desc=design.name, mininterval=1.0, bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} s {postfix}")
         if start is not None:
             bar.update(start.t)
-    status, error = "ok", None
+    status, error, unwritable = "ok", None, None
     try:
         for t, st in run(problem, bc, end, settings.stepping, start=start, previous=recent[1], previous2=recent[2],
                          stops=stops, thickness=design.sheet.thickness):
@@ -370,14 +373,24 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             log.rows.pop()   # stopped between a step's row and its state: keep the two together
         error = (f"interrupted after t = {recent[0].t:.6g} s (step {recent[0].step})" if recent[0] is not None
                  else "interrupted before the first step")
+    except OSError as exc:   # the results folder cannot be written (a full disk, a read-only mount)
+        status, unwritable = "failed", exc
+        if recent[0] is not None and log.rows and log.rows[-1][0] > recent[0].t:
+            log.rows.pop()
+        error = (f"cannot write the results folder after t = {recent[0].t:.6g} s (step {recent[0].step}): "
+                 f"{_os_reason(exc)}" if recent[0] is not None else f"cannot write the results folder: {_os_reason(exc)}")
     finally:
         if bar is not None:
             bar.close()
     state = recent[0]
-    if writer is not None and state is not None and status != "ok":   # the last state a failure or stop left
-        writer(state.t, state, force=True)
-    if out is not None and state is not None and status in ("ok", "interrupted"):
-        ckpt.save(out, recent, log.rows, problem.ndof, writer.frames, identity)
+    try:
+        if writer is not None and state is not None and status != "ok" and unwritable is None:
+            writer(state.t, state, force=True)   # the last state a failure or stop left
+        if out is not None and state is not None and (status in ("ok", "interrupted") or unwritable is not None):
+            ckpt.save(out, recent, log.rows, problem.ndof, writer.frames, identity)   # --resume continues there
+    except OSError as exc:
+        status, unwritable = "failed", unwritable or exc
+        error = (error + "; " if error else "") + f"the last frame or checkpoint could not be written: {_os_reason(exc)}"
     from ..mesh.section2d import corner_segments
 
     radius = _corner_radius(design, problem.dim)   # None or 0: no rounded corners to segment
@@ -407,17 +420,33 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "provenance": {"python": platform.python_version(), "ngsolve": _ngsolve_version(), "machine": platform.machine(),
                        "node": platform.node(), "source": source_revision()},
     }
+    saved = True
     if out is not None:
-        log.write(out)
-        write_summary(out, summary)
+        try:
+            log.write(out)
+            write_summary(out, summary)
+        except OSError as exc:
+            saved = False
+            summary["error"] = (error + "; " if error else "") + f"and the history could not be saved: {_os_reason(exc)}"
     t_arr, k_arr, kf_arr = log.arrays()
     result = Result(t_arr, k_arr, kf_arr, summary, out, state, problem, log.orders())
+    if not saved:   # nothing on disk says what happened: the error says it, and carries the run
+        stop = GroovemorphError(f"{out}: {summary['error']} (the run so far is in memory only; free the "
+                                "space or choose another --out)")
+        stop.result = result
+        raise stop
     if status == "interrupted":
+        # (run in memory, out=None: the exception's .result holds the run; the docstring says so)
         stop = KeyboardInterrupt(error + (f"; {out}/ holds the run so far (--resume continues it)" if out is not None
-                                          else "; the exception's .result holds the run so far"))
+                                          else ""))
         stop.result = result
         raise stop
     return result
+
+
+def _os_reason(exc: OSError) -> str:
+    """A file error in one line: its reason and the file."""
+    return f"{exc.strerror or exc}" + (f" ({exc.filename})" if exc.filename else "")
 
 
 def _corner_radius(design, dim):

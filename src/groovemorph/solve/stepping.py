@@ -232,9 +232,12 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
                 if not rep.converged and rep.worst_dof >= 0 and locate is not None:
                     where, point = locate(rep.worst_dof)
                     reason += f"; the last Newton increment was largest in {where}"
+                # (times to 10 digits: a failure on a sub-microsecond step read "at t = 40.001 s
+                # trying to reach 40.001 s")
                 raise ConvergenceError(
-                    f"solver gave up at t = {state.t:.6g} s trying to reach {t_new:.6g} s "
-                    f"(step {dt:.3g} s, {attempts} attempts): {reason}", time=state.t, reason=reason, point=point)
+                    f"solver gave up at t = {state.t:.10g} s on step {state.step + 1}, trying to reach "
+                    f"{t_new:.10g} s (the last attempt's dt {t_new - state.t:.3g} s; {attempts} attempts): {reason}",
+                    time=state.t, reason=reason, point=point)
         # next step size from the error estimate (grow at most grow_max)
         grow = settings.grow_max if err == 0.0 else min(settings.grow_max, _step_factor(err, order))
         if rep.iterations > 6:
