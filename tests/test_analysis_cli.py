@@ -281,3 +281,21 @@ def test_analyze_disk_swelling(tmp_path, capsys):
     assert dk["tau_s"] == pytest.approx(405.0, rel=1e-12)
     assert np.allclose(dk["t_over_tau"], [0, 1, 2]) and np.allclose(dk["R_over_R0"], [1.0, 1.1, 1.2], rtol=1e-12)
     assert (d / "disk_swelling.png").exists()
+
+
+def test_analyze_a_read_only_folder_prints_its_report(strip2d, capsys, monkeypatch):
+    # a results folder on a read-only mount: the analysis is printed (the same peak as from a
+    # writable one) and says nothing was written (it failed on deleting the old plots)
+    import pathlib
+
+    d, _ = strip2d
+
+    def read_only(self, *args, **kwargs):
+        raise OSError(30, "Read-only file system", str(self))
+
+    monkeypatch.setattr(pathlib.Path, "unlink", read_only)
+    monkeypatch.setattr(pathlib.Path, "write_text", read_only)
+    assert main(["analyze", str(d), "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["files"] == [] and any("nothing written" in n for n in rep["notes"])
+    assert rep["measures"]["strip_curvature"]["peak_curvature_per_mm"] == pytest.approx(0.114, abs=1e-9)

@@ -112,3 +112,17 @@ def test_sweep_map_measure_must_be_a_column(extra, message):
 def test_sweep_nan_length_says_not_finite():
     with pytest.raises(SweepError, match="grooves.0.width: .*not finite"):
         sweep_from_dict({"base": "builtin:pasta_strip", "vary": {"grooves.0.width": ["nan mm"]}, "run": {"dim": 2}})
+
+
+def test_resume_without_a_checkpoint_keeps_a_finished_run(tmp_path, capsys):
+    # --resume into a finished run whose checkpoint is gone deleted its results and started
+    # afresh; now it is refused and the run stays as it was
+    out = tmp_path / "done"
+    args = ["simulate", "movie_s2_strip", "--out", str(out), "--size", "0.5mm", "--min-size", "0.5mm",
+            "--end", "2s", "--quiet"]
+    assert main(args) == 0
+    before = (out / "curvature.csv").read_text()
+    (out / "checkpoint.npz").unlink()
+    assert main(args + ["--resume"]) == 2
+    assert "holds a run (summary.json) but no checkpoint.npz" in _err(capsys)
+    assert (out / "curvature.csv").read_text() == before and (out / "summary.json").exists()

@@ -90,5 +90,6 @@ def test_pack_refuses_a_width_for_a_3d_result(tmp_path):
                                          '<DataSet timestep="0" file="f0.vtu"/></Collection></VTKFile>')
     write_summary(tmp_path, {"dim": 3})
     assert pack_results(tmp_path).source["dim"] == 3
+    assert pack_results(tmp_path).source["run_status"] is None     # no status: the CLI says so
     with pytest.raises(GroovemorphError, match="extrudes 2D sections only"):
         pack_results(tmp_path, width=5.0)

@@ -116,4 +116,5 @@ def test_cone_design_meets_eq5(tmp_path):
     assert len(layout(design)[0].grooves) >= 2
     assert store.exists()
     with pytest.raises(GroovemorphError, match="out of reach"):
-        design_cone(cone_target(12.0, 36.0, angle=math.radians(80.0)), law, time=300.0)
+        # (a 60 deg sector: a 180 deg one cannot close on an 80 deg cone, which closes at 62.5 deg)
+        design_cone(cone_target(12.0, 36.0, angle=math.radians(80.0), sector_angle=math.radians(60.0)), law, time=300.0)

@@ -181,3 +181,48 @@ def test_an_unexpected_error_is_named_once(tmp_path, monkeypatch, capsys):
     row = res.table.iloc[0]
     assert (row["status"], row["error_type"]) == ("failed", "OSError")
     assert row["error"] == "[Errno 28] No space left on device"
+
+
+def slow_runner(task):
+    """Stand-in for run_case that takes long and, interrupted, writes what simulate writes."""
+    import time as _time
+
+    out = mark_started(task)
+    try:
+        for _ in range(12000):    # 10 min at most: it waits to be interrupted
+            _time.sleep(0.05)
+    except KeyboardInterrupt:
+        write_summary(out, {"status": "interrupted", "error": "interrupted after t = 1 s (step 3)", "dim": 2})
+        raise
+    return {"status": "ok", "error": None, "dim": 2, "peak_curvature_per_mm": 1.0, "time_of_peak_s": 1.0}
+
+
+def test_an_interrupted_sweep_lets_its_workers_save_and_writes_its_table(tmp_path):
+    # Ctrl-C on the sweep (here a SIGINT to this process once the workers started): the workers are
+    # terminated, each saves its case as simulate does on Ctrl-C (status interrupted), and the
+    # table says how far each got; before 0.8.3 the workers died with nothing written
+    import signal
+    import threading
+
+    from groovemorph.sweep.runner import MARKER
+
+    out = tmp_path / "s"
+
+    def interrupt_once_both_started():
+        import time as _time
+
+        for _ in range(1200):     # spawned workers take a few seconds to import groovemorph
+            if len(list((out / "cases").glob(f"*/{MARKER}"))) == 2:
+                break
+            _time.sleep(0.1)
+        _time.sleep(0.5)
+        os.kill(os.getpid(), signal.SIGINT)   # a real signal (interrupt_main does not wake a blocked wait)
+
+    threading.Thread(target=interrupt_once_both_started, daemon=True).start()
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(sweep(["1.0 mm", "1.25 mm"], ["1.5 mm"]), out, workers=2, quiet=True, runner=slow_runner)
+    t = read_table(out)
+    assert list(t["status"]) == ["pending", "pending"]
+    assert all(e.startswith("stopped with the sweep: interrupted after t = 1 s") for e in t["error"])
+    for d in (out / "cases").iterdir():
+        assert json.loads((d / "summary.json").read_text())["status"] == "interrupted"

@@ -393,8 +393,11 @@ def analyze_results(res: Results, time: float | None = None, outdir=None) -> dic
            "measures": {}, "notes": notes}
     if time is not None and abs(sel.time - time) > 1e-8 * max(1.0, abs(time)):
         out["selection_note"] = f"no frame at t = {time:.6g} s: the nearest one, t = {sel.time:.6g} s"
-    if res.summary and res.summary.get("status") == "failed":
-        notes.append(f"simulation failed: {res.summary.get('error')}; analysing the frames written")
+    status = (res.summary or {}).get("status")
+    if status in ("failed", "interrupted"):
+        notes.append(f"simulation {status}: {res.summary.get('error')}; analysing the frames written")
+    elif not res.summary:   # a process killed outright writes none
+        notes.append("no summary.json: the run may not have finished (killed?); analysing the frames written")
     meas = out["measures"]
     is_strip = info.outline in ("rectangle", "unknown") and not info.is_disk
     if is_strip and (dim == 2 or not info.inclined):

@@ -121,14 +121,28 @@ def run(args) -> int:
 
     outdir = Path(args.results)
     res = open_results(outdir)
-    rep = analyze_results(res, time=_time(args.time), outdir=outdir)
-    for name in PLOT_FILES:   # an earlier analysis's plots (of another time, or before --no-plots) go
-        (outdir / name).unlink(missing_ok=True)
-    files = ["analysis.json"] + ([rep["measures"]["surface"]["file"]] if "file" in rep["measures"].get("surface", {}) else [])
-    if not args.no_plots:
-        files += write_plots(rep, outdir)
-    rep["files"] = files
-    (outdir / "analysis.json").write_text(json.dumps(rep, indent=2))
+    unwritable = None
+    try:
+        for name in PLOT_FILES:   # an earlier analysis's plots (of another time, or before --no-plots) go
+            (outdir / name).unlink(missing_ok=True)
+    except OSError as exc:        # a read-only results folder: analyse it all the same, write nothing
+        unwritable = exc
+    rep = analyze_results(res, time=_time(args.time), outdir=None if unwritable else outdir)
+    files = []
+    if unwritable is None:
+        try:
+            files = ["analysis.json"] + ([rep["measures"]["surface"]["file"]]
+                                         if "file" in rep["measures"].get("surface", {}) else [])
+            if not args.no_plots:
+                files += write_plots(rep, outdir)
+            rep["files"] = files
+            (outdir / "analysis.json").write_text(json.dumps(rep, indent=2))
+        except OSError as exc:
+            unwritable, files = exc, []
+    if unwritable is not None:
+        rep["files"] = []
+        rep.setdefault("notes", []).append(f"nothing written: {outdir} does not take files "
+                                           f"({unwritable.strerror or unwritable}); the analysis is printed only")
     if args.json:
         print(json.dumps(rep, indent=2))
         for w in _warnings(rep):

@@ -11,6 +11,7 @@ comparing flat shapes with morphed shapes", which it does not define; the plain 
 from __future__ import annotations
 
 import json
+import sys
 
 from ..fabricate.pack import MEASURES, pack_results
 
@@ -40,6 +41,11 @@ def run(args) -> int:
         return 0
     t = res.source.get("morphed_time_s")
     when = f" at t = {t:g} s" if t is not None else ""
+    status = res.source.get("run_status")
+    if status != "ok":   # on stderr: the numbers are of an unfinished run
+        print("note: " + (f"the run {status}: {res.source.get('run_error')}" if status else
+                          "no summary.json: the run may not have finished") + "; packing the frames it wrote",
+              file=sys.stderr)
     print(f"flat-pack saving, {res.source['flat_frame']} (flat) vs {res.source['morphed_frame']}{when}:")
     equal = res.saving_equal_volume
     print(f"  {'measure':<17} {'flat mm^3':>12} {'morphed mm^3':>13} {'saving':>8}"

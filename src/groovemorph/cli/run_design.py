@@ -33,6 +33,11 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
     from ..io import checkpoint
 
     if resume and not (Path(out) / checkpoint.FILE).exists():
+        if (Path(out) / "summary.json").exists():   # starting afresh would delete that run's results
+            from ..errors import GroovemorphError
+
+            raise GroovemorphError(f"--resume: {out} holds a run (summary.json) but no {checkpoint.FILE} to resume "
+                                   "from; without --resume the run starts afresh and replaces it, or choose another --out")
         print(f"{out}: no checkpoint to resume from; starting the run afresh", file=sys.stderr)
     if settings is not None:
         settings = dataclasses.replace(settings, discretization=dataclasses.replace(settings.discretization, threads=threads))

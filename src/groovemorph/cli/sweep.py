@@ -34,8 +34,12 @@ def run(args) -> int:
     spec = load_sweep(args.sweep)   # read once: the warning below and the run take the same spec
     if spec.run.dim == 2:
         warn_coarse_layers(spec.run.size, spec.run.min_size, "[run] min_size")
-    res = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler, quiet=args.quiet,
-                    rerun_failed=args.rerun_failed, cases_dir=args.cases)
+    try:
+        res = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler, quiet=args.quiet,
+                        rerun_failed=args.rerun_failed, cases_dir=args.cases)
+    except KeyboardInterrupt:
+        raise KeyboardInterrupt(f"the table so far is in {args.out}/results.csv; the same command resumes the "
+                                "sweep (finished cases are reused, stopped ones continue from their checkpoints)") from None
     n = len(res.table)
     print(f"sweep {res.spec.name}: {n} case{'s' if n != 1 else ''} ({len(res.computed)} run now, "
           f"{len(res.reused)} reused): {res.n_ok} ok, {res.n_failed} failed")

@@ -272,6 +272,8 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
     source = {"results_dir": os.path.abspath(results_dir), "dim": int(dim),
               "flat_frame": frames[0][1], "morphed_frame": frames[index][1],
               "morphed_time_s": t if np.isfinite(t) else None, "width_mm": width if dim == 2 else None,
+              # the run's status (failed/interrupted: the shape of an unfinished run; None: no summary.json)
+              "run_status": summary.get("status"), "run_error": summary.get("error"),
               "mirrored": {"x": bool(sym_x), "y": bool(mirror_y)}}
     ratio = material_volume_ratio(chosen, chosen.point_data["displacement"], chosen.point_data.get("width_stretch"))
     return pack_saving(flat, morphed, source, volume_ratio=ratio)

@@ -77,13 +77,41 @@ def run_local(tasks, workers: int, on_result, runner=run_case) -> None:
                 suspects.append(task)         # started in a pool that broke: run it alone
 
 
+#: how long an interrupted sweep waits for its workers to save their cases [s]
+WORKER_SAVE_TIMEOUT = 60.0
+
+
+def _worker_init() -> None:
+    """In each worker: SIGTERM (the pool's terminate, on an interrupted sweep) interrupts the
+    case as Ctrl-C does, so simulate writes its summary ("interrupted") and checkpoint, and a
+    rerun resumes the case where it stopped (until 0.8.3 the case died with nothing written)."""
+    import signal
+
+    def stop(signum, frame):
+        # once: the pool terminates its other workers again when one exits, which would stop a
+        # case in the middle of saving; _in_worker ends the process once the case is saved
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, stop)
+
+
+def _in_worker(runner, task):
+    """A case in a worker; interrupted (SIGTERM, Ctrl-C), the case saves itself (simulate) and
+    the worker process ends, so none outlives an interrupted sweep."""
+    try:
+        return runner(task)
+    except KeyboardInterrupt:
+        os._exit(130)
+
+
 def _pool_round(batch, workers, token, on_result, runner) -> list:
     """Submit ``batch`` to a fresh pool; returns the tasks lost when the pool broke."""
     lost = []
     pool = ProcessPoolExecutor(max_workers=min(workers, len(batch)),
-                               mp_context=multiprocessing.get_context("spawn"))
+                               mp_context=multiprocessing.get_context("spawn"), initializer=_worker_init)
     try:
-        futures = {pool.submit(runner, dataclasses.replace(t, token=token)): t for t in batch}
+        futures = {pool.submit(_in_worker, runner, dataclasses.replace(t, token=token)): t for t in batch}
         for fut in as_completed(futures):
             task = futures[fut]
             try:
@@ -98,7 +126,11 @@ def _pool_round(batch, workers, token, on_result, runner) -> list:
         procs = list((getattr(pool, "_processes", None) or {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
         for proc in procs:
-            proc.terminate()
+            proc.terminate()          # a worker's case saves its summary and checkpoint (_worker_init)
+        for proc in procs:
+            proc.join(timeout=WORKER_SAVE_TIMEOUT)
+            if proc.is_alive():
+                proc.kill()
         raise
     pool.shutdown(wait=True)
     return lost

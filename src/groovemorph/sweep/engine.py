@@ -1,6 +1,8 @@
 """run_sweep: expand the cases, skip the finished ones, run the rest, write table and map."""
 from __future__ import annotations
 
+import contextlib
+
 import json
 from collections import Counter
 from dataclasses import dataclass, field
@@ -90,10 +92,29 @@ def run_sweep(spec, out, workers: int | None = None, scheduler=None, quiet: bool
     finally:
         if bar is not None:
             bar.close()
-        # written even when interrupted: cases not run yet have status "pending"
-        result = _finish(spec, out, cases_dir, cases, results)
+        # written even when interrupted: cases not run yet have status "pending"; a second
+        # Ctrl-C must not stop the table half-written (4 of 6 doubly interrupted sweeps had none)
+        with _deferred_interrupts():
+            result = _finish(spec, out, cases_dir, cases, results)
     result.computed, result.reused = computed, reused
     return result
+
+
+@contextlib.contextmanager
+def _deferred_interrupts():
+    """SIGINT and SIGTERM held off while the block runs (main thread only)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)
 
 
 def _unique_valid(cases: list[Case]):

@@ -34,6 +34,17 @@ def relative_dir(case_dir, out) -> str:
         return str(case_dir)
 
 
+def _interrupted_summary(case_dir):
+    import json
+
+    f = Path(case_dir) / "summary.json"
+    try:
+        s = json.loads(f.read_text()) if f.exists() else None
+    except (OSError, ValueError):
+        return None
+    return s if isinstance(s, dict) and s.get("status") == "interrupted" else None
+
+
 def case_row(case, result: dict | None, case_dir, out) -> dict:
     """One row: the case's varied columns and its outcome (None = not run yet)."""
     row = {"case": case.case_id, **case.columns}
@@ -42,6 +53,10 @@ def case_row(case, result: dict | None, case_dir, out) -> dict:
         case_dir = None
     elif result is None:
         result = {"status": "pending", "error_type": None, "error": "not run (the sweep stopped before this case finished)"}
+        stopped = _interrupted_summary(case_dir)
+        if stopped is not None:      # it ran and was stopped: say how far (a rerun resumes it)
+            result["error"] = (f"stopped with the sweep: {stopped.get('error')}; "
+                               "a rerun resumes it from its checkpoint")
     row.update({k: result.get(k) for k in STATUS})
     if row["status"] == "ok":
         row["error_type"] = row["error"] = None
