@@ -36,3 +36,36 @@ def test_cli_fit_swelling_bad_csv(tmp_path, capsys):
     bad.write_text("t,r\n1,2\n")
     assert main(["fit", "swelling", str(bad), "--material", "pdms", "--thickness", "0.9mm"]) == 2
     assert "needs columns time_s" in capsys.readouterr().err
+
+
+def test_an_interrupted_or_failing_fit_says_how_far_it_got(monkeypatch):
+    # a stand-in for the disk runs (R/R0 = 1 + sqrt(D t)/10, no finite elements): interrupted at
+    # the third evaluation the fit names the best of the first two; a failing run names its
+    # evaluation and parameters
+    from types import SimpleNamespace
+
+    import groovemorph.calibrate.swelling as cs
+    from groovemorph.calibrate.swelling import fit_swelling
+    from groovemorph.errors import GroovemorphError
+    from groovemorph.materials import preset
+
+    times = np.linspace(0.0, 600.0, 13)
+    calls = []
+
+    def fake(material, radius, thickness, end, size=None, edge_size=None):
+        calls.append(material.diffusivity)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return SimpleNamespace(times=times, radius_ratio=1 + np.sqrt(material.diffusivity * times) / 10)
+
+    monkeypatch.setattr(cs, "disk_swelling", fake)
+    data = 1 + np.sqrt(1.5e-3 * times) / 10
+    with pytest.raises(KeyboardInterrupt, match="after 3 evaluations; the best so far: D = "):
+        fit_swelling(times, data, preset("pdms"), 0.9, 5.0)
+
+    def failing(*args, **kwargs):
+        raise GroovemorphError("solver gave up at t = 0.558 s")
+
+    monkeypatch.setattr(cs, "disk_swelling", failing)
+    with pytest.raises(GroovemorphError, match=r"evaluation 1 \(D = 2e-09 m\^2/s\): solver gave up"):
+        fit_swelling(times, data, preset("pdms"), 0.9, 5.0)

@@ -44,3 +44,39 @@ def test_finished_run_is_reused_and_changes_are_not(design, tmp_path, monkeypatc
         design.protocol, stages=(dataclasses.replace(design.protocol.stages[0], duration=25.0),)))
     assert verify.finished_run(longer, SETTINGS, out) is None
     assert verify.finished_run(design, dataclasses.replace(SETTINGS, size=0.5), out) is None
+
+
+def test_an_interrupted_verification_continues_from_its_checkpoint(design, tmp_path, monkeypatch):
+    # a verification run stopped part way (Ctrl-C) leaves a checkpoint; the same command
+    # continues it (until 0.8.3 it started the run again from t = 0): reference, the
+    # uninterrupted run's measurement to the 9 digits of curvature.csv
+    import groovemorph.solve.simulate as sim
+
+    settings = dataclasses.replace(SETTINGS, checkpoint_every=1)
+    whole, _ = verify.measure_curvature(design, settings, tmp_path / "whole", time=20.0)
+
+    class Stop(sim.MeasureLine):
+        calls = 0
+
+        def curvatures(self, x):
+            Stop.calls += 1
+            if Stop.calls == 6:
+                raise KeyboardInterrupt
+            return super().curvatures(x)
+
+    out = tmp_path / "iter_0"
+    monkeypatch.setattr(sim, "MeasureLine", Stop)
+    with pytest.raises(KeyboardInterrupt):
+        verify.measure_curvature(design, settings, out, time=20.0)
+    monkeypatch.undo()
+    asked = []
+    real = sim.simulate
+
+    def spy(*args, **kwargs):
+        asked.append(kwargs.get("resume"))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(sim, "simulate", spy)
+    again, run = verify.measure_curvature(design, settings, out, time=20.0)
+    assert asked == [True] and not run["reused"]
+    assert again["kappa_b_per_mm"] == pytest.approx(whole["kappa_b_per_mm"], rel=1e-8)

@@ -81,21 +81,36 @@ def fit_swelling(times, ratio, material: Material, thickness: float, radius: flo
     check_swelling_data(times, fit_t_d)
     end = float(times.max())
     calls = [0]
+    best = []   # (rms, D, t_d) of the best evaluation so far, for an interruption's message
 
     def simulate(theta):
         calls[0] += 1
         t0 = time.perf_counter()
         D = float(np.exp(theta[0]))
         td = float(np.exp(theta[1])) if fit_t_d else material.t_d
-        r = disk_swelling(material.replace(diffusivity=D, t_d=td), radius, thickness, end, size=size,
-                          edge_size=edge_size)
+        try:
+            r = disk_swelling(material.replace(diffusivity=D, t_d=td), radius, thickness, end, size=size,
+                              edge_size=edge_size)
+        except GroovemorphError as exc:   # say which evaluation, at which parameters
+            raise GroovemorphError(f"swelling fit, evaluation {calls[0]} (D = {D * 1e-6:.4g} m^2/s"
+                                   + (f", t_d = {td:.4g} s" if fit_t_d else "") + f"): {exc}") from None
         res = np.interp(times, r.times, r.radius_ratio) - ratio
+        rms = float(np.sqrt(np.mean(res ** 2)))
+        if not best or rms < best[0][0]:
+            best[:] = [(rms, D, td)]
         if progress is not None:
-            progress(calls[0], D, td, float(np.sqrt(np.mean(res ** 2))), time.perf_counter() - t0)
+            progress(calls[0], D, td, rms, time.perf_counter() - t0)
         return res
 
     x0 = [np.log(material.diffusivity)] + ([np.log(material.t_d)] if fit_t_d else [])
-    sol = least_squares(simulate, x0, diff_step=1e-3, xtol=1e-4, ftol=1e-8)
+    try:
+        sol = least_squares(simulate, x0, diff_step=1e-3, xtol=1e-4, ftol=1e-8)
+    except KeyboardInterrupt:
+        if not best:
+            raise
+        rms, D, td = best[0]
+        raise KeyboardInterrupt(f"after {calls[0]} evaluations; the best so far: D = {D * 1e-6:.4g} m^2/s"
+                                + (f", t_d = {td:.4g} s" if fit_t_d else "") + f" (rms misfit {rms:.3g})") from None
     D = float(np.exp(sol.x[0]))
     td = float(np.exp(sol.x[1])) if fit_t_d else material.t_d
     fitted = material.replace(name=f"{material.name}-fit", diffusivity=D, t_d=td)

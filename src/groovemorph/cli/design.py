@@ -30,7 +30,14 @@ def add_args(parser):
 
 
 def run(args) -> int:
-    return run_kind(args, "design_kind", KINDS)
+    try:
+        return run_kind(args, "design_kind", KINDS)
+    except KeyboardInterrupt as exc:
+        # simulate's "--resume continues it" is for the simulate command: here the same
+        # command continues a verification run from its checkpoint, and strip-law runs start again
+        text = str(exc).split("; ")[0]
+        raise KeyboardInterrupt(f"{text}; the same command continues" + (
+            " the verification run from its checkpoint" if "_verify" in str(exc) else "")) from None
 
 
 # --- options shared by every kind ------------------------------------------------------------

@@ -69,7 +69,16 @@ def _simulate(design, settings, out):
     if reused:
         k = read_curvature(out)[1]
     else:
-        result = simulate(design, settings, out=out)
+        # an interrupted verification continues from its checkpoint when that was made by the
+        # same design and settings (simulate checks it); another run's folder starts afresh
+        from ..io.checkpoint import FILE
+
+        try:
+            result = simulate(design, settings, out=out, resume=(Path(out) / FILE).exists())
+        except GroovemorphError as exc:
+            if "cannot resume" not in str(exc):
+                raise
+            result = simulate(design, settings, out=out)
         s, k = result.summary, result.curvature
     run = {"results": str(out), "status": s["status"], "error": s["error"], "dim": s["dim"], "dofs": s["dofs"],
            "steps": s["steps"], "reached_time_s": s["reached_time_s"], "wall_time_s": s["wall_time_s"],
