@@ -44,10 +44,13 @@ def test_a_helix_strip_must_be_a_strip_whose_turns_clear_each_other():
     law = fake_law()
     with pytest.raises(GroovemorphError, match="is no strip"):
         design_helix(helix_target(0.3, 100.0, 60.0), law, time=300.0, strip_width=100.0)
-    # two turns 1 mm apart along the axis, the strip 5 mm wide: the turns would intersect
-    # (reference: the width's extent along the axis T cos gamma, gamma = asin(n p / L))
-    with pytest.raises(GroovemorphError, match="pass through each other"):
-        design_helix(helix_target(2.0, 1.0, 200.0), law, time=300.0, strip_width=5.0)
+    # reference: unrolled, the turns are p cos(gamma) apart across the strip (sin gamma = n p / L):
+    # two turns 1 mm apart along the axis (gamma = 0.6 deg) cannot hold a 5 mm strip, nor can
+    # steep turns 125.6 mm apart at gamma = 88.6 deg (3.02 mm across); 20 mm at 11.5 deg (19.6 mm) can
+    for loops, pitch, length in ((2.0, 1.0, 200.0), (1.1, 125.6, 138.2)):
+        with pytest.raises(GroovemorphError, match="pass through each other"):
+            design_helix(helix_target(loops, pitch, length), law, time=300.0, strip_width=5.0)
+    design_helix(helix_target(2.0, 20.0, 200.0), law, time=300.0, strip_width=5.0)
 
 
 def test_mould_and_limit_sizes_of_the_wrong_kind_are_refused():

@@ -226,3 +226,18 @@ def test_an_interrupted_sweep_lets_its_workers_save_and_writes_its_table(tmp_pat
     assert all(e.startswith("stopped with the sweep: interrupted after t = 1 s") for e in t["error"])
     for d in (out / "cases").iterdir():
         assert json.loads((d / "summary.json").read_text())["status"] == "interrupted"
+
+
+def test_the_table_write_holds_off_a_ctrl_c_and_then_honours_it():
+    # a Ctrl-C while the table is written waits for it, then stops the sweep (one signal, sent
+    # to this process inside the block: the block completes, KeyboardInterrupt comes after)
+    import signal
+
+    from groovemorph.sweep.engine import _deferred_interrupts
+
+    done = []
+    with pytest.raises(KeyboardInterrupt):
+        with _deferred_interrupts():
+            os.kill(os.getpid(), signal.SIGINT)
+            done.append(True)
+    assert done == [True] and signal.getsignal(signal.SIGINT) is signal.default_int_handler

@@ -13,6 +13,7 @@ Design and material files carry units as strings ("1.5 mm", "90 deg", "2e-9 m^2/
 from __future__ import annotations
 
 import math
+import numbers
 import re
 
 import pint
@@ -111,3 +112,14 @@ def format_quantity(x: float, kind: str, unit: str | None = None, digits: int = 
     else:
         mag_s = repr(mag)
     return f"{mag_s} {unit}".strip() if unit else mag_s
+
+
+def is_real(value) -> bool:
+    """A real number given in Python (int, float, a numpy scalar), not a bool (True is an int
+    to Python, no length); finiteness is the caller's to check."""
+    return isinstance(value, numbers.Real) and type(value).__name__ not in ("bool", "bool_")
+
+
+def is_finite_real(value) -> bool:
+    """:func:`is_real` and finite."""
+    return is_real(value) and math.isfinite(value)

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -121,13 +122,17 @@ def run(args) -> int:
 
     outdir = Path(args.results)
     res = open_results(outdir)
-    unwritable = None
+    unwritable = None if os.access(outdir, os.W_OK) else PermissionError(13, "Permission denied", str(outdir))
     try:
-        for name in PLOT_FILES:   # an earlier analysis's plots (of another time, or before --no-plots) go
+        for name in PLOT_FILES if unwritable is None else ():   # an earlier analysis's plots go
             (outdir / name).unlink(missing_ok=True)
-    except OSError as exc:        # a read-only results folder: analyse it all the same, write nothing
+    except OSError as exc:        # a read-only mount: analyse it all the same, write nothing
         unwritable = exc
-    rep = analyze_results(res, time=_time(args.time), outdir=None if unwritable else outdir)
+    try:
+        rep = analyze_results(res, time=_time(args.time), outdir=None if unwritable else outdir)
+    except OSError as exc:        # the 3D surface file did not fit
+        unwritable = exc
+        rep = analyze_results(res, time=_time(args.time), outdir=None)
     files = []
     if unwritable is None:
         try:
@@ -138,11 +143,13 @@ def run(args) -> int:
             rep["files"] = files
             (outdir / "analysis.json").write_text(json.dumps(rep, indent=2))
         except OSError as exc:
-            unwritable, files = exc, []
+            unwritable = exc
+            files = [f for f in files if (outdir / f).exists()]
     if unwritable is not None:
-        rep["files"] = []
-        rep.setdefault("notes", []).append(f"nothing written: {outdir} does not take files "
-                                           f"({unwritable.strerror or unwritable}); the analysis is printed only")
+        rep["files"] = files
+        rep.setdefault("notes", []).append(
+            f"{'not all' if files else 'nothing'} written: {outdir} does not take files "
+            f"({unwritable.strerror or unwritable}); the analysis is printed" + (" in full" if files else " only"))
     if args.json:
         print(json.dumps(rep, indent=2))
         for w in _warnings(rep):

@@ -35,9 +35,10 @@ def run(args) -> int:
     except KeyboardInterrupt as exc:
         # simulate's "--resume continues it" is for the simulate command: here the same
         # command continues a verification run from its checkpoint, and strip-law runs start again
-        text = str(exc).split("; ")[0]
-        raise KeyboardInterrupt(f"{text}; the same command continues" + (
-            " the verification run from its checkpoint" if "_verify" in str(exc) else "")) from None
+        text = str(exc).split("; ")[0] or "stopped"
+        raise KeyboardInterrupt(f"{text}; the same command goes on from here: finished strip-law and "
+                                "verification runs are reused, an interrupted verification run continues "
+                                "from its checkpoint, an interrupted strip-law run starts again") from None
 
 
 # --- options shared by every kind ------------------------------------------------------------

@@ -15,6 +15,7 @@ import typing
 import numpy as np
 
 from ..materials import Material
+from ..units import is_real
 
 #: how an expected type reads in a message (a Material is not walked: Material.check checks it)
 _NAMES = {float: "a number", int: "a whole number", bool: "True or False", str: "a string",
@@ -43,14 +44,15 @@ def _describe(t) -> str:
         return " or ".join(repr(a) for a in args)
     if origin is tuple:
         return "a sequence"
-    return _NAMES.get(t, f"a {getattr(t, '__name__', t)}")
+    name = getattr(t, "__name__", str(t))
+    return _NAMES.get(t, f"{'an' if name[:1] in 'AEIOU' else 'a'} {name}")
 
 
 def _matches(v, t) -> bool:
     if t is float:
-        return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
+        return is_real(v)
     if t is int:
-        return isinstance(v, numbers.Integral) and not isinstance(v, (bool, np.bool_))
+        return is_real(v) and isinstance(v, numbers.Integral)
     if t is bool:
         return isinstance(v, (bool, np.bool_))
     return isinstance(v, t)
@@ -59,6 +61,9 @@ def _matches(v, t) -> bool:
 def _against(v, t, where) -> list[str]:
     origin, args = typing.get_origin(t), typing.get_args(t)
     if origin in (typing.Union, types.UnionType):
+        for a in args:   # one of the union's dataclasses (an outline): what is wrong inside it
+            if dataclasses.is_dataclass(a) and isinstance(v, a):
+                return _against(v, a, where)
         for a in args:
             if not _against(v, a, where):
                 return []
@@ -79,7 +84,7 @@ def _against(v, t, where) -> list[str]:
         return out
     if dataclasses.is_dataclass(t):
         if not isinstance(v, t):
-            return [f"{where}: {v!r} is not a {t.__name__}"]
+            return [f"{where}: {v!r} is not {_describe(t)}"]
         return [] if t is Material else type_problems(v, where)
     return [] if _matches(v, t) else [f"{where}: {v!r} is not {_describe(t)}"]
 

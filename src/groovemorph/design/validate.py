@@ -127,7 +127,7 @@ def _non_finite(obj, where="design"):
 
 def _short(problem):
     """A problem's field path as the design file names it (``grooves[0].depth``, ``sheet.length``)."""
-    return (problem.replace("design.grooves[", "grooves[").replace("design.sheet.outline.", "sheet.")
+    return (problem.replace("design.grooves", "grooves").replace("design.sheet.outline.", "sheet.")
             .replace("design.sheet.", "sheet.").replace("design.protocol.", "protocol.")
             .replace("design.mesh.", "mesh."))
 

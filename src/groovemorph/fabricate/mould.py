@@ -42,11 +42,11 @@ pressed down with a flat board until the board rests on the stoppers.
 from __future__ import annotations
 
 import math
-import numbers
 
 import numpy as np
 
 from ..errors import DesignError, GroovemorphError
+from ..units import is_finite_real
 
 #: how far ridges and stoppers reach into the plate below its face [mm], at most half the
 #: plate/floor thickness (so unions never meet on coplanar faces)
@@ -96,9 +96,11 @@ def _grooves_on(design, side):
 
 
 def simulated_corner_radius(design) -> float:
-    """Radius [mm] of the groove-bottom corners the design is simulated with: a 2D section's
-    rounded corners (``mesh.corner_radius``, default 0.1 mm capped by the groove's size:
-    :func:`groovemorph.mesh.section2d.corner_radius`), 0 for a design meshed in 3D (sharp)."""
+    """Radius [mm] of the groove-bottom corners the design is simulated with: a design that has
+    a 2D section has the section's rounded corners (``mesh.corner_radius``, default 0.1 mm capped
+    by the groove's size: :func:`groovemorph.mesh.section2d.corner_radius`), one that has none
+    is meshed in 3D with sharp corners (0). A design with a section that you simulate in 3D
+    (sharp there) wants ``corner_radius=0`` (``--corner-radius 0mm``)."""
     from ..mesh import has_section
     from ..mesh.section2d import corner_radius
 
@@ -227,8 +229,7 @@ def _check_lengths(where, positive=(), not_negative=()) -> None:
     problems = []
     for names, least, what in ((positive, None, "positive"), (not_negative, 0.0, "not negative")):
         for name, v in dict(names).items():
-            number = isinstance(v, numbers.Real) and not isinstance(v, bool)
-            if not (number and math.isfinite(v) and (v > 0 if least is None else v >= least)):
+            if not (is_finite_real(v) and (v > 0 if least is None else v >= least)):
                 problems.append(f"{name} = {v!r} must be a finite length in mm, {what}")
     if problems:
         raise GroovemorphError(f"{where}: " + "; ".join(problems))
@@ -302,6 +303,7 @@ def _ridge_volume(design, side, r=0.0, tol=1e-3):
     for g in _grooves_on(design, side):
         total += groove_volume(design, g)
         if r > 0:
+            _tip_profile(g, r, segments)   # the radius fits (or the error stamp_mould gives)
             w, b, d = g.width / 2, g.bottom_width / 2, g.depth
             pts, lost = _fillet_geometry((w, 0.0), (b, d), (-b, d), r, segments)[:2]   # one corner's
             lo, hi = min(p[0] for p in pts), max(p[0] for p in pts)    # the offsets it spans

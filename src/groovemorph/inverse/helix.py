@@ -73,11 +73,13 @@ def helix_design(target: HelixTarget, law: StripLaw, solution: CurvatureSolution
     if not strip_width < target.length:
         raise GroovemorphError(f"helix design: a strip {strip_width:g} mm wide and {target.length:g} mm long is no "
                                "strip: Eq. 1 coils a strip narrower than it is long (Fig. 3: 5 x 80 mm)")
-    axial_width = strip_width * math.cos(target.helix_angle)   # the width's extent along the helix axis
-    if target.loops > 1 and target.pitch < axial_width:
-        raise GroovemorphError(f"helix design: the pitch {target.pitch:g} mm is below the strip's width along the "
-                               f"axis, T cos(gamma) = {axial_width:.3g} mm: neighbouring turns would pass through "
-                               "each other (a narrower strip or a larger pitch)")
+    # unrolled, the centre line's turns are parallel lines at gamma to the circumference, p
+    # apart along the axis and p cos(gamma) apart across the strip: the strip fits between them
+    clearance = target.pitch * math.cos(target.helix_angle)
+    if target.loops > 1 and clearance < strip_width:
+        raise GroovemorphError(f"helix design: neighbouring turns are p cos(gamma) = {clearance:.3g} mm apart across "
+                               f"the strip, less than its width {strip_width:g} mm: they would pass through each "
+                               "other (a narrower strip or a larger pitch)")
     h = law.spec.thickness
     design = Design(
         material=law.spec.material, sheet=Sheet(Rectangle(target.length, strip_width), h),

@@ -7,12 +7,10 @@ the thickness keeps the sheet in one piece (depth <= 0.8 h).
 """
 from __future__ import annotations
 
-import math
-import numbers
 from dataclasses import dataclass
 
 from ..errors import GroovemorphError
-from ..units import format_quantity
+from ..units import format_quantity, is_finite_real
 
 
 @dataclass(frozen=True)
@@ -29,15 +27,12 @@ class FabricationLimits:
 
     def __post_init__(self):
         problems = []
-        def number(v):
-            return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
-
         for key in ("min_width", "min_gap"):
             v = getattr(self, key)
-            if not (number(v) and v > 0):
+            if not (is_finite_real(v) and v > 0):
                 problems.append(f"{key} (--{key.replace('_', '-')}) = {v!r} must be a positive length in mm")
         f = self.max_depth_fraction
-        if not (number(f) and 0 < f < 1):
+        if not (is_finite_real(f) and 0 < f < 1):
             problems.append(f"max_depth_fraction (--max-depth-fraction) = {f!r} must lie in (0, 1)")
         if problems:
             raise GroovemorphError("fabrication limits: " + "; ".join(problems))

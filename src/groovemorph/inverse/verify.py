@@ -56,6 +56,21 @@ def finished_run(design, settings, out) -> dict | None:
     return s if same else None
 
 
+def _interrupted_here(out) -> bool:
+    """True if ``out`` holds a run of this package version that was interrupted: a verification
+    stopped part way continues from its checkpoint when the same command is given again
+    (simulate checks that the checkpoint is of the same design and settings). A finished or
+    failed run, or another version's, starts afresh."""
+    from .. import __version__
+    from ..io.checkpoint import FILE
+
+    try:
+        s = json.loads((Path(out) / "summary.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return (Path(out) / FILE).exists() and s.get("status") == "interrupted" and s.get("version") == __version__
+
+
 def _simulate(design, settings, out):
     """Run ``design`` into ``out`` (or reuse a finished identical run there) and analyse it:
     (summary, per-step curvature history [1/mm], analysis report, run info)."""
@@ -69,14 +84,10 @@ def _simulate(design, settings, out):
     if reused:
         k = read_curvature(out)[1]
     else:
-        # an interrupted verification continues from its checkpoint when that was made by the
-        # same design and settings (simulate checks it); another run's folder starts afresh
-        from ..io.checkpoint import FILE
-
         try:
-            result = simulate(design, settings, out=out, resume=(Path(out) / FILE).exists())
+            result = simulate(design, settings, out=out, resume=_interrupted_here(out))
         except GroovemorphError as exc:
-            if "cannot resume" not in str(exc):
+            if "cannot resume" not in str(exc):   # a checkpoint of another design or settings
                 raise
             result = simulate(design, settings, out=out)
         s, k = result.summary, result.curvature

@@ -23,6 +23,7 @@ from .. import __version__
 from ..design.model import Design
 from ..errors import ConvergenceError, DesignError, GroovemorphError
 from ..physics.protocol import boundary_potential
+from ..units import is_finite_real
 from .measure import MeasureLine
 from .nodes import EdgeMidpoints
 from .problem import Discretization, GelProblem
@@ -85,7 +86,7 @@ def mesh_sizes(design: Design, settings: SolverSettings) -> dict:
         size, min_size = meshing.section_sizes(design, settings.size, settings.min_size)
         return {"size": size, "min_size": min_size}
     size, groove_size = meshing.solid_sizes(design, settings.size)
-    return {"size": size, "groove_size": groove_size}
+    return {"size": size, "groove_size": groove_size if design.grooves else None}   # (no grooves: unused)
 
 
 #: version of the curvature measure (solve/measure.py) in settings dicts, so summaries and cache
@@ -220,7 +221,7 @@ def key_settings_dict(settings: SolverSettings) -> dict:
 
 
 def _positive(value) -> bool:
-    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value) and value > 0
+    return is_finite_real(value) and value > 0
 
 
 def _count(value, least: int) -> bool:
@@ -272,8 +273,7 @@ def settings_problems(settings: SolverSettings) -> list[str]:
         out.append(f"settings.discretization.order = {disc.order!r}: a whole number >= 2 (the order of u)")
     if disc.quadrature_degree is not None and not _count(disc.quadrature_degree, 1):
         out.append(f"settings.discretization.quadrature_degree = {disc.quadrature_degree!r}: a whole number >= 1, or None")
-    if not (isinstance(disc.stabilization, numbers.Real) and not isinstance(disc.stabilization, bool)
-            and math.isfinite(disc.stabilization) and disc.stabilization >= 0):
+    if not (is_finite_real(disc.stabilization) and disc.stabilization >= 0):
         out.append(f"settings.discretization.stabilization = {disc.stabilization!r}: a number >= 0")
     return out
 
@@ -374,6 +374,8 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         error = (f"interrupted after t = {recent[0].t:.6g} s (step {recent[0].step})" if recent[0] is not None
                  else "interrupted before the first step")
     except OSError as exc:   # the results folder cannot be written (a full disk, a read-only mount)
+        if out is None:      # nothing is written: not this
+            raise
         status, unwritable = "failed", exc
         if recent[0] is not None and log.rows and log.rows[-1][0] > recent[0].t:
             log.rows.pop()
@@ -383,14 +385,22 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         if bar is not None:
             bar.close()
     state = recent[0]
-    try:
-        if writer is not None and state is not None and status != "ok" and unwritable is None:
-            writer(state.t, state, force=True)   # the last state a failure or stop left
-        if out is not None and state is not None and (status in ("ok", "interrupted") or unwritable is not None):
-            ckpt.save(out, recent, log.rows, problem.ndof, writer.frames, identity)   # --resume continues there
-    except OSError as exc:
-        status, unwritable = "failed", unwritable or exc
-        error = (error + "; " if error else "") + f"the last frame or checkpoint could not be written: {_os_reason(exc)}"
+    # the last state a failure or stop left as a frame, and a checkpoint --resume continues
+    # from; each tried on its own, and an interrupted run stays interrupted when they fail
+    lost = []
+    if writer is not None and state is not None and status != "ok" and unwritable is None:
+        try:
+            writer(state.t, state, force=True)
+        except OSError as exc:
+            lost.append(f"the last frame could not be written: {_os_reason(exc)}")
+    if out is not None and state is not None and (status in ("ok", "interrupted") or unwritable is not None):
+        try:
+            ckpt.save(out, recent, log.rows, problem.ndof, writer.frames, identity)
+        except OSError as exc:
+            lost.append(f"the checkpoint could not be written: {_os_reason(exc)}")
+    if lost:
+        status = "failed" if status == "ok" else status
+        error = "; ".join(([error] if error else []) + lost)
     from ..mesh.section2d import corner_segments
 
     radius = _corner_radius(design, problem.dim)   # None or 0: no rounded corners to segment
@@ -427,7 +437,8 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             write_summary(out, summary)
         except OSError as exc:
             saved = False
-            summary["error"] = (error + "; " if error else "") + f"and the history could not be saved: {_os_reason(exc)}"
+            summary["error"] = "; ".join(([error] if error else [])
+                                         + [f"the history could not be saved: {_os_reason(exc)}"])
     t_arr, k_arr, kf_arr = log.arrays()
     result = Result(t_arr, k_arr, kf_arr, summary, out, state, problem, log.orders())
     if not saved:   # nothing on disk says what happened: the error says it, and carries the run

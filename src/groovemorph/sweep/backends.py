@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 import multiprocessing
 import os
+import time
 import uuid
 from collections import deque
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -82,27 +83,38 @@ WORKER_SAVE_TIMEOUT = 60.0
 
 
 def _worker_init() -> None:
-    """In each worker: SIGTERM (the pool's terminate, on an interrupted sweep) interrupts the
-    case as Ctrl-C does, so simulate writes its summary ("interrupted") and checkpoint, and a
-    rerun resumes the case where it stopped (until 0.8.3 the case died with nothing written)."""
+    """In each worker: Ctrl-C is the sweep's to handle (it reaches the whole process group,
+    and a second interrupt inside a case's saving would stop it), and SIGTERM outside a case
+    ends the worker quietly; during a case, see :func:`_in_worker`."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _quit)
+
+
+def _quit(signum, frame):
+    os._exit(128 + signum)
+
+
+def _in_worker(runner, task):
+    """A case in a worker. SIGTERM (the pool's terminate, on an interrupted sweep) interrupts
+    it once as Ctrl-C would, so simulate writes its summary ("interrupted") and checkpoint and
+    a rerun resumes it (until 0.8.3 the case died with nothing written); later ones (the pool
+    terminates the others again when one worker ends) are ignored while it saves; then the
+    worker ends, so none outlives an interrupted sweep."""
     import signal
 
     def stop(signum, frame):
-        # once: the pool terminates its other workers again when one exits, which would stop a
-        # case in the middle of saving; _in_worker ends the process once the case is saved
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
         raise KeyboardInterrupt
 
     signal.signal(signal.SIGTERM, stop)
-
-
-def _in_worker(runner, task):
-    """A case in a worker; interrupted (SIGTERM, Ctrl-C), the case saves itself (simulate) and
-    the worker process ends, so none outlives an interrupted sweep."""
     try:
         return runner(task)
     except KeyboardInterrupt:
         os._exit(130)
+    finally:
+        signal.signal(signal.SIGTERM, _quit)
 
 
 def _pool_round(batch, workers, token, on_result, runner) -> list:
@@ -127,8 +139,9 @@ def _pool_round(batch, workers, token, on_result, runner) -> list:
         pool.shutdown(wait=False, cancel_futures=True)
         for proc in procs:
             proc.terminate()          # a worker's case saves its summary and checkpoint (_worker_init)
+        deadline = time.monotonic() + WORKER_SAVE_TIMEOUT   # for them all, not each in turn
         for proc in procs:
-            proc.join(timeout=WORKER_SAVE_TIMEOUT)
+            proc.join(timeout=max(0.0, deadline - time.monotonic()))
             if proc.is_alive():
                 proc.kill()
         raise

@@ -102,19 +102,24 @@ def run_sweep(spec, out, workers: int | None = None, scheduler=None, quiet: bool
 
 @contextlib.contextmanager
 def _deferred_interrupts():
-    """SIGINT and SIGTERM held off while the block runs (main thread only)."""
+    """SIGINT and SIGTERM held off while the block runs (main thread only): one that arrives
+    meanwhile is raised as KeyboardInterrupt after it, unless one is on its way already."""
     import signal
+    import sys
     import threading
 
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    old = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGTERM)}
+    seen = []
+    old = {s: signal.signal(s, lambda signum, frame: seen.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield
     finally:
         for s, handler in old.items():
-            signal.signal(s, handler)
+            signal.signal(s, signal.SIG_DFL if handler is None else handler)   # None: set outside Python
+    if seen and sys.exc_info()[0] is None:
+        raise KeyboardInterrupt
 
 
 def _unique_valid(cases: list[Case]):
