@@ -2,6 +2,7 @@
 solver settings, a material, a protocol; an interruption keeps the run; the plotting modules
 leave pyplot's backend alone (a notebook's inline backend and open figures survive)."""
 import dataclasses
+import json
 import re
 import subprocess
 import sys
@@ -196,3 +197,36 @@ def test_a_full_disk_ends_the_run_as_failed_and_keeps_what_fits(strip, tmp_path,
     with pytest.raises(GroovemorphError, match="in memory only") as info:
         simulate(design, COARSE, out=tmp_path / "none")
     assert info.value.result.times[-1] == pytest.approx(20.0)
+
+
+def test_an_interrupted_run_whose_last_frame_does_not_fit_stays_interrupted(strip, tmp_path, monkeypatch):
+    # Ctrl-C, then the final frame cannot be written (a full disk): the run is still an
+    # interruption (KeyboardInterrupt, status interrupted, the write named), and its checkpoint,
+    # tried on its own, is written
+    import groovemorph.io.frames as frames
+    import groovemorph.solve.simulate as sim
+
+    class Stop(sim.MeasureLine):
+        calls = 0
+
+        def curvatures(self, x):
+            Stop.calls += 1
+            if Stop.calls == 4:
+                raise KeyboardInterrupt
+            return super().curvatures(x)
+
+    real = frames.FrameWriter.__call__
+
+    def no_last_frame(self, t, state, force=False):
+        if force:
+            raise OSError(28, "No space left on device", "fields_00009.vtu")
+        return real(self, t, state, force=force)
+
+    monkeypatch.setattr(sim, "MeasureLine", Stop)
+    monkeypatch.setattr(frames.FrameWriter, "__call__", no_last_frame)
+    out = tmp_path / "r"
+    with pytest.raises(KeyboardInterrupt):
+        simulate(shorten(strip, 30.0), COARSE, out=out)
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "interrupted" and "the last frame could not be written" in s["error"]
+    assert (out / "checkpoint.npz").exists()
