@@ -10,6 +10,8 @@ import sys
 import numpy as np
 import pytest
 
+from _interrupt import interrupting_measure_line
+
 from groovemorph.design import Protocol, Stage, Symmetry, load_design, shorten, validate
 from groovemorph.errors import DesignError, GroovemorphError, MaterialError
 from groovemorph.materials import preset
@@ -106,14 +108,7 @@ def test_an_interrupted_run_keeps_its_result(strip, monkeypatch):
     # from 0, status "interrupted", the state at the last row's time)
     import groovemorph.solve.simulate as sim
 
-    class Stop(sim.MeasureLine):
-        calls = 0
-
-        def curvatures(self, x):
-            Stop.calls += 1
-            if Stop.calls == 4:
-                raise KeyboardInterrupt
-            return super().curvatures(x)
+    Stop = interrupting_measure_line(4)
 
     monkeypatch.setattr(sim, "MeasureLine", Stop)
     with pytest.raises(KeyboardInterrupt) as info:
@@ -206,14 +201,7 @@ def test_an_interrupted_run_whose_last_frame_does_not_fit_stays_interrupted(stri
     import groovemorph.io.frames as frames
     import groovemorph.solve.simulate as sim
 
-    class Stop(sim.MeasureLine):
-        calls = 0
-
-        def curvatures(self, x):
-            Stop.calls += 1
-            if Stop.calls == 4:
-                raise KeyboardInterrupt
-            return super().curvatures(x)
+    Stop = interrupting_measure_line(4)
 
     real = frames.FrameWriter.__call__
 

@@ -7,6 +7,8 @@ import dataclasses
 
 import pytest
 
+from _interrupt import interrupting_measure_line
+
 from groovemorph.inverse import verify
 from groovemorph.inverse.strip_law import StripSpec, strip_design
 from groovemorph.materials import preset
@@ -55,14 +57,7 @@ def test_an_interrupted_verification_continues_from_its_checkpoint(design, tmp_p
     settings = dataclasses.replace(SETTINGS, checkpoint_every=1)
     whole, _ = verify.measure_curvature(design, settings, tmp_path / "whole", time=20.0)
 
-    class Stop(sim.MeasureLine):
-        calls = 0
-
-        def curvatures(self, x):
-            Stop.calls += 1
-            if Stop.calls == 6:
-                raise KeyboardInterrupt
-            return super().curvatures(x)
+    Stop = interrupting_measure_line(6)
 
     out = tmp_path / "iter_0"
     monkeypatch.setattr(sim, "MeasureLine", Stop)
