@@ -197,7 +197,18 @@ def slow_runner(task):
     return {"status": "ok", "error": None, "dim": 2, "peak_curvature_per_mm": 1.0, "time_of_peak_s": 1.0}
 
 
-def test_an_interrupted_sweep_lets_its_workers_save_and_writes_its_table(tmp_path):
+@pytest.fixture
+def ctrl_c():
+    """Ctrl-C raises KeyboardInterrupt here even where this process was started with SIGINT
+    ignored (a background job of a non-interactive shell, as CI may run the tests)."""
+    import signal
+
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, old)
+
+
+def test_an_interrupted_sweep_lets_its_workers_save_and_writes_its_table(tmp_path, ctrl_c):
     # Ctrl-C on the sweep (here a SIGINT to this process once the workers started): the workers are
     # terminated, each saves its case as simulate does on Ctrl-C (status interrupted), and the
     # table says how far each got; before 0.8.3 the workers died with nothing written
@@ -228,7 +239,7 @@ def test_an_interrupted_sweep_lets_its_workers_save_and_writes_its_table(tmp_pat
         assert json.loads((d / "summary.json").read_text())["status"] == "interrupted"
 
 
-def test_the_table_write_holds_off_a_ctrl_c_and_then_honours_it():
+def test_the_table_write_holds_off_a_ctrl_c_and_then_honours_it(ctrl_c):
     # a Ctrl-C while the table is written waits for it, then stops the sweep (one signal, sent
     # to this process inside the block: the block completes, KeyboardInterrupt comes after)
     import signal
