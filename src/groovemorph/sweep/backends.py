@@ -138,7 +138,7 @@ def _pool_round(batch, workers, token, on_result, runner) -> list:
         procs = list((getattr(pool, "_processes", None) or {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
         for proc in procs:
-            proc.terminate()          # a worker's case saves its summary and checkpoint (_worker_init)
+            proc.terminate()          # a worker's case saves its summary and checkpoint (_in_worker)
         deadline = time.monotonic() + WORKER_SAVE_TIMEOUT   # for them all, not each in turn
         for proc in procs:
             proc.join(timeout=max(0.0, deadline - time.monotonic()))
