@@ -63,6 +63,19 @@ def optional_length(text, flag: str):
     return None if text is None else parse_positive(text, "length", flag)
 
 
+def nonnegative_length(text, flag: str, zero: str = ""):
+    """A length option that may be 0 (``zero`` says what 0 means, in the message), or None when
+    it was not given."""
+    from ..errors import GroovemorphError
+
+    if text is None:
+        return None
+    x = parse(text, "length", flag)
+    if x < 0:
+        raise GroovemorphError(f"{flag}: {text!r} must not be negative" + (f" ({zero})" if zero else ""))
+    return x
+
+
 def load_design(name):
     """Load the design a command was given: a file or a built-in example's bare name."""
     from ..design.io import load_design as load

@@ -52,10 +52,11 @@ def _rounded_section_volume(design):
     from ..mesh import has_section
     from ..mesh.section2d import corner_radius, section_area
 
-    if not has_section(design) or corner_radius(design) <= 0:
+    r = corner_radius(design) if has_section(design) else 0.0
+    if r <= 0:
         return None
     whole = dataclasses.replace(design, symmetry=dataclasses.replace(design.symmetry, x=False))
-    return section_area(whole) * design.sheet.outline.width, corner_radius(design)
+    return section_area(whole) * design.sheet.outline.width, r
 
 
 def _summary_lines(s) -> list[str]:

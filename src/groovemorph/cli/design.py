@@ -18,7 +18,7 @@ import json
 from pathlib import Path
 
 from ..errors import GroovemorphError
-from ._common import add_kinds, optional_length as _length, parse_positive, run_kind
+from ._common import add_kinds, nonnegative_length, optional_length as _length, parse_positive, run_kind
 from ..units import parse
 
 NAME = "design"
@@ -80,16 +80,6 @@ def _add_common(p, design=True):
     add_run_options(p, default_threads=free_cores())  # of the verification runs
 
 
-def _corner_radius(text):
-    """--corner-radius: 0 (sharp) or positive."""
-    if text is None:
-        return None
-    r = parse(text, "length", "--corner-radius")
-    if r < 0:
-        raise GroovemorphError(f"--corner-radius: {text!r} must not be negative (0 mm = sharp)")
-    return r
-
-
 def _lengths(text, flag):
     if text is None:
         return None
@@ -133,7 +123,7 @@ def _law(args):
                               frames=base.frames, checkpoint_every=0)
     cache = StripCache(args.cache)
     spec = StripSpec(material=m, thickness=h, end_time=end,
-                     corner_radius=_corner_radius(args.corner_radius))
+                     corner_radius=nonnegative_length(args.corner_radius, "--corner-radius", "0 mm = sharp"))
     law = build_strip_law(spec, widths, gaps, depths, settings, cache, max_runs=args.max_runs)
     return law, cache, settings
 

@@ -13,7 +13,6 @@ import json
 import os
 
 from ..errors import GroovemorphError
-from ..units import parse
 
 NAME = "mould"
 HELP = "stamp or casting mould for a design, as a watertight STL/3MF"
@@ -47,7 +46,7 @@ _CAST = {"--wall": ("wall", "3 mm"), "--floor": ("floor", None)}
 
 def _sizes(args, own: dict, other: dict, other_kind: str) -> dict:
     """Lengths of this kind's options (positive; --margin may be 0); the other kind's are refused."""
-    from ._common import parse_positive
+    from ._common import nonnegative_length, parse_positive
 
     given = [flag for flag, (attr, _) in other.items() if getattr(args, attr) is not None]
     if given:
@@ -58,9 +57,7 @@ def _sizes(args, own: dict, other: dict, other_kind: str) -> dict:
         if text is None:
             opts[attr] = None
         elif attr == "margin":
-            opts[attr] = parse(text, "length", flag)
-            if opts[attr] < 0:
-                raise GroovemorphError(f"{flag}: {text!r} must not be negative")
+            opts[attr] = nonnegative_length(text, flag)
         else:
             opts[attr] = parse_positive(text, "length", flag)
     return opts
@@ -68,12 +65,10 @@ def _sizes(args, own: dict, other: dict, other_kind: str) -> dict:
 
 def run(args) -> int:
     from ..fabricate.mould import cast_mould, cast_volume, save_mould, stamp_mould, stamp_volume
-    from ._common import load_design
+    from ._common import load_design, nonnegative_length
 
     design = load_design(args.design)
-    radius = None if args.corner_radius is None else parse(args.corner_radius, "length", "--corner-radius")
-    if radius is not None and radius < 0:
-        raise GroovemorphError(f"--corner-radius: {args.corner_radius!r} must not be negative")
+    radius = nonnegative_length(args.corner_radius, "--corner-radius", "0 mm = sharp")
     if args.kind == "stamp":
         opts = {**_sizes(args, _STAMP, _CAST, "cast"), "side": args.side, "corner_radius": radius}
         mesh, volume = stamp_mould(design, **opts), stamp_volume(design, **opts)

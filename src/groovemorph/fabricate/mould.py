@@ -110,18 +110,19 @@ def simulated_corner_radius(design) -> float:
 def _tip_profile(groove, r, segments):
     """Cross-section of a ridge's tip in (offset s, height z): the groove bottom's corners
     (+-b, d), each rounded by a polyline fillet of radius ``r`` as the 2D section rounds the
-    groove's (mesh/section2d.py); and the solid area the two fillets take off [mm^2]."""
+    groove's (mesh/section2d.py); the solid area one fillet takes off [mm^2]; and the offsets
+    (lo, hi) the right-hand one spans (the left one: -hi .. -lo)."""
     from ..mesh.section2d import _fillet_geometry
 
     w, b, d = groove.width / 2, groove.bottom_width / 2, groove.depth
     if r <= 0:
-        return [(-b, d), (b, d)], 0.0
+        return [(-b, d), (b, d)], 0.0, (b, b)
     right, area, t, _ = _fillet_geometry((w, 0.0), (b, d), (-b, d), r, segments)
     if t > b or t > math.hypot(w - b, d):
         raise GroovemorphError(f"mould: corner radius {r:g} mm does not fit a groove {2 * b:g} mm wide at its "
                                f"bottom and {d:g} mm deep (the fillet's tangent length {t:.3g} mm)")
     left = [(-s, z) for s, z in reversed(right)]
-    return left + right, 2 * area
+    return left + right, area, (min(s for s, _ in right), max(s for s, _ in right))
 
 
 def _ridge(groove, extent, embed, r=0.0, segments=6):
@@ -297,16 +298,12 @@ def _ridge_volume(design, side, r=0.0, tol=1e-3):
     """The ridges' volume: each its groove's, less its two rounded tip corners (the fillets'
     area times the mean clipped length over the band of offsets they span)."""
     from ..design.layout import footprint, groove_volume
-    from ..mesh.section2d import _fillet_geometry
 
     total, segments = 0.0, _corner_segments(design)
     for g in _grooves_on(design, side):
         total += groove_volume(design, g)
         if r > 0:
-            _tip_profile(g, r, segments)   # the radius fits (or the error stamp_mould gives)
-            w, b, d = g.width / 2, g.bottom_width / 2, g.depth
-            pts, lost = _fillet_geometry((w, 0.0), (b, d), (-b, d), r, segments)[:2]   # one corner's
-            lo, hi = min(p[0] for p in pts), max(p[0] for p in pts)    # the offsets it spans
+            _, lost, (lo, hi) = _tip_profile(g, r, segments)   # (the radius must fit, as for the mould)
             for a, c in ((lo, hi), (-hi, -lo)):
                 total -= lost * footprint(design, g, tol, half_lo=a, half_hi=c).area / (c - a)
     return total
