@@ -40,15 +40,11 @@ def finished_run(design, settings, out) -> dict | None:
     or None: same design (as stored in summary.json), same solver settings up to the
     round-off-only ones (threads, linear solver), same package version."""
     from .. import __version__
-    from ..io.results import _clean
+    from ..io.results import _clean, summary_if_readable
     from ..solve.simulate import _design_dict, key_settings_dict, without_roundoff
 
-    f = Path(out) / "summary.json"
-    if not f.is_file():
-        return None
-    try:
-        s = json.loads(f.read_text())
-    except (OSError, ValueError):
+    s = summary_if_readable(out)
+    if s is None:
         return None
     design_json = json.loads(json.dumps(_clean(_design_dict(design))))   # tuples -> lists, as stored
     same = (s.get("status") == "ok" and s.get("version") == __version__ and s.get("design") == design_json
@@ -63,11 +59,9 @@ def _interrupted_here(out) -> bool:
     failed run, or another version's, starts afresh."""
     from .. import __version__
     from ..io.checkpoint import FILE
+    from ..io.results import summary_if_readable
 
-    try:
-        s = json.loads((Path(out) / "summary.json").read_text())
-    except (OSError, ValueError):
-        return False
+    s = summary_if_readable(out) or {}
     return (Path(out) / FILE).exists() and s.get("status") == "interrupted" and s.get("version") == __version__
 
 

@@ -72,6 +72,16 @@ def write_summary(out, summary: dict) -> None:
     os.replace(tmp, Path(out) / "summary.json")
 
 
+def summary_if_readable(out) -> dict | None:
+    """``out``/summary.json as a dict, or None when it is missing, unreadable or not a JSON
+    object (a run that never finished, or was killed while writing it)."""
+    try:
+        s = json.loads((Path(out) / "summary.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return s if isinstance(s, dict) else None
+
+
 def write_design(out, design) -> None:
     from ..design.io import dumps
 

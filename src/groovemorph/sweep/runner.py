@@ -38,11 +38,9 @@ class CaseTask:
 
 def finished(case_dir, rerun_failed: bool = False) -> dict | None:
     """The summary of a finished case (status ok or failed), else None."""
-    path = Path(case_dir) / SUMMARY
-    try:
-        summary = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
+    from ..io.results import summary_if_readable
+
+    summary = summary_if_readable(case_dir) or {}
     status = summary.get("status")
     if status == "ok" or (status == "failed" and not rerun_failed):
         return summary

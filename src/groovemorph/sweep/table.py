@@ -35,14 +35,10 @@ def relative_dir(case_dir, out) -> str:
 
 
 def _interrupted_summary(case_dir):
-    import json
+    from ..io.results import summary_if_readable
 
-    f = Path(case_dir) / "summary.json"
-    try:
-        s = json.loads(f.read_text()) if f.exists() else None
-    except (OSError, ValueError):
-        return None
-    return s if isinstance(s, dict) and s.get("status") == "interrupted" else None
+    s = summary_if_readable(case_dir)
+    return s if s is not None and s.get("status") == "interrupted" else None
 
 
 def case_row(case, result: dict | None, case_dir, out) -> dict:
