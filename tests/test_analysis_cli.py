@@ -299,3 +299,36 @@ def test_analyze_a_read_only_folder_prints_its_report(strip2d, capsys, monkeypat
     rep = json.loads(capsys.readouterr().out)
     assert rep["files"] == [] and any("nothing written" in n for n in rep["notes"])
     assert rep["measures"]["strip_curvature"]["peak_curvature_per_mm"] == pytest.approx(0.114, abs=1e-9)
+
+
+def test_a_3d_surface_file_that_does_not_fit_is_noted_and_analysed_once(tmp_path, capsys, monkeypatch):
+    # a full disk at the mid-surface file: the report keeps its K/H measures, says which file
+    # could not be written and that nothing was written, and the analysis runs once (it ran a
+    # second time without the file before)
+    import meshio
+
+    import groovemorph.analysis.report as report
+
+    ijk, tets = grid_tets(4, 2, 1)
+    pts = ijk * np.array([2.0, 2.0, 1.0])
+    toml = '[material]\nname = "pdms"\n[sheet]\noutline = "rectangle"\nlength = "8 mm"\nwidth = "4 mm"\nthickness = "1 mm"\n'
+    d = tmp_path / "slab"
+    write_results(d, pts, "tetra", tets, [(t, 0.01 * t * pts, {}) for t in (0.0, 10.0)], dim=3, design=toml)
+    real_write, calls = meshio.write, []
+
+    def full_disk(path, *args, **kwargs):
+        if str(path).endswith("analysis_surface.vtu"):
+            raise OSError(28, "No space left on device")
+        return real_write(path, *args, **kwargs)
+
+    real_block = report._surface_block
+    monkeypatch.setattr(meshio, "write", full_disk)
+    monkeypatch.setattr(report, "_surface_block", lambda *a: calls.append(1) or real_block(*a))
+    assert main(["analyze", str(d), "--json", "--no-plots"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert len(calls) == 1
+    assert rep["measures"]["surface"]["file_error"] == "analysis_surface.vtu: No space left on device"
+    assert abs(rep["measures"]["surface"]["gaussian_curvature_per_mm2"]["mean"]) < 1e-9   # a uniformly stretched slab is flat
+    assert any("mid-surface file could not be written" in n for n in rep["notes"])
+    assert any("nothing written" in n for n in rep["notes"]) and rep["files"] == []
+    assert not (d / "analysis_surface.vtu").exists() and not (d / "analysis.json").exists()

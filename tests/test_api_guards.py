@@ -76,6 +76,14 @@ def test_simulate_refuses_bad_settings(strip, settings, message):
         simulate(strip, settings)
 
 
+def test_simulate_refuses_a_smallest_step_past_the_end(strip):
+    """A dt_min at or above the run's end could never retry a rejected step: refused before
+    meshing, naming the end it must stay below."""
+    end = strip.protocol.end_time
+    with pytest.raises(GroovemorphError, match=rf"stepping\.dt_min = {end + 1.0!r} s: below the run's end, {end:g} s"):
+        simulate(strip, dataclasses.replace(COARSE, stepping=dataclasses.replace(COARSE.stepping, dt_min=end + 1.0)))
+
+
 def test_simulate_wants_a_design_not_a_path():
     with pytest.raises(GroovemorphError, match="load_design"):
         simulate("movie_s2_strip.toml", COARSE)
@@ -218,3 +226,38 @@ def test_an_interrupted_run_whose_last_frame_does_not_fit_stays_interrupted(stri
     s = json.loads((out / "summary.json").read_text())
     assert s["status"] == "interrupted" and "the last frame could not be written" in s["error"]
     assert (out / "checkpoint.npz").exists()
+
+
+def test_simulate_warns_of_a_coarse_mesh_and_records_it(strip):
+    """The CLI's coarse-mesh warning (mesh2d.coarse_layers_warning: exposed-face elements over
+    1/32 mm) from the Python API too: a MeshWarning and summary.json's "warnings"; none on the
+    default sizes (a notebook's coarse run bent far too little without a word)."""
+    from groovemorph.errors import MeshWarning
+
+    short = shorten(strip, 1.0)
+    with pytest.warns(MeshWarning, match=r"0\.2 mm elements at the exposed faces .*SolverSettings\.min_size"):
+        run = simulate(short, SolverSettings(dim=2, size=0.5, min_size=0.2))
+    assert len(run.summary["warnings"]) == 1 and run.summary["warnings"][0].startswith("0.2 mm elements")
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MeshWarning)
+        assert simulate(short, SolverSettings(dim=2, size=0.5)).summary["warnings"] == []
+
+
+def test_the_cli_prints_the_coarse_mesh_warning_once(tmp_path, capsys):
+    from groovemorph.cli import main
+
+    assert main(["simulate", "movie_s2_strip", "--out", str(tmp_path / "r"), "--size", "0.5mm", "--min-size", "0.2mm",
+                 "--end", "1s"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("0.2 mm elements at the exposed faces") == 1 and "MeshWarning" not in err
+
+
+def test_the_summary_records_the_numerical_libraries(strip):
+    import numpy
+    import scipy
+
+    prov = simulate(shorten(strip, 1.0), COARSE).summary["provenance"]
+    assert (prov["numpy"], prov["scipy"]) == (numpy.__version__, scipy.__version__)
+    assert "numba" in prov and "mkl" in prov and "omp_num_threads" in prov

@@ -126,3 +126,16 @@ def test_resume_without_a_checkpoint_keeps_a_finished_run(tmp_path, capsys):
     assert main(args + ["--resume"]) == 2
     assert "holds a run (summary.json) but no checkpoint.npz" in _err(capsys)
     assert (out / "curvature.csv").read_text() == before and (out / "summary.json").exists()
+
+
+def test_ctrl_c_while_the_commands_load_is_one_line(monkeypatch, capsys):
+    """Ctrl-C in the first second (pint and the commands loading, before any command runs)
+    printed a traceback; now the interrupt's line and Ctrl-C's exit code 130, as during a run."""
+    import groovemorph.cli as cli
+
+    def interrupted():
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "build_parser", interrupted)
+    assert main(["check", "movie_s2_strip"]) == 130
+    assert capsys.readouterr().err == "interrupted\n"

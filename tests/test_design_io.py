@@ -1,8 +1,10 @@
 """Design files: TOML -> Design -> TOML -> Design round trips, unit and key errors that name
 the key, every problem of a file collected, SVG/DXF outlines."""
+import dataclasses
 import math
 import textwrap
 
+import numpy as np
 import pytest
 
 from groovemorph.design import (AnnulusSector, Design, GrooveGroup, MeshSettings, Polygon, Protocol,
@@ -290,3 +292,19 @@ def test_dxf_with_an_unknown_drawing_unit_is_refused(tmp_path):
     with pytest.raises(DesignError, match=r"\$INSUNITS = 7"):
         loads(S2.replace('outline = "rectangle"\nlength = "25.5 mm"\nwidth = "5 mm"',
                          'outline = "file"\npath = "km.dxf"'), base_dir=tmp_path)
+
+
+def test_values_no_decimal_in_the_written_unit_converts_back_to_are_still_exact():
+    """Reference: exact equality after a write and a read. A D of 2.2e-3 mm^2/s written as
+    "2.2e-09 m**2/s" read back as 0.0021999999999999997 (the conversion's rounding; no m^2/s
+    decimal maps to it): 1 in 4 random diffusivities and 1 in 8 angles changed by an ulp per
+    rerun of a results folder's design.toml. Such values go in the internal unit."""
+    rng = np.random.default_rng(3)
+    d0 = load(example_path("helix_strip"))
+    for D, angle in zip(np.append(rng.uniform(1e-4, 1e-2, 200), 2.2e-3), np.append(rng.uniform(0.1, 3.0, 200), 0.5)):
+        d1 = dataclasses.replace(d0, material=d0.material.replace(diffusivity=float(D)),
+                                 grooves=(dataclasses.replace(d0.grooves[0], angle=float(angle)),))
+        d2 = loads(dumps(d1))
+        assert (d2.material.diffusivity, d2.grooves[0].angle) == (d1.material.diffusivity, d1.grooves[0].angle)
+        assert dumps(d2) == dumps(d1)
+    assert to_dict(d1)["material"]["diffusivity"] == "0.0022 mm**2/s"

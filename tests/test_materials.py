@@ -16,6 +16,10 @@ def test_table_s1_presets():
         (0.5, 2e-3, 0.9, 1e5, 0.045, 4.5, 60.0)
     # R theta / Omega at 298 K: 8314.46 * 298 / 1e5 = 24.777 MPa
     assert p.rt_over_omega == pytest.approx(8314.462618 * 298 / 1e5, rel=1e-12)
+    # the temperatures the paper does not give, our documented choices (docs/model.md): PDMS in
+    # solvent at room temperature, pasta in the water of 85-90 C the paper gives (363 K): 30.18 MPa
+    assert (p.temperature, q.temperature) == (298.0, 363.0)
+    assert q.rt_over_omega == pytest.approx(8314.462618 * 363 / 1e5, rel=1e-12)
 
 
 def test_overrides_and_case():
@@ -50,6 +54,15 @@ def test_check_rejects_unphysical():
         from_dict({"name": "pdms", "phi0": 1.2})
     with pytest.raises(MaterialError, match="is not a finite number"):
         preset("pdms").replace(chi=math.nan).check()
+
+
+def test_a_fitted_diffusivity_is_saved_exactly(tmp_path):
+    # reference: exact equality; fit swelling's material file kept D to 12 digits
+    # (2.42001493981e-10 for 2.420014939806178e-10 m^2/s), and 2.2e-3 mm^2/s is no m^2/s decimal's image
+    for D in (2.420014939806178e-4, 2.2e-3, 1.9531939083047113e-3):
+        m = preset("pdms").replace(diffusivity=D)
+        save(m, tmp_path / "m.toml")
+        assert load(tmp_path / "m.toml").diffusivity == D
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))

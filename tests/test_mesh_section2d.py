@@ -220,7 +220,10 @@ def test_rounded_corner_centres_and_the_fold_hint():
     hint = corner_fold_hint(half, on_arc)
     assert hint is not None and "rounded groove corner (radius 0.1 mm, 6 segments per 90 deg)" in hint
     # at the default 6 segments the hint does not offer the default as the cure (it is what ran)
-    assert "finer boundary layers at the faces (--min-size)" in hint and "the default 6 ran" not in hint
+    assert "finer boundary layers at the faces (a smaller min_size: --min-size, or [run] min_size in a sweep)" in hint
+    assert "the default 6 ran" not in hint
+    # the fold is a possibility, not a finding: an early failure of a stiff material lies there too
+    assert "if the groove was closing there" in hint
     finer = corner_fold_hint(movie_s2(half=True, corner_radius=r, corner_segments=12), on_arc)
     assert "fewer mesh.corner_segments (the default 6 ran through there on the default mesh)" in finer
     assert corner_fold_hint(half, (6.0, 0.0)) is None                 # the smooth bottom face

@@ -17,7 +17,8 @@ from groovemorph.errors import GroovemorphError
 from groovemorph.inverse.strip_law import StripSpec, strip_design
 from groovemorph.materials import preset
 from groovemorph.mesh import mesh_2d, mesh_3d
-from groovemorph.solve.problem import Discretization, GelProblem, resolve_assembly
+from groovemorph.solve.discretization import resolve_assembly
+from groovemorph.solve.problem import Discretization, GelProblem
 from groovemorph.solve.simulate import SolverSettings, build_mesh, simulate
 from groovemorph.solve.stepping import StepSettings
 

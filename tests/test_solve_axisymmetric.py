@@ -54,3 +54,59 @@ def test_pdms_disk_swelling_curve_fig2a():
     # test_solve_column_diffusion.py; this band only guards the disk's set-up
     assert 0.45 < (at_tau - 1) / (lam - 1) < 0.57
     assert r.radius_ratio[-1] < lam * (1 + 1e-6)
+
+
+@pytest.mark.parametrize("name", ["pdms", "pasta"])
+def test_the_hoop_terms_are_the_derivative_of_the_energy_of_revolution(name):
+    """Reference: the mechanics rows of an axisymmetric problem are the derivative of the
+    elastic energy of the body of revolution per radian, int psi(F) r dA, written here from the
+    paper (Table S3: psi = G/2 (I1 - 3 - 2 ln J) + K/2 ln^2(J/J^s), F = diag(F_rz, 1 + u_r/r)
+    with the hoop stretch 1 + u_r/r), independently of forms.py: directional derivatives by
+    central differences of that integral (the mechanics' degree-4 rule) agree with the
+    residual to 1e-6 at a random deformed, partly swollen state. The equilibrium tests above
+    cannot see the hoop term's factor (its stress vanishes at free swelling): a factor 2 on it
+    moved Fig. 2A's disk by less than the disk test's band."""
+    import ngsolve as ngs
+    from netgen.occ import OCCGeometry, Rectangle, X, Y
+
+    from groovemorph.solve.problem import GelProblem
+
+    mat = PRESETS[name]
+    face = Rectangle(2.0, 1.0).Face()
+    face.edges.name = "exposed"
+    face.edges.Min(Y).name = "bottom"
+    face.edges.Min(X).name = "axis"
+    prob = GelProblem(ngs.Mesh(OCCGeometry(face, dim=2).GenerateMesh(maxh=0.4)), mat, axisymmetric=True)
+    rng = np.random.default_rng(7)
+    free = np.array(prob.freedofs, dtype=bool)
+    x = prob.initial_vector()
+    u, w = prob.range_u, prob.range_w
+    x[u.start:u.stop] += 0.02 * rng.standard_normal(u.stop - u.start)
+    x[w.start:w.stop] += 0.5 * rng.random(w.stop - w.start)          # partly swollen: J^s from 1 to ~1.6
+    x[~free & (np.arange(len(x)) < u.stop)] = 0.0                      # u_r = 0 on the axis (and the supports)
+    prob.set_levels(x, 1.0)
+    prob.gf.vec.FV().NumPy()[:] = x
+    res = prob.gf.vec.CreateVector()
+    prob.form.Apply(prob.gf.vec, res)
+    res = res.FV().NumPy().copy()
+
+    g = ngs.GridFunction(prob.X)
+    ur_uz, _, wf = g.components
+    grad = ngs.Grad(ur_uz)
+    r = ngs.x
+    hoop = 1.0 + ur_uz[0] / r
+    I1 = (1 + grad[0, 0]) ** 2 + grad[0, 1] ** 2 + grad[1, 0] ** 2 + (1 + grad[1, 1]) ** 2 + hoop ** 2
+    J = ((1 + grad[0, 0]) * (1 + grad[1, 1]) - grad[0, 1] * grad[1, 0]) * hoop
+    js = mat.phi0 + ngs.exp(wf)
+    psi = 0.5 * mat.shear_modulus * (I1 - 3 - 2 * ngs.log(J)) + 0.5 * mat.bulk_modulus * ngs.log(J / js) ** 2
+
+    def energy(vec):
+        g.vec.FV().NumPy()[:] = vec
+        return ngs.Integrate(psi * r, prob.mesh, order=4)
+
+    rows = free & (np.arange(len(x)) >= u.start) & (np.arange(len(x)) < u.stop)
+    for _ in range(3):
+        d = np.where(rows, rng.standard_normal(len(x)), 0.0)
+        eps = 1e-6 / np.abs(d).max()
+        de = (energy(x + eps * d) - energy(x - eps * d)) / (2 * eps)
+        assert res @ d == pytest.approx(de, rel=1e-6)

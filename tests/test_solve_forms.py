@@ -117,7 +117,7 @@ def test_real_compiled_forms_equal_the_interpreted_ones():
 def test_compile_auto_resolution(monkeypatch):
     """'auto' compiles to C++ in the background from COMPILE_REAL_DOFS dofs (2D and 3D) and
     only when the compiler wrapper is found; explicit values pass; anything else is refused."""
-    import groovemorph.solve.problem as gp
+    import groovemorph.solve.discretization as gp
 
     monkeypatch.setattr(shutil, "which", lambda name: f"/usr/bin/{name}")
     for dim in (2, 3):
@@ -144,7 +144,7 @@ def test_compile_auto_falls_back_when_the_compiler_fails(monkeypatch):
         return real_forms(*a, compile_cf=compile_cf, **k)
 
     monkeypatch.setattr(gp, "gel_forms", failing)
-    monkeypatch.setattr(gp, "COMPILE_REAL_DOFS", 0)
+    monkeypatch.setattr("groovemorph.solve.discretization.COMPILE_REAL_DOFS", 0)
     monkeypatch.setattr(shutil, "which", lambda name: f"/usr/bin/{name}")
     mesh = _mesh(3)
     assert GelProblem(mesh, preset("pdms"), Discretization(compile="auto", assembly="ngsolve")).compile is True

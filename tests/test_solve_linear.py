@@ -9,7 +9,8 @@ import pytest
 from groovemorph.cli.demo import demo_design
 from groovemorph.design.model import shorten
 from groovemorph.errors import GroovemorphError
-from groovemorph.solve.problem import Discretization, GelProblem, pardiso_available, resolve_linear_solver
+from groovemorph.solve.discretization import pardiso_available, resolve_linear_solver
+from groovemorph.solve.problem import Discretization, GelProblem
 from groovemorph.solve.simulate import SolverSettings, build_mesh, simulate
 
 SETTINGS = SolverSettings(dim=2, size=0.5, min_size=1 / 16, frames=1, checkpoint_every=0)
@@ -182,14 +183,14 @@ def test_differenced_products_reproduce_assembled_ones(design):
 def test_reuse_setting():
     """'auto' switches reuse on from REUSE_AUTO_DOFS[dim] dofs (2D: 150k; 3D: always, where it
     paid at every measured size); anything but a bool or 'auto' is refused."""
-    from groovemorph.solve.problem import REUSE_AUTO_DOFS, resolve_reuse
+    from groovemorph.solve.discretization import REUSE_AUTO_DOFS, resolve_reuse
 
     assert not resolve_reuse("auto", REUSE_AUTO_DOFS[2] - 1, 2) and resolve_reuse("auto", REUSE_AUTO_DOFS[2], 2)
     assert resolve_reuse("auto", max(REUSE_AUTO_DOFS[3], 1000), 3)
     assert resolve_reuse(True, 10, 2) and not resolve_reuse(False, 10 ** 7, 3)
     with pytest.raises(GroovemorphError, match="reuse_factorization"):
         resolve_reuse("yes", 10, 2)
-    from groovemorph.solve.problem import resolve_products
+    from groovemorph.solve.discretization import resolve_products
     assert resolve_products("auto") == "differenced" and resolve_products("assembled") == "assembled"
     with pytest.raises(GroovemorphError, match="jacobian_products"):
         resolve_products("matrix-free")

@@ -14,7 +14,8 @@ from groovemorph.design.model import Symmetry, shorten
 from groovemorph.errors import GroovemorphError
 from groovemorph.examples import example_path
 from groovemorph.solve import pardiso
-from groovemorph.solve.problem import Discretization, GelProblem, resolve_precision
+from groovemorph.solve.discretization import resolve_precision
+from groovemorph.solve.problem import Discretization, GelProblem
 from groovemorph.solve.simulate import SolverSettings, build_mesh, simulate
 
 needs_mkl = pytest.mark.skipif(pardiso.mkl_runtime() is None, reason="MKL not installed (pip install mkl)")

@@ -2,10 +2,11 @@
 material or solver settings (it would continue one gel's state with another's model), and a
 fresh run into an old folder leaves none of the old run's frames or checkpoint behind."""
 import dataclasses
+import re
 
 import pytest
 
-from groovemorph.errors import GroovemorphError
+from groovemorph.errors import GroovemorphError, ResumeMismatch
 from groovemorph.io import checkpoint as ckpt
 from groovemorph.materials import preset
 from groovemorph.solve.simulate import simulate
@@ -25,7 +26,8 @@ def folder(tmp_path_factory):
 def test_resume_with_another_material_is_refused_and_keeps_the_folder(folder):
     design_before = (folder / "design.toml").read_text()
     other = dataclasses.replace(strip("pdms", (("swell", 10.0),)), material=preset("pasta"))
-    with pytest.raises(GroovemorphError, match=r"cannot resume .*different design\.material"):
+    # its own type: design --verify starts such a folder afresh by catching it, not by its text
+    with pytest.raises(ResumeMismatch, match=r"cannot resume .*different design\.material"):
         simulate(other, SHORT, out=folder, resume=True)
     assert (folder / "design.toml").read_text() == design_before, "the refused resume must not rewrite the design"
 
@@ -79,3 +81,28 @@ def test_fresh_run_clears_an_old_runs_outputs(tmp_path):
     assert ckpt.load(out)[0][0].t == pytest.approx(4.0), "the checkpoint is the new run's last state"
     assert (out / "summary.json").read_text() != "stale"
     assert (out / "notes.txt").read_text() == "mine", "files that are not run outputs stay"
+
+
+def test_a_checkpoint_of_another_version_is_not_continued(folder, monkeypatch):
+    """Reproducibility: a run continued by another version would be neither's, and its summary
+    would name only the second: refused, naming both versions (the checkpoint records the one
+    that made it since 0.8.4)."""
+    import groovemorph.solve.simulate as sim
+
+    made_by = ckpt.load(folder)[4]["version"]
+    monkeypatch.setattr(sim, "__version__", "9.9.9")
+    with pytest.raises(ResumeMismatch, match=rf"made by groovemorph {re.escape(made_by)}, this is 9\.9\.9"):
+        simulate(strip("pdms", (("swell", 10.0),)), SHORT, out=folder, resume=True)
+
+
+def test_a_resumed_run_says_from_when(tmp_path, monkeypatch):
+    """summary.json's resumed_from_s: the checkpoint's time for a resumed run, null for a run
+    from t = 0; resume=True needs a folder to continue (it silently started afresh)."""
+    design = strip("pdms", (("swell", 10.0),))
+    killed_run(monkeypatch, design, SHORT, tmp_path, at_step=7, signal=SystemExit)
+    saved = ckpt.load(tmp_path)[0][0].t
+    r = simulate(design, SHORT, out=tmp_path, resume=True)
+    assert r.summary["resumed_from_s"] == saved and 0 < saved < 10.0
+    assert simulate(design, dataclasses.replace(SHORT, checkpoint_every=0), out=tmp_path / "b").summary["resumed_from_s"] is None
+    with pytest.raises(GroovemorphError, match="resume=True continues a results folder: give it as out="):
+        simulate(design, SHORT, resume=True)

@@ -30,7 +30,7 @@ frames = 5
 # measures compared between runs: the solver is deterministic, so equal to round-off (not the
 # effort counters: a resumed run counts only the factorizations and GMRES iterations it did)
 NUMERIC = [c for c in MEASURES if c not in ("factorizations", "krylov_iterations", "jacobian_assemblies",
-                                            "precision_fallbacks")]
+                                            "precision_fallbacks", "resumed_from_s")]
 
 
 def spec(vary=VARY):
@@ -113,6 +113,8 @@ def test_rerun_recomputes_only_the_unfinished_case(local_sweep, tmp_path, monkey
     assert {c: (c / "summary.json").stat().st_mtime_ns for c in cases if c != victim} == before
     assert (victim / "fields_00000.vtu").stat().st_mtime_ns == frame0
     assert_same_table(local_sweep.table, res.table)
+    resumed = res.table.set_index("case_dir")["resumed_from_s"]
+    assert 0 < resumed[f"cases/{victim.name}"] <= 20.0 and resumed.isna().sum() == len(cases) - 1   # its last checkpoint
 
 
 def test_invalid_case_is_reported_and_shared_cases_reused(local_sweep, tmp_path, capsys):

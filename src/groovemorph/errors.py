@@ -37,6 +37,11 @@ class MeshError(GroovemorphError):
     """The geometry kernel or mesher failed on a design that passed validation."""
 
 
+class ResumeMismatch(GroovemorphError):
+    """A results folder whose checkpoint cannot be continued by this run: made with another
+    design or other settings, or on another mesh."""
+
+
 class ConvergenceError(GroovemorphError):
     """The solver gave up. ``time`` is when, ``reason`` why; results up to ``time`` are kept.
     ``point``: the reference coordinates [mm] of the node where the last Newton increment was
@@ -47,3 +52,8 @@ class ConvergenceError(GroovemorphError):
         self.reason = reason
         self.point = point
         super().__init__(message)
+
+
+class MeshWarning(UserWarning):
+    """A mesh too coarse for what it must resolve (the swelling front at a 2D section's exposed
+    faces, the grooves of a 3D solid): the run goes on, its bending may be far off."""

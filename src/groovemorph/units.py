@@ -114,6 +114,25 @@ def format_quantity(x: float, kind: str, unit: str | None = None, digits: int = 
     return f"{mag_s} {unit}".strip() if unit else mag_s
 
 
+def exact_quantity(x: float, kind: str, unit: str | None = None) -> str:
+    """``x`` (internal units) as a quantity string that :func:`parse` reads back to exactly ``x``:
+    in ``unit`` (default: the kind's, degrees for angles) with 12 significant digits when they
+    suffice, more when not; in the internal unit when no decimal in ``unit`` converts back to
+    ``x`` (the conversion's rounding: 2.2e-3 mm^2/s is no m^2/s decimal's image)."""
+    same_unit = (unit or {"angle": "deg"}.get(kind, INTERNAL[kind])) == INTERNAL[kind]
+    for digits in (12, 15, 16, 17):
+        if same_unit:   # no conversion: exact as soon as the digits carry the float
+            if float(f"{x:.{digits}g}") == x:
+                return format_quantity(x, kind, unit, digits=digits)
+            continue
+        text = format_quantity(x, kind, unit, digits=digits)
+        if parse(text, kind) == x:
+            return text
+    if same_unit or not math.isfinite(x):
+        return format_quantity(x, kind, unit, digits=17)
+    return exact_quantity(x, kind, INTERNAL[kind])
+
+
 def is_real(value) -> bool:
     """A real number given in Python (int, float, a numpy scalar), not a bool (True is an int
     to Python, no length); finiteness is the caller's to check."""

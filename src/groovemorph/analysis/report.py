@@ -322,10 +322,17 @@ def _surface_block(sel, info, outdir):
         import meshio
 
         f = Path(outdir) / "analysis_surface.vtu"
-        meshio.write(f, meshio.Mesh(ms.points, [("triangle", ms.triangles)],
-                                    point_data={"gaussian_curvature": c.K, "mean_curvature": c.H,
-                                                "reference": ms.reference}))
-        block["file"] = f.name
+        try:
+            meshio.write(f, meshio.Mesh(ms.points, [("triangle", ms.triangles)],
+                                        point_data={"gaussian_curvature": c.K, "mean_curvature": c.H,
+                                                    "reference": ms.reference}))
+            block["file"] = f.name
+        except OSError as exc:   # a full disk: the measures stand, the file is not written (nor half of it)
+            block["file_error"] = f"{f.name}: {exc.strerror or exc}"
+            try:
+                f.unlink(missing_ok=True)
+            except OSError:
+                pass
     return block
 
 
@@ -414,6 +421,8 @@ def analyze_results(res: Results, time: float | None = None, outdir=None) -> dic
             meas["regions"] = reg
     if dim == 3:
         meas["surface"] = _surface_block(sel, info, outdir)
+        if "file_error" in meas["surface"]:
+            notes.append(f"the mid-surface file could not be written ({meas['surface']['file_error']})")
     return json_safe(out)
 
 

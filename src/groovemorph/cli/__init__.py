@@ -16,6 +16,7 @@ import pkgutil
 import signal
 import sys
 import threading
+import warnings
 
 # One thread per process: on 2 cores one thread beat two (measured), and threaded BLAS inside
 # the sparse direct solver oversubscribes. Set before NGSolve/numpy load; the user may override.
@@ -24,7 +25,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
 
 from .. import __version__
-from ..errors import GroovemorphError
+from ..errors import GroovemorphError, MeshWarning
 
 
 def _subcommands():
@@ -85,6 +86,14 @@ def _io_message(exc) -> str | None:
     return None
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Our warnings (a too-coarse mesh) as the CLI's other warnings: one line on stderr."""
+    if issubclass(category, MeshWarning):
+        print(f"warning: {message}", file=sys.stderr)
+    else:
+        warnings._showwarning_orig(message, category, filename, lineno, file, line)
+
+
 _TERMINATED = []   # SIGTERM seen (exit 143 instead of Ctrl-C's 130)
 
 
@@ -104,13 +113,19 @@ def _sigterm_as_interrupt():
 
 
 def main(argv=None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+    except KeyboardInterrupt:   # Ctrl-C while the commands load (pint takes ~1 s): no traceback
+        print("interrupted", file=sys.stderr)
+        return 130
     if not getattr(args, "_run", None):
         parser.print_help()
         return 0
     previous = _sigterm_as_interrupt()
     _TERMINATED.clear()
+    shown = warnings.showwarning
+    warnings.showwarning = _show_warning
     try:
         return int(args._run(args) or 0)
     except GroovemorphError as exc:
@@ -129,6 +144,7 @@ def main(argv=None) -> int:
         print(f"interrupted{': ' + str(exc) if str(exc) else ''}", file=sys.stderr)
         return 143 if _TERMINATED else 130
     finally:
+        warnings.showwarning = shown
         for handler in previous:
             signal.signal(signal.SIGTERM, signal.SIG_DFL if handler is None else handler)
 

@@ -128,11 +128,10 @@ def run(args) -> int:
             (outdir / name).unlink(missing_ok=True)
     except OSError as exc:        # a read-only mount: analyse it all the same, write nothing
         unwritable = exc
-    try:
-        rep = analyze_results(res, time=_time(args.time), outdir=None if unwritable else outdir)
-    except OSError as exc:        # the 3D surface file did not fit
-        unwritable = exc
-        rep = analyze_results(res, time=_time(args.time), outdir=None)
+    rep = analyze_results(res, time=_time(args.time), outdir=None if unwritable else outdir)
+    surface_error = rep["measures"].get("surface", {}).get("file_error")
+    if unwritable is None and surface_error:   # the 3D surface file did not fit (the report notes it)
+        unwritable = OSError(surface_error)
     files = []
     if unwritable is None:
         try:

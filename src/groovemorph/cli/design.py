@@ -104,7 +104,7 @@ def _time(text, flag="--time"):
 def _law(args):
     from ..inverse.strip_law import (DEFAULT_END, StripCache, StripSpec, build_strip_law, default_grid,
                                      default_solver_settings)
-    from ..solve.simulate import SolverSettings
+    from ..solve.settings import SolverSettings
 
     if args.max_runs < 0:
         raise GroovemorphError(f"--max-runs {args.max_runs}: must be >= 0")
@@ -152,7 +152,7 @@ def _out(args):
 def _verify_settings(args, law_settings, dim):
     import dataclasses
 
-    from ..solve.simulate import SolverSettings
+    from ..solve.settings import SolverSettings
 
     if args.correct < 0:
         raise GroovemorphError(f"--correct {args.correct}: the number of correction steps must be >= 0")
@@ -164,7 +164,7 @@ def _verify_settings(args, law_settings, dim):
     from ._common import run_options
 
     # threads, linear solver and factorization reuse change results by round-off or the GMRES
-    # tolerance only (solve.simulate.ROUNDOFF_ONLY): runs that differ in them are reused
+    # tolerance only (solve.settings.ROUNDOFF_ONLY): runs that differ in them are reused
     disc = Discretization(**run_options(args))
     if dim == 2:
         size = _length(args.verify_size, "--verify-size") or law_settings.size

@@ -3,9 +3,11 @@ from __future__ import annotations
 
 import dataclasses
 import sys
+import warnings
 from pathlib import Path
 
 from ..design.model import shorten
+from ..errors import MeshWarning
 from ._common import print_json
 
 
@@ -14,7 +16,7 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
                assembly="auto", settings=None):
     """``stepping``: StepSettings (None = the defaults); ``threads``, ``linear_solver``,
     ``reuse_factorization``, ``precision``, ``width``, ``assembly``: see
-    :class:`~groovemorph.solve.problem.Discretization`; ``settings``: SolverSettings to run
+    :class:`~groovemorph.solve.discretization.Discretization`; ``settings``: SolverSettings to run
     with instead of all of these but ``threads`` (simulate --settings-from)."""
     from ..physics.protocol import boundary_potential
     from ..solve.problem import Discretization
@@ -54,7 +56,9 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
         warn_coarse_grooves(design, size=settings.size)
     else:
         warn_coarse_layers(settings.size, settings.min_size)
-    result = simulate(design, settings, out=out, resume=resume, quiet=quiet)
+    with warnings.catch_warnings():   # printed above, before the run starts
+        warnings.simplefilter("ignore", MeshWarning)
+        result = simulate(design, settings, out=out, resume=resume, quiet=quiet)
     starts = boundary_potential(design.material, design.protocol).stage_starts()[1:]
     plot_curvature(result.times, result.curvature, result.curvature_fit, path=f"{out}/curvature.png",
                    title=f"{design.name} ({design.material.name}, {dim}D)", stage_starts=starts)

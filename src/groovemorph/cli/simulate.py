@@ -94,7 +94,7 @@ def _settings_from(args):
     from pathlib import Path
 
     from ..errors import GroovemorphError
-    from ..solve.simulate import settings_from_dict
+    from ..solve.settings import settings_from_dict
 
     given = [f"--{k.replace('_', '-')}" for k, v in args._replaced.items() if getattr(args, k) != v]
     if given:

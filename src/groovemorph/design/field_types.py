@@ -1,4 +1,5 @@
-"""The Python types of a design's fields, checked against the dataclasses' annotations.
+"""The Python types of a design's fields (and of solver settings read back), checked against
+the dataclasses' annotations.
 
 A design read from a file has the right types by construction (the reader parses every value);
 one built or changed in Python may not (``GrooveGroup(depth="1 mm")``, ``mesh=None``), and the
@@ -34,6 +35,12 @@ def type_problems(obj, where: str = "design") -> list[str]:
     for f in dataclasses.fields(obj):
         out += _against(getattr(obj, f.name), hints[f.name], f"{where}.{f.name}")
     return out
+
+
+def field_problems(cls, name: str, value, where: str) -> list[str]:
+    """``value`` against the annotation of field ``name`` of the dataclass ``cls`` (a design's
+    or the solver settings'): one line if it does not have the annotated type, else none."""
+    return _against(value, _hints(cls)[name], where)
 
 
 def _describe(t) -> str:

@@ -17,7 +17,7 @@ import tomli_w
 
 from .. import materials
 from ..errors import DesignError, GroovemorphError
-from ..units import INTERNAL, format_quantity, parse
+from ..units import exact_quantity
 from .model import AnnulusSector, Design, Polygon, Rectangle, Sheet
 from .reader import Reader
 from .sections import (TOP_KEYS, read_groove, read_mesh, read_protocol, read_sheet, read_symmetry)
@@ -115,17 +115,8 @@ def _read_material(r: Reader, data):
 
 def fmt(x: float, kind: str, unit: str | None = None) -> str:
     """``x`` (internal units) as a quantity string that parses back to exactly ``x``
-    (12 significant digits when they suffice, more when not)."""
-    same_unit = (unit or {"angle": "deg"}.get(kind, INTERNAL[kind])) == INTERNAL[kind]
-    for digits in (12, 15, 16, 17):
-        if same_unit:   # no conversion: exact as soon as the digits carry the float
-            if float(f"{x:.{digits}g}") == x:
-                return format_quantity(x, kind, unit, digits=digits)
-            continue
-        text = format_quantity(x, kind, unit, digits=digits)
-        if parse(text, kind) == x:
-            return text
-    return format_quantity(x, kind, unit, digits=17)
+    (:func:`groovemorph.units.exact_quantity`)."""
+    return exact_quantity(x, kind, unit)
 
 
 def _point(p):

@@ -52,7 +52,7 @@ def default_cache_dir() -> Path:
 
 def default_solver_settings():
     """Coarse 2D half-model settings (bulk 0.5 mm, first layer 1/64 mm): ~20-60 s a strip."""
-    from ..solve.simulate import SolverSettings
+    from ..solve.settings import SolverSettings
 
     return SolverSettings(dim=2, size=0.5, min_size=1 / 64, frames=20, checkpoint_every=0)
 
@@ -135,7 +135,7 @@ def strip_design(spec: StripSpec, width: float, gap: float, depth: float, name: 
 
 
 def _inputs(spec, width, gap, depth, settings) -> dict:
-    from ..solve.simulate import key_settings_dict
+    from ..solve.settings import key_settings_dict
 
     radius = effective_corner_radius(strip_design(spec, width, gap, depth))
     return {**spec.key_data(), "width_mm": _clean(width), "gap_mm": _clean(gap), "depth_mm": _clean(depth),
@@ -411,7 +411,7 @@ def build_strip_law(spec: StripSpec, widths, gaps, depths, settings=None, cache:
 
 def _write_law_file(law: StripLaw, cache: StripCache, settings) -> None:
     """law_<key>.json / .csv: the grid and its samples' peaks, one file per table."""
-    from ..solve.simulate import key_settings_dict
+    from ..solve.settings import key_settings_dict
 
     head = {**law.spec.key_data(), "widths_mm": law.widths, "gaps_mm": law.gaps, "depths_mm": law.depths,
             "solver": key_settings_dict(settings)}

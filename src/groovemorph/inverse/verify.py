@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import GroovemorphError
+from ..errors import GroovemorphError, ResumeMismatch
 
 TOLERANCE = 0.10
 
@@ -41,7 +41,8 @@ def finished_run(design, settings, out) -> dict | None:
     round-off-only ones (threads, linear solver), same package version."""
     from .. import __version__
     from ..io.results import _clean, summary_if_readable
-    from ..solve.simulate import _design_dict, key_settings_dict, without_roundoff
+    from ..solve.settings import key_settings_dict, without_roundoff
+    from ..solve.simulate import _design_dict
 
     s = summary_if_readable(out)
     if s is None:
@@ -80,9 +81,7 @@ def _simulate(design, settings, out):
     else:
         try:
             result = simulate(design, settings, out=out, resume=_interrupted_here(out))
-        except GroovemorphError as exc:
-            if "cannot resume" not in str(exc):   # a checkpoint of another design or settings
-                raise
+        except ResumeMismatch:   # a checkpoint of another design or settings: start afresh
             result = simulate(design, settings, out=out)
         s, k = result.summary, result.curvature
     run = {"results": str(out), "status": s["status"], "error": s["error"], "dim": s["dim"], "dofs": s["dofs"],

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 
 from ..errors import MaterialError, UnitError
-from ..units import GAS_CONSTANT, format_quantity, parse
+from ..units import GAS_CONSTANT, exact_quantity, parse
 
 
 @dataclass(frozen=True)
@@ -123,7 +123,8 @@ def to_dict(material: Material) -> dict:
     out = {"name": material.name}
     for key, (field, kind) in FIELDS.items():
         v = getattr(material, field)
-        out[key] = v if kind == "dimensionless" else format_quantity(v, kind, _DISPLAY.get(kind))
+        # exactly: a fitted D re-read from the file is the fitted D, not its 12-digit neighbour
+        out[key] = v if kind == "dimensionless" else exact_quantity(v, kind, _DISPLAY.get(kind))
     return out
 
 

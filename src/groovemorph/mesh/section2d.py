@@ -264,10 +264,15 @@ def corner_fold_hint(design: Design, point) -> str | None:
         return None
     n = corner_segments(design)
     fewer = (f"fewer mesh.corner_segments (the default {DEFAULT_CORNER_SEGMENTS} ran through there on the default mesh)"
-             if n > DEFAULT_CORNER_SEGMENTS else "finer boundary layers at the faces (--min-size) or fewer corner segments")
-    return (f"this is at a rounded groove corner (radius {r:g} mm, {n} segments per 90 deg), "
-            "which folds as the groove closes, and on finely resolved corners the run cannot follow the fold "
-            f"(docs/convergence.md, \"Session 16\"); {fewer} or a larger mesh.corner_radius make the fold blunter")
+             if n > DEFAULT_CORNER_SEGMENTS else
+             "finer boundary layers at the faces (a smaller min_size: --min-size, or [run] min_size in a sweep) "
+             "or fewer corner segments")
+    # the fold needs a groove that closes: early in a run (a stiff material's first seconds)
+    # the corner is merely where the increment was largest, so the hint says "if"
+    return (f"this is at a rounded groove corner (radius {r:g} mm, {n} segments per 90 deg): if the groove "
+            "was closing there, the swollen corner folds, and on finely resolved corners the run cannot follow "
+            f"the fold (docs/convergence.md, \"Session 16\"); {fewer} or a larger mesh.corner_radius make the "
+            "fold blunter")
 
 
 def build_section(design: Design):

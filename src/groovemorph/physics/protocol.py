@@ -4,11 +4,16 @@ A swell stage relaxes the boundary value toward the solvent, mu~ -> 0 (mu -> mu0
     mu~(t) = 0 + (mu~_start - 0) exp(-(t - t_start)/t_d)                    (Eq. 6)
 A deswell stage relaxes it back toward the as-made ("dry") value mu~_dry:
     mu~(t) = mu~_dry + (mu~_start - mu~_dry) exp(-(t - t_start)/t_d)
-mu~_start is the value the previous stage reached at the switch. The paper smoothed the
-abrupt start of deswelling with a Fermi-Dirac function; here the elapsed time of every stage
-after the first is the integral of the Fermi-Dirac function f = 1/(1 + exp(-(t - t_s)/width)),
-i.e. width * ln(1 + exp((t - t_s)/width)), so the boundary value is smooth (C-infinity) across
-the switch and its rate ramps up over a few ``width``.
+The paper smoothed the abrupt start of deswelling with a Fermi-Dirac function; here the
+elapsed time of every stage after the first is the integral of the Fermi-Dirac function
+f = 1/(1 + exp(-(t - t_s)/width)), i.e. E(t) = width * ln(1 + exp((t - t_s)/width)), and the
+previous stage's law goes on beneath the new one:
+    mu~_i(t) = target_i + (mu~_{i-1}(t) - target_i) exp(-E_i(t)/t_d)
+so the boundary value is smooth (C-infinity) across the switch and its rate ramps up over a
+few ``width``. Long after the switch, once the previous stage has settled (stages of many t_d,
+as the paper's), this is Eq. 6 from the value the previous stage reached. (Before 0.8.4 the
+previous value was frozen at t_s while E_i already grew: the rate jumped at t_s by the
+previous stage's rate x 2^(-width/t_d), 57 % of it after a 30 s PDMS swell, ~1e-8 after 300 s.)
 """
 from __future__ import annotations
 
@@ -42,8 +47,8 @@ class BoundaryPotential:
         law = self.laws[i]
         if i == 0:
             start_value, elapsed = self.initial, max(t - law.start, 0.0)
-        else:
-            start_value = self._stage_value(i - 1, min(t, law.start))
+        else:   # the previous stage's law goes on beneath this one: no kink at the switch
+            start_value = self._stage_value(i - 1, t)
             x = (t - law.start) / self.switch_width[i]
             # Fermi-Dirac smoothing: the elapsed time is the integral of 1/(1+exp(-x)) (softplus)
             elapsed = self.switch_width[i] * (x + math.log1p(math.exp(-x)) if x > 0 else math.log1p(math.exp(x)))

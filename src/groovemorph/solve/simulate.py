@@ -7,13 +7,12 @@ the results folder is complete up to the failure and summary.json says where and
 """
 from __future__ import annotations
 
-import dataclasses
-import json
 import math
-import numbers
+import os
 import platform
 import sys
 import time
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -21,24 +20,19 @@ import numpy as np
 
 from .. import __version__
 from ..design.model import Design
-from ..errors import ConvergenceError, DesignError, GroovemorphError
+from ..errors import ConvergenceError, DesignError, GroovemorphError, MeshWarning, ResumeMismatch
 from ..physics.protocol import boundary_potential
-from ..units import is_finite_real
 from .measure import MeasureLine
 from .nodes import EdgeMidpoints
-from .problem import Discretization, GelProblem
-from .stepping import StepSettings, run
+from .problem import GelProblem
+# the settings' API, also importable from here (``from groovemorph.solve.simulate import SolverSettings``)
+from .settings import (CURVATURE_MEASURE, NEWTON_ROUNDOFF_ONLY, ROUNDOFF_ONLY, SolverSettings,
+                       key_settings_dict, settings_dict, settings_from_dict, settings_problems, without_roundoff)
+from .stepping import run
 
-
-@dataclass(frozen=True)
-class SolverSettings:
-    dim: int = 2
-    size: float | None = None        #: bulk element size [mm]; None = mesher default
-    min_size: float | None = None    #: element size at exposed faces (2D grading) [mm]
-    discretization: Discretization = Discretization()
-    stepping: StepSettings = StepSettings()
-    frames: int = 60                 #: about this many VTU frames over the run
-    checkpoint_every: int = 10       #: steps between checkpoints (0 = none)
+__all__ = ["simulate", "Result", "build_mesh", "mesh_sizes", "mesh_warnings", "grooved_side", "source_revision", "OUTPUTS",
+           "SolverSettings", "settings_dict", "key_settings_dict", "settings_from_dict", "settings_problems",
+           "without_roundoff", "CURVATURE_MEASURE", "ROUNDOFF_ONLY", "NEWTON_ROUNDOFF_ONLY"]
 
 
 @dataclass(frozen=True)
@@ -77,6 +71,20 @@ def build_mesh(design: Design, settings: SolverSettings):
     return meshing.mesh_3d(design, size=settings.size)
 
 
+def mesh_warnings(design: Design, settings: SolverSettings) -> list[str]:
+    """What is too coarse in the mesh build_mesh makes (mesh.mesh2d.coarse_layers_warning,
+    mesh.mesh3d.coarse_grooves_warning), one line each: simulate issues them as MeshWarning
+    and records them in summary.json's "warnings"; the CLI prints them before a run."""
+    from ..mesh.mesh2d import coarse_layers_warning
+    from ..mesh.mesh3d import coarse_grooves_warning
+
+    if settings.dim == 3:
+        text = coarse_grooves_warning(design, size=settings.size)
+    else:
+        text = coarse_layers_warning(settings.size, settings.min_size, "SolverSettings.min_size (--min-size)")
+    return [text.removeprefix("warning: ")] if text else []
+
+
 def mesh_sizes(design: Design, settings: SolverSettings) -> dict:
     """The element sizes [mm] build_mesh meshes the design with (the settings', else the
     mesher's defaults): 2D the bulk and the exposed faces', 3D the bulk and the grooves'."""
@@ -87,195 +95,6 @@ def mesh_sizes(design: Design, settings: SolverSettings) -> dict:
         return {"size": size, "min_size": min_size}
     size, groove_size = meshing.solid_sizes(design, settings.size)
     return {"size": size, "groove_size": groove_size if design.grooves else None}   # (no grooves: unused)
-
-
-#: version of the curvature measure (solve/measure.py) in settings dicts, so summaries and cache
-#: keys made with another measure do not match: 4 (0.8) divides the angle between the end
-#: windows' lines by the deformed length, the paper's measure (the length their tangent points
-#: span at their nominal places over 0.95; 3 divided it by the distance of the lines' tangent
-#: points, ~0.95 of the length: 5.3 % higher); 3 (0.4) samples the P2 field densely along the
-#: face (analysis/outline.py); 2 (0.3) measured half and quarter models on the whole strip's
-#: mirrored vertex outline; runs without the field (1) measured the half outline as it was
-CURVATURE_MEASURE = 4
-
-
-def settings_dict(settings: SolverSettings) -> dict:
-    """The settings as plain JSON data, with the curvature measure's version and the time
-    scheme resolved (StepSettings.resolved: "auto" is recorded as the scheme it ran)."""
-    settings = dataclasses.replace(settings, stepping=settings.stepping.resolved(settings.dim))
-    return {**json.loads(json.dumps(dataclasses.asdict(settings), default=str)), "curvature_measure": CURVATURE_MEASURE}
-
-
-#: Discretization fields that change results by round-off or linear-solver tolerance only
-#: (tests/test_solve_linear.py: 1e-8 for threads and the direct solver, 1e-7 for reusing
-#: factorizations as GMRES preconditioners; tests/test_solve_pardiso.py: 1e-7 for
-#: single-precision factorizations, which precondition GMRES on the double-precision Jacobian;
-#: tests/test_solve_assembly.py: the numba and NGSolve assemblies)
-ROUNDOFF_ONLY = ("threads", "linear_solver", "reuse_factorization", "jacobian_products", "precision", "assembly")
-
-
-#: Discretization fields added after results and caches were made, with the value that
-#: reproduces the solver from before they existed: left out of keys at that value, so the
-#: cached strip laws and verified runs made before stay valid
-ADDED_LATER = {"quadrature_degree": None, "width": "plane_strain"}
-
-
-#: NewtonSettings fields that change results within Newton's tolerance only (measured:
-#: docs/model.md, "Newton's stopping test")
-NEWTON_ROUNDOFF_ONLY = ("simplified_check", "chord_contraction", "broyden", "lagged_check_margin")
-
-
-#: what simulate records beside the settings in summary.json's "solver" block: what "auto" resolved to
-SOLVER_USED = ("linear_solver_used", "compile_used", "precision_used", "assembly_used")
-#: what settings_dict and simulate add to the settings there
-RECORDED_ONLY = (*SOLVER_USED, "curvature_measure")
-
-
-def settings_from_dict(d: dict, where: str = "solver") -> SolverSettings:
-    """The SolverSettings of a settings dict (``settings_dict``, or summary.json's "solver"
-    block: a run's own settings, to run it again; the scheme as it ran, "auto" resolved):
-    what was recorded only (RECORDED_ONLY) is left out; an unknown key or a wrong value is a
-    GroovemorphError naming it."""
-    if not isinstance(d, dict):
-        raise GroovemorphError(f"{where}: expected a table of solver settings, got {type(d).__name__}")
-    settings = _dataclass_from_dict(SolverSettings, {k: v for k, v in d.items() if k not in RECORDED_ONLY}, where)
-    bad = settings_problems(settings)
-    if bad:
-        raise GroovemorphError("; ".join(f"{where}{b.removeprefix('settings')}" for b in bad))
-    return settings
-
-
-def _dataclass_from_dict(cls, data, where):
-    if not isinstance(data, dict):
-        raise GroovemorphError(f"{where}: expected a table, got {data!r}")
-    defaults = cls()
-    fields = {f.name: f for f in dataclasses.fields(cls)}
-    names = set(fields)
-    unknown = sorted(set(data) - names)
-    if unknown:
-        raise GroovemorphError(f"{where}: unknown setting(s) {', '.join(unknown)} (written by another version?)")
-    values = {}
-    for name, value in data.items():
-        default = getattr(defaults, name)
-        if dataclasses.is_dataclass(default):
-            values[name] = _dataclass_from_dict(type(default), value, f"{where}.{name}")
-        else:
-            value = tuple(value) if isinstance(default, tuple) and isinstance(value, list) else value
-            _check_type(value, fields[name].type, f"{where}.{name}")
-            values[name] = value
-    try:
-        return cls(**values)
-    except (TypeError, ValueError) as exc:
-        raise GroovemorphError(f"{where}: {exc}") from None
-
-
-_TYPES = {"int": (int,), "float": (int, float), "bool": (bool,), "str": (str,), "None": (type(None),)}
-
-
-def _check_type(value, annotation, where) -> None:
-    """``value`` against a field's annotation string ("float | None", "bool | str"); other
-    annotations (tuples, dataclasses) are not checked here."""
-    names = [n.strip() for n in str(annotation).split("|")]
-    if not all(n in _TYPES for n in names):
-        return
-    ok = any(isinstance(value, _TYPES[n]) and not (n in ("int", "float") and isinstance(value, bool)) for n in names)
-    if not ok:
-        raise GroovemorphError(f"{where}: {value!r} is not {' or '.join(names)}")
-
-
-def without_roundoff(d: dict) -> dict:
-    """A copy of a settings dict (``settings_dict``, or the ``solver`` block of summary.json)
-    without the round-off-only Discretization fields, the solver-used record and later-added
-    fields at their old behaviour (ADDED_LATER)."""
-    d = {k: v for k, v in d.items() if k not in SOLVER_USED}
-    d["discretization"] = {k: v for k, v in (d.get("discretization") or {}).items()
-                           if k not in ROUNDOFF_ONLY and not (k in ADDED_LATER and v == ADDED_LATER[k])}
-    if "compile" in d["discretization"]:   # compiled or not, the same forms: round-off only
-        d["discretization"]["compile"] = True
-    if "stepping" in d:
-        d["stepping"] = _stepping_key(d["stepping"])
-    return d
-
-
-def _stepping_key(step: dict) -> dict:
-    """The stepping block of a key: J^s tolerance resolved to the scheme's default and the
-    scheme left out when it is backward Euler, so keys written before the time scheme existed
-    (groovemorph 0.1: Euler, js_tol 1e-2 explicit) match an explicit scheme="euler" run's."""
-    from .stepping import DEFAULT_TOLERANCES
-
-    step = dict(step)
-    scheme = step.pop("scheme", "euler")
-    if isinstance(step.get("newton"), dict):  # Newton's stopping test: within its tolerance only
-        step["newton"] = {k: v for k, v in step["newton"].items() if k not in NEWTON_ROUNDOFF_ONLY}
-    if step.get("js_tol") is None:
-        step["js_tol"] = DEFAULT_TOLERANCES[scheme][1]
-    if scheme != "euler":
-        step["scheme"] = scheme
-    return step
-
-
-def key_settings_dict(settings: SolverSettings) -> dict:
-    """``settings_dict`` without the round-off-only fields: what cache keys of runs hash, so a
-    run made on two threads or with Pardiso is reused by one on one thread with UMFPACK."""
-    return without_roundoff(settings_dict(settings))
-
-
-def _positive(value) -> bool:
-    return is_finite_real(value) and value > 0
-
-
-def _count(value, least: int) -> bool:
-    return isinstance(value, numbers.Integral) and not isinstance(value, bool) and value >= least
-
-
-def settings_problems(settings: SolverSettings) -> list[str]:
-    """What is wrong with ``settings`` (one line each; empty if nothing): the checks the CLI's
-    options make, for settings built in Python."""
-    if not isinstance(settings, SolverSettings):
-        return [f"settings: expected a SolverSettings, got {type(settings).__name__}"]
-    out = []
-    from ..design.validate import MIN_FEATURE as MIN_ELEMENT_SIZE   # the 1 um the CLI's size options keep too
-
-    if settings.dim not in (2, 3) or isinstance(settings.dim, bool):
-        out.append(f"settings.dim = {settings.dim!r}: 2 (a section) or 3 (the solid)")
-    for key in ("size", "min_size"):
-        v = getattr(settings, key)
-        if v is not None and not (_positive(v) and v >= MIN_ELEMENT_SIZE):
-            out.append(f"settings.{key} = {v!r}: a length in mm of at least {MIN_ELEMENT_SIZE:g} (1 um), "
-                       "or None for the mesher's default")
-    if not _count(settings.frames, 0):
-        out.append(f"settings.frames = {settings.frames!r}: a whole number >= 0 (0: the first and last only)")
-    if not _count(settings.checkpoint_every, 0):
-        out.append(f"settings.checkpoint_every = {settings.checkpoint_every!r}: a whole number >= 0 (0 = no checkpoints)")
-    step = settings.stepping
-    for key in ("u_tol", "js_tol", "dt_initial", "dt_max"):
-        v = getattr(step, key)
-        if v is not None and not _positive(v):
-            out.append(f"settings.stepping.{key} = {v!r}: positive, or None for the default")
-    if not _positive(step.dt_min):
-        out.append(f"settings.stepping.dt_min = {step.dt_min!r}: positive [s]")
-    if not (_positive(step.grow_max) and step.grow_max > 1):
-        out.append(f"settings.stepping.grow_max = {step.grow_max!r}: above 1")
-    if not _count(step.max_rejections, 0):
-        out.append(f"settings.stepping.max_rejections = {step.max_rejections!r}: a whole number >= 0")
-    newton = step.newton
-    for key in ("tol", "rtol", "growth_allowed", "atol"):
-        if not _positive(getattr(newton, key)):
-            out.append(f"settings.stepping.newton.{key} = {getattr(newton, key)!r}: positive")
-    for key, least in (("max_iterations", 1), ("max_backtracks", 0)):
-        if not _count(getattr(newton, key), least):
-            out.append(f"settings.stepping.newton.{key} = {getattr(newton, key)!r}: a whole number >= {least}")
-    disc = settings.discretization
-    if not _count(disc.threads, 1):
-        out.append(f"settings.discretization.threads = {disc.threads!r}: a whole number >= 1")
-    if not _count(disc.order, 2):
-        # P1 displacements lock in bending (a run with order 1 bent the wrong way)
-        out.append(f"settings.discretization.order = {disc.order!r}: a whole number >= 2 (the order of u)")
-    if disc.quadrature_degree is not None and not _count(disc.quadrature_degree, 1):
-        out.append(f"settings.discretization.quadrature_degree = {disc.quadrature_degree!r}: a whole number >= 1, or None")
-    if not (is_finite_real(disc.stabilization) and disc.stabilization >= 0):
-        out.append(f"settings.discretization.stabilization = {disc.stabilization!r}: a number >= 0")
-    return out
 
 
 def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=None, resume: bool = False,
@@ -304,17 +123,29 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     problems = validate(design)
     if problems:
         raise DesignError(problems)
+    if resume and out is None:
+        raise GroovemorphError("resume=True continues a results folder: give it as out=")
+    if settings.stepping.dt_min >= design.protocol.end_time:   # a rejected step could never be retried
+        raise GroovemorphError(f"settings.stepping.dt_min = {settings.stepping.dt_min!r} s: below the run's end, "
+                               f"{design.protocol.end_time:g} s")
     wall0 = time.perf_counter()
     out = Path(out) if out is not None else None
     identity = _resume_identity(design, settings)
     loaded = ckpt.load(out) if (resume and out is not None) else None
     if loaded is not None:
         differ = ckpt.mismatch(loaded[4], identity)
+        if "version" in differ:   # a run continued by another version would be neither's
+            made_by = (loaded[4] or {}).get("version") or "a version before 0.8.4"
+            raise ResumeMismatch(f"cannot resume from {out}: its checkpoint was made by groovemorph {made_by}, this is "
+                                 f"{__version__}; run afresh (without --resume), or continue it with {made_by}")
         if differ:
-            raise GroovemorphError(f"cannot resume from {out}: its checkpoint was made with a different "
+            raise ResumeMismatch(f"cannot resume from {out}: its checkpoint was made with a different "
                                    f"{', '.join(differ[:6])}{' ...' if len(differ) > 6 else ''}; "
                                    "run into a new folder (or without --resume to start this one afresh)")
     given_mesh = mesh is not None
+    too_coarse = [] if given_mesh else mesh_warnings(design, settings)
+    for text in too_coarse:
+        warnings.warn(text, MeshWarning, stacklevel=2)
     mesh = mesh if given_mesh else build_mesh(design, settings)
     problem = GelProblem(mesh, design.material, settings.discretization)
     if not problem.has_exposed:
@@ -331,10 +162,12 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     line = MeasureLine(problem, design.sheet.thickness, grooved_side(design), midpoints=midpoints)
 
     history, recent, frames = [], [], []
+    resumed_from = None
     if loaded is not None:
         recent, history, ndof, frames, _ = loaded
+        resumed_from = recent[0].t if recent and recent[0] is not None else None
         if ndof != problem.ndof:
-            raise GroovemorphError(f"cannot resume from {out}: checkpoint has {ndof} dofs, the mesh now has {problem.ndof}")
+            raise ResumeMismatch(f"cannot resume from {out}: checkpoint has {ndof} dofs, the mesh now has {problem.ndof}")
     writer = FrameWriter(out, problem, every=end / max(settings.frames, 1), frames=frames, midpoints=midpoints) if out is not None else None
     log = CurvatureLog(history)
     recent = (recent + [None, None, None])[:3]  # newest first
@@ -369,18 +202,13 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
             error += "; " + hint
     except KeyboardInterrupt:   # Ctrl-C, or SIGTERM through the CLI: keep what was computed, then stop
         status = "interrupted"
-        if recent[0] is not None and log.rows and log.rows[-1][0] > recent[0].t:
-            log.rows.pop()   # stopped between a step's row and its state: keep the two together
-        error = (f"interrupted after t = {recent[0].t:.6g} s (step {recent[0].step})" if recent[0] is not None
-                 else "interrupted before the first step")
+        error = f"interrupted {_stopped_after(log, recent[0]) or 'before the first step'}"
     except OSError as exc:   # the results folder cannot be written (a full disk, a read-only mount)
         if out is None:      # nothing is written: not this
             raise
         status, unwritable = "failed", exc
-        if recent[0] is not None and log.rows and log.rows[-1][0] > recent[0].t:
-            log.rows.pop()
-        error = (f"cannot write the results folder after t = {recent[0].t:.6g} s (step {recent[0].step}): "
-                 f"{_os_reason(exc)}" if recent[0] is not None else f"cannot write the results folder: {_os_reason(exc)}")
+        where = _stopped_after(log, recent[0])
+        error = f"cannot write the results folder{' ' + where if where else ''}: {_os_reason(exc)}"
     finally:
         if bar is not None:
             bar.close()
@@ -410,6 +238,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "dofs": problem.ndof, "vertices": mesh.nv, "elements": mesh.ne,
         # the sizes meshed with; None: a mesh handed to simulate, not built from design and settings
         "mesh_sizes_mm": None if given_mesh else mesh_sizes(design, settings),
+        "warnings": too_coarse,
         "corner_radius_mm": radius,
         "corner_segments": corner_segments(design) if radius else None,
         "steps": state.step if state else 0,
@@ -420,6 +249,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         "precision_fallbacks": problem.fallbacks,
         "jacobian_assemblies": problem.assemblies,
         "end_time_s": end, "reached_time_s": state.t if state else 0.0,
+        "resumed_from_s": resumed_from,   # None: run from t = 0 by this process
         "wall_time_s": time.perf_counter() - wall0,
         "design": _design_dict(design),
         "material": _material_dict(design.material),
@@ -427,7 +257,8 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
                    "compile_used": problem.compile, "precision_used": problem.precision,
                    "assembly_used": problem.assembly},
         "version": __version__,
-        "provenance": {"python": platform.python_version(), "ngsolve": _ngsolve_version(), "machine": platform.machine(),
+        "provenance": {"python": platform.python_version(), "ngsolve": _ngsolve_version(), **library_versions(),
+                       "omp_num_threads": os.environ.get("OMP_NUM_THREADS"), "machine": platform.machine(),
                        "node": platform.node(), "source": source_revision()},
     }
     saved = True
@@ -453,6 +284,16 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
         stop.result = result
         raise stop
     return result
+
+
+def _stopped_after(log, state) -> str:
+    """Where a run stopped between steps ("after t = ... s (step n)", "" before the first),
+    with a history row written after the last kept state dropped: history and state stay together."""
+    if state is None:
+        return ""
+    if log.rows and log.rows[-1][0] > state.t:
+        log.rows.pop()
+    return f"after t = {state.t:.6g} s (step {state.step})"
 
 
 def _os_reason(exc: OSError) -> str:
@@ -492,7 +333,7 @@ def _resume_identity(design, settings) -> dict:
     st = key_settings_dict(settings)
     for k in ("frames", "checkpoint_every"):
         st.pop(k, None)
-    return {"design": d, "settings": st}
+    return {"design": d, "settings": st, "version": __version__}
 
 
 #: what a run, ``analyze`` and a sweep write into a results folder (io.results, io.frames,
@@ -544,12 +385,30 @@ def source_revision() -> str | None:
             # the checkout must be groovemorph's own (src layout), not a project the package sits in
             if top and (Path(top) / "src" / "groovemorph").resolve() == package:
                 _REVISION = git("describe", "--always", "--dirty") or None
+                if _REVISION and _REVISION.endswith("-dirty"):   # which uncommitted changes: a hash of the diff
+                    import hashlib
+
+                    diff = git("diff", "HEAD", "--no-ext-diff", "--", "src")
+                    _REVISION += "+" + hashlib.sha256(diff.encode()).hexdigest()[:10]
         except (OSError, subprocess.SubprocessError):
             pass
     return _REVISION
 
 
 _REVISION = False   # not looked up yet (once per process)
+
+
+def library_versions() -> dict:
+    """Versions of the numerical libraries whose round-off a run carries (None: not installed)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {}
+    for name in ("numpy", "scipy", "numba", "mkl"):
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            out[name] = None
+    return out
 
 
 def _ngsolve_version():

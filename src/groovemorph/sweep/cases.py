@@ -115,7 +115,7 @@ def _digest(obj) -> str:
 def case_id(design, settings) -> str:
     """Stable id of (normalized design, solver settings); the design's name does not count."""
     from ..design import to_dict
-    from ..solve.simulate import key_settings_dict
+    from ..solve.settings import key_settings_dict
 
     d = to_dict(design)
     d.pop("name", None)

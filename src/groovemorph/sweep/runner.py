@@ -13,11 +13,12 @@ import json
 import os
 import platform
 import time
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 from .. import __version__
-from ..errors import GroovemorphError
+from ..errors import GroovemorphError, MeshWarning, ResumeMismatch
 
 MARKER = "sweep_attempt.json"     #: written when a worker starts a case (who, when)
 MEASURES = "sweep_measures.json"  #: 3D shape measures (helix, cone) of a finished case
@@ -74,7 +75,12 @@ def run_case(task: CaseTask) -> dict:
     out = mark_started(task)
     wall0 = time.perf_counter()
     try:
-        simulate(task.design, task.settings, out=out, resume=True, quiet=True)
+        with warnings.catch_warnings():   # a coarse [run] mesh: the sweep warned once, not per case
+            warnings.simplefilter("ignore", MeshWarning)
+            try:
+                simulate(task.design, task.settings, out=out, resume=True, quiet=True)
+            except ResumeMismatch:        # a checkpoint of another version or case: start the case afresh
+                simulate(task.design, task.settings, out=out, quiet=True)
     except GroovemorphError as exc:   # DesignError, MeshError, ...: deterministic, so recorded
         write_summary(out, {"status": "failed", "error": one_line(exc), "error_type": type(exc).__name__,
                             "dim": task.settings.dim, "wall_time_s": time.perf_counter() - wall0,

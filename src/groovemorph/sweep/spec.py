@@ -85,7 +85,7 @@ class RunSettings:
     workers: int | None = None
 
     def solver_settings(self):
-        from ..solve.simulate import SolverSettings
+        from ..solve.settings import SolverSettings
 
         extra = {"frames": self.frames} if self.frames is not None else {}
         return SolverSettings(dim=self.dim, size=self.size, min_size=self.min_size, **extra)

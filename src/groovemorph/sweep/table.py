@@ -18,7 +18,7 @@ SHAPE = ("peak_curvature_per_mm", "time_of_peak_s", "final_curvature_per_mm",
 MEASURES = (*SHAPE, "dim", "dofs", "vertices", "elements", "corner_radius_mm", "corner_segments", "steps", "newton_iterations", "chord_iterations",
             "rejected_steps",
             "factorizations", "krylov_iterations", "jacobian_assemblies", "precision_fallbacks",
-            "end_time_s", "reached_time_s")
+            "end_time_s", "reached_time_s", "resumed_from_s")
 HEAD = ("case",)
 STATUS = ("status", "error_type", "error")
 TAIL = ("wall_time_s", "case_dir")

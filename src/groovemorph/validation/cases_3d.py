@@ -19,7 +19,7 @@ SIZE_3D, GROOVE_SIZE_3D = 1.0, 0.375
 
 
 def _settings(frames=10):
-    from ..solve.simulate import SolverSettings
+    from ..solve.settings import SolverSettings
 
     return SolverSettings(dim=3, frames=frames, checkpoint_every=0)
 

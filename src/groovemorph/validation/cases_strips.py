@@ -310,7 +310,7 @@ def strip_3d_run(ctx, design, label: str, size: float, groove_size: float, frame
     solver's own measure either way)."""
     from ..design.model import MeshSettings, Symmetry
     from ..design.validate import validate
-    from ..solve.simulate import SolverSettings
+    from ..solve.settings import SolverSettings
 
     design = dataclasses.replace(design, mesh=MeshSettings(size=size, groove_size=groove_size))
     for sym in (Symmetry(x=True, y=True), Symmetry(x=True), Symmetry()):

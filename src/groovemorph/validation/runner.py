@@ -164,7 +164,7 @@ class Context:
 
     # -- settings ----------------------------------------------------------------------
     def settings_2d(self, design):
-        from ..solve.simulate import SolverSettings
+        from ..solve.settings import SolverSettings
 
         if self.quick:
             mins = QUICK_MIN_SIZE_DESWELL if _has_deswell(design) else QUICK_MIN_SIZE
@@ -284,7 +284,7 @@ class Context:
 
 
 def _settings_dict(settings) -> dict:
-    from ..solve.simulate import key_settings_dict
+    from ..solve.settings import key_settings_dict
 
     d = key_settings_dict(settings)
     d.pop("checkpoint_every", None)
