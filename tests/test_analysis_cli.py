@@ -332,3 +332,31 @@ def test_a_3d_surface_file_that_does_not_fit_is_noted_and_analysed_once(tmp_path
     assert any("mid-surface file could not be written" in n for n in rep["notes"])
     assert any("nothing written" in n for n in rep["notes"]) and rep["files"] == []
     assert not (d / "analysis_surface.vtu").exists() and not (d / "analysis.json").exists()
+
+
+def test_frames_and_snapshots_refuse_times_and_fields_they_do_not_have(strip2d, tmp_path):
+    # reference: the fixture's frames, t = 0 to 150 s every 7.5 s, with polymer_fraction and
+    # displacement: a time outside them, an index past them, an unknown field and a folder that
+    # is none are one-line ResultsErrors (they clamped silently, or were IndexError / KeyError /
+    # FileNotFoundError); a time between frames draws the nearest and says so
+    from groovemorph.analysis.results import ResultsError
+    from groovemorph.viz.snapshots import snapshot_sheet
+
+    d, _ = strip2d
+    res = open_results(d)
+    with pytest.raises(ResultsError, match=r"t = 1e\+06 s is outside the run's frames, t = 0 s to 150 s"):
+        res.frame(time=1e6)
+    with pytest.raises(ResultsError, match=r"frame 100: the folder has 21 frames \(0 to 20\)"):
+        res.frame(100)
+    with pytest.raises(ResultsError, match="a number of seconds"):
+        res.frame(time="10 s")
+    assert res.frame(-1).time == 150.0
+    with pytest.raises(ResultsError, match="outside the run's frames"):
+        snapshot_sheet(d, times=[500.0])
+    with pytest.raises(ResultsError, match=r"snapshot field 'phi' is not in the frames: .*polymer_fraction"):
+        snapshot_sheet(d, field="phi")
+    with pytest.raises(ResultsError, match="not a results folder"):
+        snapshot_sheet(tmp_path / "nodir")
+    fig = snapshot_sheet(d, times=[40.0, 75.0])
+    titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
+    assert titles[:2] == ["t = 37.5 s (the frame nearest 40 s)", "t = 75.0 s"]

@@ -261,3 +261,24 @@ def test_the_summary_records_the_numerical_libraries(strip):
     prov = simulate(shorten(strip, 1.0), COARSE).summary["provenance"]
     assert (prov["numpy"], prov["scipy"]) == (numpy.__version__, scipy.__version__)
     assert "numba" in prov and "mkl" in prov and "omp_num_threads" in prov
+
+
+def test_api_functions_say_what_they_take(tmp_path):
+    """A notebook's natural slips are one-line GroovemorphErrors naming what the function takes
+    (they were AttributeError / TypeError / Netgen's 'incompatible function arguments'); a
+    results folder's path serves where its opened Results do, a preset's name where a Material."""
+    from groovemorph.analysis.report import analyze_results
+    from groovemorph.analysis.results import ResultsError
+    from groovemorph.calibrate import fit_swelling
+    from groovemorph.fabricate.mould import cast_mould, stamp_mould
+    from groovemorph.inverse.cone import cone_target
+
+    for mould in (stamp_mould, cast_mould):
+        with pytest.raises(GroovemorphError, match=rf"{mould.__name__} takes a Design, got str \(read a file"):
+            mould("movie_s2_strip")
+    with pytest.raises(GroovemorphError, match=r"fit_swelling: thickness = '0.9 mm': a positive length in mm"):
+        fit_swelling([0.0, 100.0, 200.0], [1.0, 1.1, 1.2], "pdms", "0.9 mm", 5.0)
+    with pytest.raises(ResultsError, match="not a results folder"):
+        analyze_results(tmp_path / "nope")
+    with pytest.raises(GroovemorphError, match=r"exactly one of angle and height \(--angle, --height\)"):
+        cone_target(10.0, 30.0)

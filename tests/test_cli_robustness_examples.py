@@ -32,3 +32,22 @@ def test_simulate_resolves_bare_name(tmp_path, monkeypatch):
 def test_unknown_name_still_says_no_such_file(tmp_path, capsys):
     assert main(["mould", "no_such_example", "--out", str(tmp_path / "m.stl")]) == 2
     assert "no such file" in capsys.readouterr().err
+
+
+def test_an_example_is_named_the_same_way_everywhere(tmp_path, monkeypatch):
+    # reference: the example file itself. load_design took "pasta_strip" but not
+    # "builtin:pasta_strip", a sweep's base the reverse ("pasta_strip: no such file"); a
+    # misspelt name now suggests the example and lists them
+    import groovemorph as gm
+    from groovemorph.errors import DesignError
+    from groovemorph.examples import example_path
+    from groovemorph.sweep import sweep_from_dict
+
+    monkeypatch.chdir(tmp_path)
+    expected = gm.load_design(example_path("pasta_strip"))
+    assert gm.load_design("builtin:pasta_strip") == expected == gm.load_design("pasta_strip")
+    vary = {"grooves.0.width": ["1 mm", "1.5 mm"]}
+    assert sweep_from_dict({"base": "pasta_strip", "vary": vary}).base == sweep_from_dict(
+        {"base": "builtin:pasta_strip", "vary": vary}).base
+    with pytest.raises(DesignError, match=r"pasta_strp: no such file \(did you mean 'pasta_strip'\? the built-in"):
+        gm.load_design("pasta_strp")

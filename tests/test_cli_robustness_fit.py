@@ -55,3 +55,17 @@ def test_quiet_has_no_progress(data, capsys):
     assert main(["fit", "swelling", data, *ARGS, "--quiet"]) == 0
     cap = capsys.readouterr()
     assert cap.err == "" and "D = 3e-09 m^2/s" in cap.out
+
+
+def test_the_fitted_material_file_says_what_made_it_and_keeps_d_exactly(data, tmp_path, capsys):
+    # reference: the fit's own D (exact equality after the file is read back) and the command's
+    # inputs in the file's comments (it kept D to 12 digits and said nothing of its origin)
+    from groovemorph import __version__, materials
+
+    out = tmp_path / "fitted.toml"
+    assert main(["fit", "swelling", data, *ARGS, "--json", "--material-out", str(out)]) == 0
+    fitted = json.loads(capsys.readouterr().out)["diffusivity_m2_per_s"]
+    text = out.read_text()
+    assert text.startswith(f"# fitted by groovemorph {__version__} ") and f"fit swelling {data}" in text
+    assert "--thickness 1 mm --radius" in text and "rms misfit" in text
+    assert materials.load(out).diffusivity * 1e-6 == pytest.approx(fitted, rel=1e-15)

@@ -1,4 +1,5 @@
 """Every validation rule: a bad design in, the one-line message naming the group and value out."""
+import dataclasses
 import math
 
 import pytest
@@ -131,6 +132,16 @@ def test_tilt_closes_groove():
 def test_tilt_out_of_range():
     msg = one_problem(BASE.replace('depth = "1 mm"', 'depth = "1 mm"\nwall_tilt = "-5 deg"'))
     assert msg == f"{G0}: wall_tilt -5 deg must lie in [0, 90) deg"
+
+
+@pytest.mark.parametrize("angle, shown", [("400 deg", "400 deg"), ("-30 deg", "-30 deg"), ("180 deg", "180 deg")])
+def test_groove_line_angle_out_of_range(angle, shown):
+    # a line's direction lies in [0, 180) deg; from Python an angle of 60 (meant as degrees) is
+    # 60 rad = 3437.75 deg, which was accepted as 17.7 deg
+    msg = one_problem(BASE.replace('depth = "1 mm"', f'depth = "1 mm"\nangle = "{angle}"'))
+    assert msg.startswith(f"{G0}: angle {shown} must lie in [0, 180) deg (beta of Fig. 3A")
+    d = dataclasses.replace(loads(BASE), grooves=(dataclasses.replace(loads(BASE).grooves[0], angle=60.0),))
+    assert any("angle 3437.75 deg must lie in [0, 180) deg" in p and "math.radians(60)" in p for p in validate(d))
 
 
 def test_nan_and_inf_in_files_and_in_code():

@@ -100,3 +100,19 @@ def test_cli_mesh_errors_are_one_line(tmp_path, capsys):
     rc = main(["mesh", str(EXAMPLES / "cone_sector.toml"), "--out", str(tmp_path), "--dim", "2"])
     err = capsys.readouterr().err
     assert rc == 2 and "rectangle" in err and "Traceback" not in err
+
+
+def test_the_mesh_folder_says_what_made_it(tmp_path):
+    # reference: the design re-read from mesh.json is the example; the options as given
+    # (None: the mesher's default), the version, and the counts that were printed
+    import json
+
+    from groovemorph import __version__
+    from groovemorph.cli import main
+    from groovemorph.design.io import from_dict, load_design
+
+    assert main(["mesh", "movie_s2_strip", "--out", str(tmp_path / "m"), "--size", "1mm", "--json"]) == 0
+    rec = json.loads((tmp_path / "m" / "mesh.json").read_text())
+    assert from_dict(rec["design"]) == load_design("movie_s2_strip")
+    assert rec["options"]["size"] == 1.0 and rec["options"]["min_size"] is None and rec["options"]["dim"] == 2
+    assert rec["version"] == __version__ and rec["dofs_p2p1p1"] > 0

@@ -134,6 +134,12 @@ def test_invalid_case_is_reported_and_shared_cases_reused(local_sweep, tmp_path,
     assert pd.isna(t.loc[1, "case_dir"]) and np.isnan(t.loc[1, "peak_curvature_per_mm"])
     assert list(t.columns) == ["case", "grooves.0.depth_mm", "status", "error_type", "error", *MEASURES,
                                "wall_time_s", "case_dir"]
+    # the folder keeps what made it: the sweep file as run, and the base design as read
+    from groovemorph.design import load
+    from groovemorph.examples import example_path
+
+    assert (out / "sweep.toml").read_text() == SWEEP_TOML
+    assert load(out / "base.toml") == load(example_path("pasta_strip"))
 
 
 def test_case_is_the_design_it_names(local_sweep, tmp_path):

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import __version__
+
 from .cone import frustum_measures, sector_polar
 from .curvature import bottom_outline_indices, circle_fit_curvature, end_tangent_measure, mirrored_outline
 from .design_info import describe
@@ -384,7 +386,11 @@ def analyze_results(res: Results, time: float | None = None, outdir=None) -> dic
     The selected frame (``selected_frame``, ``selected_time_s``) is the one at ``time`` [s]
     (the nearest one, with a note, between frames; ResultsError outside the frames' time
     range) or the last; the single-frame measures are taken there and the series hold it at
-    index ``selected_frame``."""
+    index ``selected_frame``. ``res`` may also be the folder's path (opened with open_results)."""
+    if not isinstance(res, Results):
+        from .results import open_results
+
+        res = open_results(res)   # a path: one ResultsError if it is no results folder
     if not res.frames:
         raise ResultsError(f"{res.path}: no frames (fields.pvd missing or empty)")
     info = describe(res.design)
@@ -397,7 +403,7 @@ def analyze_results(res: Results, time: float | None = None, outdir=None) -> dic
            "selected_frame": index, "requested_time_s": time,
            "design": {"outline": info.outline, "grooves": len(info.grooves), "side": info.side,
                       "inclined": info.inclined, "double_sided": info.double_sided},
-           "measures": {}, "notes": notes}
+           "measures": {}, "notes": notes, "version": __version__}
     if time is not None and abs(sel.time - time) > 1e-8 * max(1.0, abs(time)):
         out["selection_note"] = f"no frame at t = {time:.6g} s: the nearest one, t = {sel.time:.6g} s"
     status = (res.summary or {}).get("status")

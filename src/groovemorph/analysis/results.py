@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import GroovemorphError
+from ..units import is_real
 
 __all__ = ["ResultsError", "Frame", "Results", "open_results", "read_pvd", "load_frame",
            "read_curvature_csv", "read_summary", "read_design"]
@@ -61,15 +62,19 @@ class Results:
     notes: list = field(default_factory=list)
 
     def frame(self, index: int | None = None, time: float | None = None) -> Frame:
-        """Frame by index (default: last) or the one nearest ``time`` [s] (clamped to the
-        frames; :meth:`frame_index` refuses a time outside them)."""
+        """Frame by index (default: last; negative from the end) or the one nearest ``time`` [s]
+        (:meth:`frame_index`: a time outside the frames is a ResultsError naming their range,
+        as an index outside them is)."""
         if not self.frames:
             raise ResultsError(f"{self.path}: no frames in fields.pvd")
         if time is not None:
-            index = int(np.argmin([abs(t - time) for t, _ in self.frames]))
+            index = self.frame_index(time)
         elif index is None:
             index = len(self.frames) - 1
-        t, p = self.frames[index]
+        n = len(self.frames)
+        if not (is_real(index) and float(index).is_integer() and -n <= index < n):
+            raise ResultsError(f"{self.path}: frame {index!r}: the folder has {n} frames (0 to {n - 1})")
+        t, p = self.frames[int(index)]
         return load_frame(p, t)
 
     def frame_index(self, time: float | None = None) -> int:
@@ -80,6 +85,8 @@ class Results:
             raise ResultsError(f"{self.path}: no frames in fields.pvd")
         if time is None:
             return len(self.frames) - 1
+        if not is_real(time):   # "10 s" from a notebook: the API takes seconds
+            raise ResultsError(f"time {time!r}: a number of seconds (the Python API takes s; the CLI's --time takes '10 s')")
         t = self.times
         slack = 1e-8 * max(1.0, float(np.abs(t).max()))
         if not math.isfinite(time) or time < t[0] - slack or time > t[-1] + slack:

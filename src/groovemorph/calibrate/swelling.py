@@ -77,6 +77,16 @@ def fit_swelling(times, ratio, material: Material, thickness: float, radius: flo
 
     from scipy.optimize import least_squares
 
+    from ..units import is_finite_real
+
+    if isinstance(material, str):   # a preset's name, as free_swelling takes it
+        from ..materials import preset
+
+        material = preset(material)
+    for key, value in (("thickness", thickness), ("radius", radius)):
+        if not (is_finite_real(value) and value > 0):
+            raise GroovemorphError(f"fit_swelling: {key} = {value!r}: a positive length in mm (the Python API "
+                                   "takes numbers in mm)")
     times, ratio = np.asarray(times, float), np.asarray(ratio, float)
     check_swelling_data(times, fit_t_d)
     end = float(times.max())

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+from pathlib import Path
 
 from ..errors import GroovemorphError
 from ._common import add_kinds, run_kind
@@ -123,12 +124,27 @@ def _run_swelling(args) -> int:
            "tau_s": args.thickness ** 2 / fit.diffusivity, "evaluations": fit.evaluations}
     if args.material_out:
         materials.save(fit.material, args.material_out)
+        _record_fit(args, fit)
     if args.json:
         print_json(out)
     else:
         print(f"D = {out['diffusivity_m2_per_s']:.4g} m^2/s, t_d = {fit.t_d:.4g} s, tau = H^2/D = {out['tau_s']:.4g} s "
               f"(rms misfit {fit.rms:.2e}, {fit.evaluations} disk simulations)")
     return 0
+
+
+def _record_fit(args, fit) -> None:
+    """What made the fitted material file, as TOML comments above its table: the data, the
+    disk, the fit's misfit and the version (the file alone could not say where its D came from)."""
+    from .. import __version__
+    from ..solve.simulate import source_revision
+
+    path = Path(args.material_out)
+    head = [f"# fitted by groovemorph {__version__} (source {source_revision()}): fit swelling {args.data}",
+            f"#   --material {args.material} --thickness {args.thickness:g} mm --radius {args.radius:g} mm"
+            + (" --fit-td" if args.fit_td else ""),
+            f"#   rms misfit {fit.rms:.3e} over {fit.evaluations} disk simulations"]
+    path.write_text("\n".join(head) + "\n" + path.read_text(encoding="utf-8"), encoding="utf-8")
 
 
 #: fit kinds: name -> (help, add_args, run)

@@ -12,7 +12,8 @@ HELP = "mesh a design (2D section or 3D solid), write mesh.vtu and design.png"
 DESCRIPTION = ("Mesh a design: --dim 2 is the plane-strain section of a strip with grooves across it "
                "(beta = 90 deg), graded toward every exposed face; --dim 3 the grooved solid, refined "
                "in and around the grooves (default: 2 when the design has a section, else 3). Writes "
-               "DIR/mesh.vtu and DIR/design.png and prints element, vertex and DOF counts "
+               "DIR/mesh.vtu, DIR/design.png and DIR/mesh.json (the counts, the design, the options and the version) "
+               "and prints element, vertex and DOF counts "
                "(P2 displacement + two P1 fields). Sizes need units, e.g. 0.25mm.")
 
 
@@ -74,7 +75,9 @@ def run(args) -> int:
     plot_design(design, out / "design.png")
     info = mesh_summary(mesh)
     info.update(design=design.name, dofs_p2p1p1=dof_count(mesh), mesh_seconds=round(seconds, 3),
-                files=[str(out / "mesh.vtu"), str(out / "design.png")])
+                files=[str(out / "mesh.vtu"), str(out / "design.png"), str(out / "mesh.json")])
+    _record(out / "mesh.json", info, design, dim=dim, size=size, min_size=min_size, groove_size=groove_size,
+            growth=growth, order=args.order)
     if info["dofs_p2p1p1"] > LARGE_DOFS:   # on stderr: --json output stays valid
         print(f"warning: {info['dofs_p2p1p1']:,} dofs is far beyond what `groovemorph simulate` handles on a small "
               f"machine (~{LARGE_DOFS:,}); coarsen it with "
@@ -91,5 +94,17 @@ def run(args) -> int:
     print(f"  DOFs (P2 displacement + P1 + P1): {info['dofs_p2p1p1']}")
     print(f"  {what} {info['volume']:.6g} {unit}; boundaries: "
           + ", ".join(f"{k} {v:.6g}" for k, v in info["boundaries"].items()))
-    print(f"  wrote {out / 'mesh.vtu'} and {out / 'design.png'}")
+    print(f"  wrote {out / 'mesh.vtu'}, {out / 'design.png'} and {out / 'mesh.json'}")
     return 0
+
+
+def _record(path, info, design, **options) -> None:
+    """mesh.json: the printed summary with what made the mesh -- the design, the options (None:
+    the mesher's default) and the version -- so the folder says how to make it again."""
+    from .. import __version__
+    from ..design.io import to_dict
+    from ..solve.simulate import source_revision
+
+    record = {**info, "design": to_dict(design), "options": options, "version": __version__,
+              "source": source_revision()}
+    path.write_text(json.dumps(record, indent=2, default=str) + "\n")

@@ -34,6 +34,7 @@ def run(args) -> int:
     spec = load_sweep(args.sweep)   # read once: the warning below and the run take the same spec
     if spec.run.dim == 2:
         warn_coarse_layers(spec.run.size, spec.run.min_size, "[run] min_size")
+    _keep_inputs(args.sweep, args.out)
     try:
         res = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler, quiet=args.quiet,
                         rerun_failed=args.rerun_failed, cases_dir=args.cases)
@@ -47,3 +48,16 @@ def run(args) -> int:
         print(f"  {count} x {etype}: {error}")
     print("results: " + ", ".join(str(p) for p in res.files.values()))
     return 0 if res.n_failed == 0 else 1
+
+
+def _keep_inputs(sweep_file, out) -> None:
+    """A copy of the sweep file in the sweep folder (sweep.toml; the base design beside it is
+    the engine's base.toml): what the folder's table was made from, with its [vary] values."""
+    import shutil
+    from pathlib import Path
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    target = out / "sweep.toml"
+    if not (target.exists() and target.samefile(sweep_file)):
+        shutil.copyfile(sweep_file, target)

@@ -29,10 +29,27 @@ def load(path) -> Design:
     try:
         text = path.read_text(encoding="utf-8-sig")   # a byte-order mark (some Windows editors) is no TOML
     except FileNotFoundError:
-        raise DesignError(f"{path}: no such file") from None
+        import difflib
+
+        from ..examples import list_examples
+
+        hint = ""
+        if len(path.parts) == 1:   # a bare name: perhaps a misspelt example
+            close = difflib.get_close_matches(path.name.removesuffix(".toml"), list_examples(), n=1)
+            hint = (f" ({'did you mean ' + repr(close[0]) + '? ' if close else ''}the built-in examples, by bare "
+                    f"name or as builtin:NAME: {', '.join(list_examples())})")
+        raise DesignError(f"{path}: no such file{hint}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise DesignError(f"{path}: cannot read ({exc})") from None
     return loads(text, base_dir=path.parent, default_name=path.stem, source=str(path))
+
+
+def expect_design(obj, what: str) -> None:
+    """A GroovemorphError when ``obj`` is no Design: a file or example name handed to a function
+    of the Python API, which takes designs (``what`` names the function)."""
+    if not isinstance(obj, Design):
+        hint = " (read a file or an example with groovemorph.load_design)" if isinstance(obj, (str, Path)) else ""
+        raise GroovemorphError(f"{what} takes a Design, got {type(obj).__name__}{hint}")
 
 
 def load_design(name) -> Design:

@@ -17,6 +17,8 @@ from ..materials import Material
 
 @dataclass(frozen=True)
 class Rectangle:
+    """Rectangular sheet [0, ``length``] x [0, ``width``] [mm]; x is the length axis."""
+
     length: float
     width: float
     kind: Literal["rectangle"] = "rectangle"
@@ -53,6 +55,9 @@ Outline = Union[Rectangle, AnnulusSector, Polygon]
 
 @dataclass(frozen=True)
 class Sheet:
+    """The flat as-made sheet: an outline (Rectangle, AnnulusSector, Polygon) and its
+    ``thickness`` H [mm]."""
+
     outline: Outline
     thickness: float
 
@@ -120,6 +125,9 @@ STAGE_KINDS: tuple[str, ...] = StageKind.__args__
 
 @dataclass(frozen=True)
 class Stage:
+    """One stage of the protocol: ``kind`` "swell" (in solvent: mu~ relaxes to 0, Eq. 6) or
+    "deswell" (in air: back to the as-made value), lasting ``duration`` [s]."""
+
     kind: StageKind
     duration: float
     #: surface time scale t_d of Eq. 6 for this stage; None = the material's
@@ -128,6 +136,9 @@ class Stage:
 
 @dataclass(frozen=True)
 class Protocol:
+    """The stages in order (physics.protocol turns them into the boundary potential of Eq. 6,
+    smoothed at each switch); ``end_time`` [s] is their total duration."""
+
     stages: tuple[Stage, ...] = (Stage("swell", 600.0),)
     #: width of the Fermi-Dirac smoothing at a stage switch [s]; None = t_d / 8
     switch_width: float | None = None
@@ -148,6 +159,9 @@ class Symmetry:
 
 @dataclass(frozen=True)
 class MeshSettings:
+    """The design's own mesh choices (``[mesh]`` in a design file); the solver settings'
+    sizes, where given, override ``size``."""
+
     size: float | None = None          #: global element size [mm]; None = automatic
     groove_size: float | None = None   #: size in and around grooves [mm]; None = automatic
     #: radius of the rounded groove-bottom corners of a 2D section [mm]; None = automatic
@@ -164,6 +178,11 @@ class MeshSettings:
 
 @dataclass(frozen=True)
 class Design:
+    """A grooved sheet to simulate: material (Table S1 parameters), sheet, groove groups,
+    protocol, symmetry planes to model, mesh choices, name and the smallest wall a mould can
+    make. Lengths in mm, angles in rad, times in s (read from TOML with units by load_design;
+    design.validate lists what is wrong with one built in Python)."""
+
     material: Material
     sheet: Sheet
     grooves: tuple[GrooveGroup, ...] = ()

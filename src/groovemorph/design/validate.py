@@ -222,6 +222,11 @@ def _group(design, i, g: GrooveGroup, thickness):
         out.append(f"{lab}: angular_period {_deg(g.angular_period)} must lie in (0, 360) deg")
     if g.count is not None and g.count < 1:
         out.append(f"{lab}: count {g.count} must be at least 1")
+    if g.pattern == "parallel" and not -1e-12 <= g.angle < math.pi * (1 - 1e-12):
+        # a line's direction: beta and beta + 180 deg are the same lines (from Python the angle is
+        # in rad: 60 meant as degrees is 3438 deg)
+        out.append(f"{lab}: angle {_deg(g.angle)} must lie in [0, 180) deg (beta of Fig. 3A, from the length axis; "
+                   "in a design built in Python, radians: math.radians(60))")
     if not 0 <= g.wall_tilt < math.pi / 2:
         out.append(f"{lab}: wall_tilt {_deg(g.wall_tilt)} must lie in [0, 90) deg")
     elif g.width > 0 and g.depth > 0 and g.bottom_width <= 0:

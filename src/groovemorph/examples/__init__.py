@@ -16,13 +16,21 @@ def list_examples() -> list[str]:
     return sorted(p.stem for p in _HERE.glob("*.toml"))
 
 
+#: what names a built-in example where a design file is expected ("builtin:pasta_strip"), as
+#: sweep files do; a bare name works too when no file of that name is in the way
+BUILTIN = "builtin:"
+
+
 def resolve(name) -> Path:
     """The design file ``name`` as given if it exists, else the built-in example of that bare
-    name ("pasta_strip", or "pasta_strip.toml"), else the path (loading it then reports 'no such file')."""
+    name ("pasta_strip", or "pasta_strip.toml", or "builtin:pasta_strip"), else the path
+    (loading it then reports 'no such file', naming the examples)."""
+    text = str(name)
+    if text.startswith(BUILTIN):
+        return example_path(text[len(BUILTIN):])
     path = Path(name)
     if path.is_file():   # a results folder named like an example does not hide the example
         return path
-    text = str(name)
     stem = text[:-5] if text.endswith(".toml") else text
     if "/" not in text and stem in list_examples():
         return example_path(stem)

@@ -247,7 +247,10 @@ def stamp_mould(design, plate_thickness: float = 3.0, margin: float = 2.0, stopp
     sheet-thickness high (see module docstring). Arcs of curved outlines are polygons within
     ``tol`` [mm]. Returns a watertight trimesh [mm].
     """
+    from ..design.io import expect_design
     from ..design.shapes import outline_polygon
+
+    expect_design(design, "stamp_mould")
 
     side = _stamp_side(design, side)
     _check_lengths("stamp mould", positive={"plate_thickness": plate_thickness, "stopper_width": stopper_width,
@@ -273,7 +276,10 @@ def cast_mould(design, wall: float = 3.0, floor: float | None = None, tol: float
     ``floor`` [mm] thick (default ``wall``), a cavity of the outline as deep as the sheet is
     thick, ridges on the cavity floor with their tip corners rounded as :func:`stamp_mould`'s
     (see module docstring for the orientation)."""
+    from ..design.io import expect_design
     from ..design.shapes import outline_polygon
+
+    expect_design(design, "cast_mould")
 
     sides = _sides(design)
     if len(sides) > 1:

@@ -47,7 +47,7 @@ def cone_target(inner_radius: float, outer_radius: float, angle: float | None = 
     """The target from a cone ``angle`` alpha [rad] or a frustum ``height`` [mm] (Eq. 6),
     radii [mm], sector angle [rad]."""
     if (angle is None) == (height is None):
-        raise GroovemorphError("cone target: give exactly one of --angle and --height")
+        raise GroovemorphError("cone target: give exactly one of angle and height (--angle, --height)")
     if not (math.isfinite(inner_radius) and math.isfinite(outer_radius) and 0 < inner_radius < outer_radius):
         raise GroovemorphError(f"cone target: radii must satisfy 0 < inner ({inner_radius!r} mm) < outer "
                                f"({outer_radius!r} mm)")

@@ -93,7 +93,7 @@ def solve_curvature(law: StripLaw, target: float, time: float | None = None,
     if time is not None:
         if not (math.isfinite(time) and 0 < time <= law.t_max * (1 + 1e-12)):
             raise GroovemorphError(f"target time {time:g} s outside the strip law's (0, {law.t_max:g}] s "
-                                   f"(run the strips longer: --law-end)")
+                                   f"(run the strips longer: the law's swell stage, --law-end)")
     fixed = {"width": width, "gap": gap, "depth": depth}
     for name, v in fixed.items():
         if v is not None and not (math.isfinite(v) and v > 0):

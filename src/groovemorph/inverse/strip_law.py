@@ -330,7 +330,7 @@ class StripLaw:
         t = np.asarray(t, float)
         if np.any(t < 0) or np.any(t > self.t_max * (1 + 1e-12)):
             raise GroovemorphError(f"strip law: time {np.max(t):.6g} s outside the simulated [0, {self.t_max:g}] s "
-                                   f"(run the strips longer: --law-end)")
+                                   f"(run the strips longer: the law's swell stage, --law-end)")
         return t
 
     def kappa(self, width: float, gap: float, depth: float, t):
@@ -399,7 +399,7 @@ def build_strip_law(spec: StripSpec, widths, gaps, depths, settings=None, cache:
     missing = [p for p in points if cache.get(sample_key(spec, *p, settings)) is None]
     if len(missing) > max_runs:
         raise GroovemorphError(f"strip law: {len(missing)} of {len(points)} strip simulations are not cached in "
-                               f"{cache.path}; more than --max-runs {max_runs}: use a smaller grid or raise --max-runs")
+                               f"{cache.path}; more than max_runs = {max_runs} (--max-runs): use a smaller grid or raise it")
     log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
     if missing:
         log(f"strip law: {len(missing)} of {len(points)} strips not cached; simulating them (~20-60 s each)")

@@ -191,6 +191,10 @@ def within(comparison: dict, names, tolerance=TOLERANCE) -> bool:
 
 
 def write_report(path, report: dict) -> None:
+    """The report as JSON, with the version and source that made it (``made_by``)."""
+    from .. import __version__
     from ..analysis.report import json_safe
+    from ..solve.simulate import source_revision
 
+    report = {**report, "made_by": {"version": __version__, "source": source_revision()}}
     Path(path).write_text(json.dumps(json_safe(report), indent=2), encoding="utf-8")

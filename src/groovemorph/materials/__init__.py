@@ -146,6 +146,8 @@ def load(path) -> Material:
 
 
 def save(material: Material, path) -> None:
+    """Write ``material`` as a TOML file with a [material] table (every field with its unit,
+    re-read exactly by :func:`load`)."""
     import tomli_w
 
     with open(path, "wb") as fh:

@@ -11,6 +11,9 @@ from ..errors import GroovemorphError
 
 @dataclass(frozen=True)
 class Discretization:
+    """The finite element discretization and its linear algebra (each field's comment says
+    what it does and what was measured; "auto" values resolve per mesh: resolve_*)."""
+
     order: int = 2              #: polynomial order of u (mu~, w are P1)
     #: compile coefficient functions: True = NGSolve Compile (free, ~2x faster assembly),
     #: "real" = C++ compilation before the run starts (~12 s, ~4 s when ccache has the forms;

@@ -29,6 +29,12 @@ from .nodes import EdgeMidpoints
 
 
 class MeasureLine:
+    """The smooth (ungrooved) face's outline of a problem, measured as simulate measures it:
+    ``curvatures(x)`` gives the end-tangent bending curvature (the paper's angle between the end
+    tangents over the deformed length) and the circle fit [1/mm] of state vector ``x``; half
+    models are mirrored at their symmetry plane. ``grooved_side`` +1: grooves on top (the bottom
+    face is measured), -1: on the bottom."""
+
     def __init__(self, problem, thickness: float, grooved_side: int = +1, midpoints: EdgeMidpoints | None = None):
         pts = problem.vertex_points()
         d = problem.dim

@@ -53,6 +53,9 @@ import numpy as np
 
 @dataclass(frozen=True)
 class NewtonSettings:
+    """Newton's stopping test, iteration limits, backtracking and its chord / Broyden steps on
+    kept factorizations (docs/model.md, "Newton's stopping test")."""
+
     #: scaled increment tolerance and residual reduction; 1e-7 changed the Movie S2 peak by 1e-10
     #: relative against 1e-9/1e-10 and saved 16 % of the iterations (measured)
     tol: float = 1e-7
@@ -103,6 +106,9 @@ class NewtonSettings:
 
 @dataclass(frozen=True)
 class NewtonReport:
+    """What one step's Newton did: converged or not, its iterations and residuals, and why it
+    stopped."""
+
     converged: bool
     iterations: int
     residuals: tuple[float, ...] = field(default=())
@@ -123,7 +129,7 @@ MAX_CHORD_STEPS = 10
 
 
 class NewtonFailed(Exception):
-    pass
+    """Newton gave up on a step (the stepper retries it smaller)."""
 
 
 @contextlib.contextmanager

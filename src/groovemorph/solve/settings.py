@@ -17,6 +17,10 @@ from .stepping import StepSettings
 
 @dataclass(frozen=True)
 class SolverSettings:
+    """How a design is solved: ``dim`` 2 (the plane-strain section) or 3 (the solid), element
+    sizes [mm] (None: the mesher's defaults), the discretization, the time stepping, and what is
+    written (about ``frames`` VTU frames, a checkpoint every ``checkpoint_every`` steps)."""
+
     dim: int = 2
     size: float | None = None        #: bulk element size [mm]; None = mesher default
     min_size: float | None = None    #: element size at exposed faces (2D grading) [mm]

@@ -55,11 +55,14 @@ class Result:
 
 
 def grooved_side(design: Design) -> int:
+    """-1 when every groove is on the bottom face (the top face is then measured), else +1."""
     sides = {g.side for g in design.grooves}
     return -1 if sides == {"bottom"} else +1
 
 
 def build_mesh(design: Design, settings: SolverSettings):
+    """The mesh simulate runs on: the 2D section (mesh.mesh_2d) or the 3D solid (mesh.mesh_3d)
+    at the settings' sizes."""
     from .. import mesh as meshing
 
     if settings.dim == 2:

@@ -47,6 +47,9 @@ DEFAULT_TOLERANCES = {"euler": (2e-3, 1e-2), "bdf2": (1e-3, 5e-3)}
 
 @dataclass(frozen=True)
 class StepSettings:
+    """Error-controlled time stepping: local-error tolerances, first, smallest and largest step
+    [s], the scheme ("auto": BDF2 in 3D, backward Euler in 2D) and Newton's settings."""
+
     u_tol: float | None = None     #: local error per step in u [mm]; None: DEFAULT_TOLERANCES x thickness
     js_tol: float | None = None    #: local error per step in J^s [-]; None: DEFAULT_TOLERANCES
     dt_initial: float | None = None  #: first step [s]; None = t_d / 50
@@ -129,6 +132,8 @@ def _step_factor(err: float, order: int) -> float:
 
 
 def initial_state(problem, bc) -> State:
+    """The as-made state at t = 0 (phi = phi0, no displacement) with the boundary potential's
+    value at t = 0 on the exposed faces."""
     x = problem.initial_vector()
     problem.set_boundary_potential(x, bc(0.0))
     return State(0.0, 0.0, 0, x)

@@ -145,6 +145,10 @@ def _write_sweep_info(spec, out, cases_dir, cases) -> None:
             "run": {k: getattr(spec.run, k) for k in ("dim", "size", "min_size", "end", "frames")},
             "cases_dir": str(cases_dir), "version": __version__}
     (out / "sweep.json").write_text(json.dumps(info, indent=2) + "\n")
+    # the base design as it was read (a file named by the sweep may change or go later)
+    from ..design.io import dumps, from_dict
+
+    (out / "base.toml").write_text(dumps(from_dict(spec.base)))
 
 
 def _finish(spec, out, cases_dir, cases, results) -> SweepResult:

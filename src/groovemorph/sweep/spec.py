@@ -27,9 +27,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import GroovemorphError, ProblemsError
+from ..examples import BUILTIN   # "builtin:NAME" names a built-in example
 from ..units import INTERNAL, parse
 
-BUILTIN = "builtin:"
 TOP_KEYS = ("base", "name", "vary", "sample", "run", "map")
 RUN_KEYS = ("dim", "size", "min_size", "end", "frames", "workers")
 MAP_KEYS = ("x", "y", "measure")
@@ -188,12 +188,16 @@ def _check_count(what: str, cases: int) -> None:
 
 
 def _base_path(source: str, base_dir) -> Path:
-    if source.startswith(BUILTIN):
-        from ..examples import example_path
+    """The base design's file: "builtin:NAME", a path (relative to the sweep file), or a bare
+    example name where no such file is (as everywhere a design is named)."""
+    from ..examples import resolve
 
-        return example_path(source[len(BUILTIN):])
+    if source.startswith(BUILTIN):
+        return resolve(source)
     p = Path(source)
-    return p if p.is_absolute() or base_dir is None else Path(base_dir) / p
+    p = p if p.is_absolute() or base_dir is None else Path(base_dir) / p
+    example = resolve(source)
+    return example if not p.is_file() and example.is_file() else p
 
 
 def _table(data, key) -> dict:

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.tri import Triangulation
 
-from ..io.frames import read_pvd, read_vtu
+from ..io.frames import read_vtu
 from .figure import figure, subplots
 
 
@@ -50,19 +50,40 @@ def _default_times(s, frames):
 
 
 def _title(t_frame, want, label):
-    near = f", the frame nearest {want:.1f} s" if label and abs(t_frame - want) > 1e-6 * max(1.0, abs(want)) else ""
-    return f"t = {t_frame:.1f} s" + (f" ({label}{near})" if label else "")
+    parts = [label] if label else []
+    if abs(t_frame - want) > 1e-6 * max(1.0, abs(want)):   # between frames: say which time was asked
+        parts.append(f"the frame nearest {want:.6g} s")
+    return f"t = {t_frame:.1f} s" + (f" ({', '.join(parts)})" if parts else "")
+
+
+def _checked(out, times, field):
+    """The results folder's frames and summary, with ``times`` inside the frames' range and
+    ``field`` among the frames' fields (a ResultsError naming what there is otherwise)."""
+    import json
+
+    from ..analysis.results import ResultsError, open_results
+
+    res = open_results(out)   # a missing folder or fields.pvd: one line
+    if not res.frames:
+        raise ResultsError(f"{out}: no frames to draw (fields.pvd missing or empty)")
+    if not res.summary:
+        raise ResultsError(f"{out}: no summary.json (the run may not have finished)")
+    for t in times or ():
+        res.frame_index(t)    # outside the frames: ResultsError naming their range
+    fields = list(res.frame(0).point_data)
+    if field not in fields:
+        raise ResultsError(f"snapshot field {field!r} is not in the frames: {', '.join(fields)}")
+    return res.frames, json.loads((Path(out) / "summary.json").read_text())
 
 
 def snapshot_sheet(out, times=None, path=None, zoom=None, field="polymer_fraction"):
     """Deformed snapshots at ``times`` (default: peak, most negative curvature, end), coloured
     by ``field``: 2D sections as a column of deformed meshes; 3D results (see
     :func:`snapshot_3d`) as their deformed boundary. ``zoom`` = (xmin, xmax, zmin, zmax) in
-    reference mm draws a close-up of a 2D section instead."""
-    import json
-
-    frames = read_pvd(Path(out) / "fields.pvd")
-    s = json.loads((Path(out) / "summary.json").read_text())
+    reference mm draws a close-up of a 2D section instead. A time between frames draws the
+    nearest frame and says so in its title; a time outside the frames, an unknown field or a
+    folder that is no results folder is a ResultsError."""
+    frames, s = _checked(out, times, field)
     sym = s.get("design", {}).get("symmetry", {})
     half_x = bool(sym.get("x"))
     picks = _default_times(s, frames) if times is None else [(t, "") for t in times]
