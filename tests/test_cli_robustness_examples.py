@@ -51,3 +51,13 @@ def test_an_example_is_named_the_same_way_everywhere(tmp_path, monkeypatch):
         {"base": "builtin:pasta_strip", "vary": vary}).base
     with pytest.raises(DesignError, match=r"pasta_strp: no such file \(did you mean 'pasta_strip'\? the built-in"):
         gm.load_design("pasta_strp")
+
+
+def test_a_relative_results_folder_gets_its_snapshots(tmp_path, monkeypatch, capsys):
+    # reference: the files a run writes (docs/results.md). With --out relative (the demo's
+    # default ./groovemorph-demo) the snapshots joined the folder twice ("r/r/fields_00040.vtu")
+    # and the run ended with exit 2 after its last step (0.8.4 before this test)
+    monkeypatch.chdir(tmp_path)
+    assert main(["simulate", "pasta_strip", "--out", "r", "--size", "1mm", "--end", "1s"]) == 0
+    assert (tmp_path / "r" / "snapshots.png").stat().st_size > 0
+    assert "error" not in capsys.readouterr().err

@@ -60,6 +60,7 @@ def _checked(out, times, field):
     """The results folder's frames and summary, with ``times`` inside the frames' range and
     ``field`` among the frames' fields (a ResultsError naming what there is otherwise)."""
     import json
+    import os
 
     from ..analysis.results import ResultsError, open_results
 
@@ -73,7 +74,8 @@ def _checked(out, times, field):
     fields = list(res.frame(0).point_data)
     if field not in fields:
         raise ResultsError(f"snapshot field {field!r} is not in the frames: {', '.join(fields)}")
-    return res.frames, json.loads((Path(out) / "summary.json").read_text())
+    frames = [(t, os.path.relpath(p, out)) for t, p in res.frames]   # names in the folder, as _frame joins them
+    return frames, json.loads((Path(out) / "summary.json").read_text())
 
 
 def snapshot_sheet(out, times=None, path=None, zoom=None, field="polymer_fraction"):
