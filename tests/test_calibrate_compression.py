@@ -141,3 +141,17 @@ def test_standard_error_and_interval_by_hand():
     se = math.sqrt(float((y - C1 * x) @ (y - C1 * x)) / 4 / float(x @ x))
     assert fit.C1 == pytest.approx(C1, rel=1e-12) and fit.std_error == pytest.approx(se, rel=1e-12)
     assert fit.C1_ci[1] - fit.C1 == pytest.approx(stats.t.ppf(0.975, 4) * se, rel=1e-12)
+
+
+@pytest.mark.parametrize("rows, message", [
+    (["-0.01,-0.003"] * 5, "5 point(s) within 0.08 strain, 1 distinct; need at least two distinct strains"),  # printed R^2 = nan
+    (["-0.01,-1e299", "-0.02,-2e299", "-0.03,-3e299"], "the fit overflows (stresses up to 3e+299: in MPa?)"),  # CI -inf .. inf
+])
+def test_degenerate_compression_data_is_one_line(tmp_path, capsys, rows, message):
+    from groovemorph.cli import main
+
+    f = tmp_path / "d.csv"
+    f.write_text("strain,stress_MPa\n" + "\n".join(rows) + "\n")
+    assert main(["fit", "compression", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Warning" not in err

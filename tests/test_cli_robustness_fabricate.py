@@ -41,6 +41,18 @@ def test_pack_rejects_nonpositive_width(tmp_path, capsys, width):
     assert f"--width: '{width}' must be positive" in err and "flat" not in err
 
 
-def test_pack_results_rejects_nonpositive_width(tmp_path):
-    with pytest.raises(GroovemorphError, match="sheet width = 0.0 mm must be positive"):
-        pack_results(tmp_path, width=0.0)
+@pytest.mark.parametrize("width", [0.0, 1e-12, 1e300, "5 mm"])
+def test_pack_results_rejects_widths_out_of_range(tmp_path, width):
+    # 1e-12 mm reached trimesh ("zero-size array"), 1e300 mm read as "points are flat"
+    with pytest.raises(GroovemorphError, match=r"sheet width = .* mm must be a length from 0.001 mm \(1 um\) to 10000 mm"):
+        pack_results(tmp_path, width=width)
+
+
+@pytest.mark.parametrize("args, msg", [
+    (["--plate-thickness", "1e12 mm"], "plate_thickness = 1e+12 mm is beyond the 10000 mm"),   # a broken 90 mm^3 STL
+    (["--stopper-width", "1e-12 mm"], "stopper_width = 1e-12 mm is below the 0.001 mm"),      # the stoppers vanished
+    (["--corner-radius", "1e-300 mm"], "corner_radius = 1e-300 mm is below the 0.001 mm (1 um) smallest feature; 0 for none"),
+])
+def test_mould_sizes_out_of_range_are_refused(tmp_path, capsys, args, msg):
+    assert main(["mould", "movie_s2_strip", "--out", str(tmp_path / "m.stl"), *args]) == 2
+    assert msg in capsys.readouterr().err

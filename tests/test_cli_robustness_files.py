@@ -139,3 +139,33 @@ def test_ctrl_c_while_the_commands_load_is_one_line(monkeypatch, capsys):
     monkeypatch.setattr(cli, "build_parser", interrupted)
     assert main(["check", "movie_s2_strip"]) == 130
     assert capsys.readouterr().err == "interrupted\n"
+
+
+def test_a_store_or_file_of_the_wrong_shape_is_one_line(tmp_path, capsys):
+    # an A-table store that is a JSON list (AttributeError), a TOML file nested 5000 deep
+    # (tomllib's RecursionError)
+    store = tmp_path / "A.json"
+    store.write_text("[]")
+    assert main(["model", "cone", "--inner-radius", "10mm", "--outer-radius", "30mm", "--angle", "20deg",
+                 "--width", "1.5mm", "--a-table", str(store), "--material", "pdms", "--depth", "1mm",
+                 "--thickness", "2mm"]) == 2
+    assert "not an A-table store (format 'list')" in _err(capsys)
+    deep = tmp_path / "deep.toml"
+    deep.write_text("a = " + "[" * 5000 + "]" * 5000 + "\n")
+    assert main(["check", str(deep)]) == 2
+    assert "nests its tables or lists too deeply" in _err(capsys)
+
+
+@pytest.mark.parametrize("entry, message", [
+    ({"dim": "x"}, "dim = 'x' is not 2 or 3"),                        # int('x') in pack
+    ({"solver": "x"}, "solver = 'x' is not a table"),                 # AttributeError in pack and analyze
+    ({"time_of_peak_s": "x"}, "time_of_peak_s = 'x' is not a finite number"),   # TypeError for --frame peak
+])
+def test_a_damaged_summary_is_one_line_for_pack_and_analyze(tmp_path, capsys, entry, message):
+    (tmp_path / "fields_00000.vtu").write_text("not a vtu")
+    (tmp_path / "fields.pvd").write_text('<VTKFile><Collection><DataSet timestep="0" file="fields_00000.vtu"/>'
+                                         "</Collection></VTKFile>")
+    (tmp_path / "summary.json").write_text(json.dumps({"status": "ok", "dim": 2, **entry}))
+    for command in (["pack", str(tmp_path), "--frame", "peak", "--width", "5mm"], ["analyze", str(tmp_path)]):
+        assert main(command) == 2
+        assert message in _err(capsys)

@@ -345,13 +345,17 @@ def test_annulus_inner_radius_negative():
 
 
 def test_a_length_in_km_is_refused_before_millions_of_grooves_are_built():
-    """8.5 million grooves (25.5 km for 25.5 mm) hung `check`: more than MAX_GROOVES is one
-    line naming the count and the likely cause; 8,499 (25.5 m) are still laid out."""
+    """8.5 million grooves (25.5 km for 25.5 mm) hung `check`: since 0.8.4 the 10 m a design
+    may measure refuses the length itself; within it, more than MAX_GROOVES is one line naming
+    the count and the likely cause; 2,999 (9 m) are still laid out."""
     from groovemorph.design.layout import MAX_GROOVES, grooves
 
-    msg = one_problem(BASE.replace('length = "25.5 mm"', 'length = "25.5 km"'))
-    assert msg.startswith(G0) and "8,499,999 grooves" in msg and f"{MAX_GROOVES:,}" in msg and "units" in msg
-    assert len(grooves(loads(BASE.replace('length = "25.5 mm"', 'length = "25.5 m"')))) == 8499   # (25500 - 1.5) // 3
+    assert one_problem(BASE.replace('length = "25.5 mm"', 'length = "25.5 km"')).startswith(
+        "sheet.length: 2.55e+07 mm is beyond the 10000 mm (10 m)")
+    fine = BASE.replace('length = "25.5 mm"', 'length = "9 m"').replace('width = "1.5 mm"', 'width = "0.05 mm"')
+    msg = one_problem(fine.replace('gap = "1.5 mm"', 'gap = "0.1 mm"').replace('depth = "1 mm"', 'depth = "0.05 mm"'))
+    assert msg.startswith(G0) and "59,999 grooves" in msg and f"{MAX_GROOVES:,}" in msg and "units" in msg
+    assert len(grooves(loads(BASE.replace('length = "25.5 mm"', 'length = "9 m"')))) == 2999   # (9000 - 1.5) // 3
 
 
 def test_radial_grooves_past_the_cap_are_refused_before_they_are_listed():
@@ -378,3 +382,22 @@ def test_a_long_list_of_grooves_is_shortened():
 
     assert _index_list([0, 3, 5]) == "0, 3, 5"
     assert _index_list(list(range(62))) == "0, 1, 2, 3, 4, 5, 6, 7, ... (62 in all)"
+
+
+@pytest.mark.parametrize("old, new, where", [
+    ('thickness = "2 mm"', 'thickness = "1e300 mm"', "sheet.thickness"),   # a ZeroDivisionError in the section
+    ('width = "5 mm"', 'width = "1e12 mm"', "sheet.width"),                 # the mesher crashed (exit 139)
+    ('gap = "1.5 mm"', 'gap = "2e4 mm"', "grooves[0].gap"),
+])
+def test_lengths_beyond_ten_metres_are_refused(old, new, where):
+    msg = one_problem(BASE.replace(old, new))
+    assert msg.startswith(f"{where}: ") and "mm is beyond the 10000 mm (10 m) a design may measure" in msg
+
+
+def test_more_groove_groups_than_a_design_may_have_are_one_line():
+    # 300 copies of a group took `check` more than 90 s; one group lays out any number of grooves
+    group = BASE[BASE.index("[[grooves]]"):BASE.index("[protocol]")]
+    text = BASE.replace(group, group * 51)
+    msg = one_problem(text)
+    assert msg == ("grooves: 51 groove groups, more than the 50 a design may have "
+                   "(one group lays out any number of parallel or radial grooves)")

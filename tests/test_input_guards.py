@@ -1,5 +1,7 @@
 """Bad input found by the session-26 fuzzing: each was a silent wrong answer or a traceback and
 is now one clear error (exit 2 from the CLI) or read right."""
+import re
+
 import pytest
 
 from groovemorph.cli import main
@@ -177,3 +179,16 @@ def test_a_helix_beyond_floating_point_and_an_empty_case_list_are_refused(tmp_pa
     assert "too small" in capsys.readouterr().err
     assert main(["validate", "--only", "", "--out", str(tmp_path / "v")]) == 2
     assert "--only: no case named" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("shape, message", [
+    ('<circle cx="0" cy="0" r="1e9"/>', "the drawing reaches (1e+09, "),                           # hung > 120 s
+    ('<path d="M 0 0 L 1e300 0 L 1e300 1e300 Z"/>', "beyond the 10000 mm (10 m)"),                   # shapely ValueError
+    ('<path d="M 0 0 C 1e400 0 10 10 0 10 Z"/>', "cannot read the drawing (OverflowError"),          # a traceback
+])
+def test_drawings_out_of_range_are_one_error(tmp_path, shape, message):
+    from groovemorph.design.outline_file import OutlineFileError, read_outline
+
+    (tmp_path / "o.svg").write_text(f'<svg xmlns="http://www.w3.org/2000/svg" width="20mm" viewBox="0 0 20 10">{shape}</svg>')
+    with pytest.raises(OutlineFileError, match=re.escape(message)):
+        read_outline(tmp_path / "o.svg")

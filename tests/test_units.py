@@ -49,3 +49,26 @@ def test_format_is_inverse_of_parse():
 def test_gas_constant_in_internal_units():
     # R = 8.314462618 J/(mol K) = 8314.462618 mJ/(mol K) (CODATA 2018 exact)
     assert GAS_CONSTANT == pytest.approx(8.314462618e3, rel=1e-15)
+
+
+@pytest.mark.parametrize("value, kind", [
+    ("mm", "length"),          # pint read a unit alone as 1 of it
+    ("a", "time"),             # ... and "a" as one year (31,557,600 s)
+    ("1 mm\n/4", "length"),    # a second line was evaluated: 0.25 mm
+    ("1 mm\n2", "length"),
+    ("pi mm", "length"),       # an expression: 3.14 mm
+    ("pi", "dimensionless"),
+])
+def test_a_quantity_needs_a_number_first(value, kind):
+    with pytest.raises(UnitError, match="is not a"):
+        parse(value, kind, "grooves[0].depth")
+
+
+def test_negative_infinity_is_a_value_on_the_command_line(capsys):
+    # argparse took "-inf" for an option and printed the whole usage; it is a value, refused
+    # by the option's own check in one line
+    from groovemorph.cli import main
+
+    assert main(["model", "helix", "--length", "-inf mm", "--angle", "60deg", "--curvature", "0.05/mm"]) == 2
+    err = capsys.readouterr().err
+    assert "usage:" not in err and "error:" in err

@@ -42,6 +42,12 @@ def _dimensionality(kind):
     return ureg.Quantity(1, INTERNAL[kind]).dimensionality
 
 
+#: a quantity as written: a number first (or nan/inf, which are refused later as not finite),
+#: then its unit on the same line
+_NUMBER_FIRST = re.compile(r"\s*([-+]?(?:nan|inf)|[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)[ \t]*([^\n\r]*)",
+                           flags=re.I)
+
+
 def parse(value, kind: str, key: str = "value") -> float:
     """Parse ``value`` ("1.5 mm") as a quantity of ``kind`` and return it in internal units.
 
@@ -63,7 +69,11 @@ def parse(value, kind: str, key: str = "value") -> float:
         if isinstance(value, bool) or not isinstance(value, (int, float, str)):
             raise UnitError(f"{key}: expected a number, got {value!r}")
         try:
-            x = float(ureg.Quantity(value).to("").magnitude) if isinstance(value, str) else float(value)
+            if isinstance(value, str):
+                m = _NUMBER_FIRST.fullmatch(value)   # no expressions: "pi", "1/3" or a unit alone are no numbers
+                x = float(ureg.Quantity(float(m.group(1)), m.group(2).strip() or "").to("").magnitude)
+            else:
+                x = float(value)
         except Exception:
             raise UnitError(f"{key}: {value!r} is not a dimensionless number") from None
         if not math.isfinite(x):
@@ -77,12 +87,14 @@ def parse(value, kind: str, key: str = "value") -> float:
     text = value.strip()
     if kind == "temperature":
         text = text.replace("°C", "degC").replace("° C", "degC")
+    m = _NUMBER_FIRST.fullmatch(text)
+    if m is None:   # pint would evaluate it: "mm" as 1 mm, "a" as a year, "1 mm\n/4" as 0.25 mm
+        raise UnitError(f"{key}: {value!r} is not a number followed by its unit, e.g. \"1.5 {_example_unit(kind)}\"")
     try:
-        m = re.fullmatch(r"\s*([-+]?(?:nan|inf)|[-+0-9.eE]+)\s*(.*)", text, flags=re.I)
-        unit_text = m.group(2).strip() if m else ""
+        unit_text = m.group(2).strip()
         if unit_text.startswith("/"):  # "0.078/mm" means 0.078 (1/mm)
             unit_text = "1" + unit_text
-        q = ureg.Quantity(float(m.group(1)), unit_text) if m else ureg.Quantity(text)
+        q = ureg.Quantity(float(m.group(1)), unit_text)
     except Exception as exc:  # pint raises several error types
         raise UnitError(f"{key}: cannot read {value!r} as a quantity ({type(exc).__name__}: {exc})") from None
     if not isinstance(q, ureg.Quantity) or q.unitless:

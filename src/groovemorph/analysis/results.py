@@ -162,9 +162,34 @@ def read_summary(path) -> dict | None:
     if not f.exists():
         return None
     try:
-        return json.loads(f.read_text())
+        s = json.loads(f.read_text())
     except (OSError, ValueError) as exc:   # ValueError: not JSON, not UTF-8 text
         raise ResultsError(f"{f}: cannot read ({exc})") from None
+    bad = _summary_problems(s)
+    if bad:
+        raise ResultsError(f"{f}: {bad} (a damaged file? simulate writes it)")
+    return s
+
+
+#: summary.json entries the readers use, with what they must be (None always allowed)
+_SUMMARY_NUMBERS = ("time_of_peak_s", "time_of_min_s", "peak_curvature_per_mm", "min_curvature_per_mm",
+                    "final_curvature_per_mm", "end_time_s", "reached_time_s")
+
+
+def _summary_problems(s) -> str | None:
+    """What makes a summary.json unusable to the readers (pack, analyze), or None."""
+    if not isinstance(s, dict):
+        return f"a {type(s).__name__}, not a JSON object"
+    if s.get("dim") not in (None, 2, 3) or isinstance(s.get("dim"), bool):
+        return f"dim = {s.get('dim')!r} is not 2 or 3"
+    for key in ("solver", "design", "material"):
+        if s.get(key) is not None and not isinstance(s[key], dict):
+            return f"{key} = {s[key]!r} is not a table"
+    for key in _SUMMARY_NUMBERS:
+        v = s.get(key)
+        if v is not None and not (is_real(v) and math.isfinite(v)):
+            return f"{key} = {v!r} is not a finite number"
+    return None
 
 
 def read_curvature_csv(path) -> dict | None:

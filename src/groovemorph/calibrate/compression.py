@@ -164,16 +164,21 @@ def fit_compression(data: CompressionData, max_strain: float = 0.08, confidence:
     keep = np.abs(np.asarray(data.strain)) <= max_strain
     x, y = 2.0 * (lam[keep] - lam[keep] ** -2), y[keep]
     n = int(keep.sum())
-    if n < 2 or not np.any(x != 0):
-        raise GroovemorphError(f"{data.source or 'compression data'}: {n} point(s) within {max_strain:g} strain; "
-                               "need at least two that are not at zero strain")
-    sxx = float(x @ x)
-    C1 = float(x @ y) / sxx
-    resid = y - C1 * x
-    ss_res = float(resid @ resid)
-    ss_tot = float(np.sum((y - y.mean()) ** 2))
-    se = math.sqrt(ss_res / (n - 1) / sxx)
+    if n < 2 or not np.any(x != 0) or len(np.unique(x)) < 2:
+        raise GroovemorphError(f"{data.source or 'compression data'}: {n} point(s) within {max_strain:g} strain, "
+                               f"{len(np.unique(x))} distinct; need at least two distinct strains, not all zero "
+                               "(repeated rows give no spread to judge a fit by)")
+    with np.errstate(over="ignore", invalid="ignore"):   # absurd stresses: refused below, in one line
+        sxx = float(x @ x)
+        C1 = float(x @ y) / sxx
+        resid = y - C1 * x
+        ss_res = float(resid @ resid)
+        ss_tot = float(np.sum((y - y.mean()) ** 2))
+    se = math.sqrt(ss_res / (n - 1) / sxx) if math.isfinite(ss_res) else math.inf
     half = float(stats.t.ppf(0.5 + 0.5 * confidence, n - 1)) * se
+    if not all(math.isfinite(v) for v in (C1, se, half, ss_tot)):
+        raise GroovemorphError(f"{data.source or 'compression data'}: the fit overflows (stresses up to "
+                               f"{float(np.max(np.abs(y))):.3g}: in MPa?)")
     return CompressionFit(C1=C1, C1_ci=(C1 - half, C1 + half), std_error=se,
                           r2=1.0 - ss_res / ss_tot if ss_tot > 0 else math.nan,
                           n_points=n, max_strain=max_strain, confidence=confidence)

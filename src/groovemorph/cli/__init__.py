@@ -49,7 +49,7 @@ class _Parser(argparse.ArgumentParser):
         import re
 
         super().__init__(*args, **kwargs)
-        self._negative_number_matcher = re.compile(r"^-\.?\d")
+        self._negative_number_matcher = re.compile(r"^-(?:\.?\d|inf|nan)", re.I)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -81,6 +81,8 @@ def _io_message(exc) -> str | None:
         return f"a file is not UTF-8 text ({exc.reason} at byte {exc.start})"
     if isinstance(exc, (tomllib.TOMLDecodeError, json.JSONDecodeError)):
         return f"a file is not valid {'TOML' if isinstance(exc, tomllib.TOMLDecodeError) else 'JSON'} ({exc})"
+    if isinstance(exc, RecursionError):   # tomllib and json recurse per nesting level
+        return "a file nests its tables or lists too deeply to be read"
     if type(exc).__name__ == "ReadError" and type(exc).__module__.startswith("meshio"):
         return f"cannot read a mesh/frame file ({exc})"
     return None

@@ -45,7 +45,7 @@ def read_outline(path, scale: float = 1.0) -> tuple[tuple[float, float], ...]:
     if suffix == ".svg":
         try:
             rings = _svg_rings(path)
-        except (ValueError, ZeroDivisionError, IndexError, KeyError) as exc:   # an attribute we cannot read
+        except (ValueError, ZeroDivisionError, IndexError, KeyError, OverflowError) as exc:   # an attribute we cannot read
             raise OutlineFileError(f"{path}: cannot read the drawing ({type(exc).__name__}: {exc}); a viewBox of "
                                    "four numbers with positive size, lengths in mm, cm, in, pt, pc, px or user "
                                    "units, and transforms with their numbers are what it reads") from None
@@ -53,6 +53,7 @@ def read_outline(path, scale: float = 1.0) -> tuple[tuple[float, float], ...]:
         rings = _dxf_rings(path)
     else:
         raise OutlineFileError(f"{path}: unknown outline file type {suffix!r} (use .svg or .dxf)")
+    _check_extent(path, rings, scale)
     drawn = [r for r in (_clean(r) for r in rings) if len(r) >= 3]
     rings = [r for r in drawn if abs(signed_area(r)) > 0]
     if not rings:
@@ -67,6 +68,20 @@ def read_outline(path, scale: float = 1.0) -> tuple[tuple[float, float], ...]:
                                "the outline is the largest closed shape and a sheet has no holes here; remove "
                                "them from the drawing (a ring: outline = \"annulus_sector\" with angle = \"360 deg\")")
     return counter_clockwise((x * scale, y * scale) for x, y in best)
+
+
+def _check_extent(path, rings, scale) -> None:
+    """Every point finite (a NaN vertex was dropped without a word: a square became a
+    triangle) and within the 10 m a design may measure (a 1e300 mm path broke shapely)."""
+    from .validate import MAX_LENGTH
+
+    for ring in rings:
+        for x, y in ring:
+            if not (math.isfinite(x) and math.isfinite(y)):
+                raise OutlineFileError(f"{path}: a point ({x:g}, {y:g}) of the drawing is not a finite number")
+            if max(abs(x), abs(y)) * abs(scale) > MAX_LENGTH:
+                raise OutlineFileError(f"{path}: the drawing reaches ({x * scale:.3g}, {y * scale:.3g}) mm, beyond the "
+                                       f"{MAX_LENGTH:g} mm (10 m) a design may measure (its units?)")
 
 
 def _inside(outer, rings) -> int:
@@ -197,7 +212,8 @@ def _walk(el, m, rings, path, tol):
     elif tag in ("circle", "ellipse"):
         rx = f("r") if tag == "circle" else f("rx")
         ry = f("r") if tag == "circle" else f("ry")
-        n = max(16, int(math.ceil(math.pi / math.acos(max(-1.0, 1 - tol / max(rx, ry, tol))))))
+        # (at most 4096 points: a 1e9 mm circle made millions and hung; its size is refused after)
+        n = min(4096, max(16, int(math.ceil(math.pi / math.acos(max(-1.0, 1 - tol / max(rx, ry, tol)))))))
         rings.append(_apply(m, [(f("cx") + rx * math.cos(2 * math.pi * i / n),
                                  f("cy") + ry * math.sin(2 * math.pi * i / n)) for i in range(n)]))
     for child in el:
@@ -231,6 +247,8 @@ _DXF_UNITS = {0: 1.0, 1: 25.4, 2: 304.8, 4: 1.0, 5: 10.0, 6: 1000.0, 8: 25.4e-6,
 
 
 def _dxf_rings(path):
+    from .validate import MAX_LENGTH
+
     try:
         import ezdxf
         from ezdxf import path as ezpath
@@ -249,7 +267,15 @@ def _dxf_rings(path):
     rings = []
     for e in doc.modelspace().query("LWPOLYLINE POLYLINE SPLINE CIRCLE ELLIPSE"):
         try:
-            pts = [(v.x * k, v.y * k) for v in ezpath.make_path(e).flattening(distance=0.002 / k)]
+            shape = ezpath.make_path(e)
+        except Exception:  # unsupported entity flavour: skip it
+            continue
+        reach = max((max(abs(v.x), abs(v.y)) for v in shape.control_vertices()), default=0.0) * k
+        if not math.isfinite(reach) or reach > MAX_LENGTH:   # flattening it to 2 um would never end
+            raise OutlineFileError(f"{path}: a {e.dxftype()} reaches {reach:.3g} mm from the origin, beyond the "
+                                   f"{MAX_LENGTH:g} mm (10 m) a design may measure (its units?)")
+        try:
+            pts = [(v.x * k, v.y * k) for v in shape.flattening(distance=0.002 / k)]
         except Exception:  # unsupported entity flavour: skip it
             continue
         closed = e.dxftype() in ("CIRCLE", "ELLIPSE") or bool(getattr(e, "closed", False)) \

@@ -27,6 +27,13 @@ MIN_CORNER_SEGMENTS, MAX_CORNER_SEGMENTS = 2, 48
 #: that tolerance (a 1 um deep groove in a 10 mm square builds and meshes in 3D), and is well
 #: below anything the PDMS moulds or pasta dies of the paper make (grooves of 0.1-2 mm).
 MIN_FEATURE = 1e-3
+#: the largest length a design may have [mm]: 10 m, far beyond any sheet of the paper (tens of
+#: mm) and far below where the geometry kernel breaks (a 1e12 mm sheet crashed the mesher, a
+#: 1e300 mm one overflowed the area's integral)
+MAX_LENGTH = 1e4
+#: groove groups a design may have: the paper's designs have 1-4; checking groups against each
+#: other grows fast (50 took ~8 s, 300 more than 90 s)
+MAX_GROUPS = 50
 
 
 def _mm(x):
@@ -80,7 +87,13 @@ def collect_problems(design: Design, indices=None, sheet_ok=True, thickness=None
     if it could be read, still serves the depth rules); ``protocol_ok`` False: the protocol
     table had problems already reported, its unreadable values are None."""
     indices = list(range(len(design.grooves))) if indices is None else list(indices)
+    if len(design.grooves) > MAX_GROUPS:
+        return [f"grooves: {len(design.grooves)} groove groups, more than the {MAX_GROUPS} a design may have "
+                "(one group lays out any number of parallel or radial grooves)"]
     problems = _non_finite(design) if sheet_ok and protocol_ok else []
+    if sheet_ok and not problems:
+        problems = [_short(p) for p in _too_large(design.sheet, "design.sheet") + _too_large(design.grooves, "design.grooves")
+                    + _too_large(design.mesh, "design.mesh") + _too_large(design.min_wall, "design.min_wall")]
     if problems:
         return problems
     if sheet_ok:
@@ -123,6 +136,18 @@ def _non_finite(obj, where="design"):
     elif isinstance(obj, float) and not math.isfinite(obj):
         out.append(f"{where}: {obj} is not finite")
     return [_short(p) for p in out]
+
+
+def _too_large(obj, where) -> list[str]:
+    """Lengths (and angles, far below the bound when valid) beyond MAX_LENGTH: infinite region
+    bounds stand for no bound and pass."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return [p for f in dataclasses.fields(obj) for p in _too_large(getattr(obj, f.name), f"{where}.{f.name}")]
+    if isinstance(obj, (tuple, list)):
+        return [p for k, v in enumerate(obj) for p in _too_large(v, f"{where}[{k}]")]
+    if isinstance(obj, float) and math.isfinite(obj) and abs(obj) > MAX_LENGTH:
+        return [f"{where}: {obj:g} mm is beyond the {MAX_LENGTH:g} mm (10 m) a design may measure"]
+    return []
 
 
 def _short(problem):

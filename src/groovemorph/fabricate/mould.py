@@ -226,12 +226,22 @@ def _finish(solid, side, kind, info):
 
 def _check_lengths(where, positive=(), not_negative=()) -> None:
     """Each a finite length in mm (a string such as "3 mm", inf or NaN is refused: inf reached
-    the geometry kernel as "Manifold constructed with invalid parameters")."""
+    the geometry kernel as "Manifold constructed with invalid parameters"), none beyond the
+    10 m a design may measure (a 1e12 mm plate made a broken STL of 90 mm^3), and the
+    ``positive`` ones (but the tolerance) and a non-zero one of the others at least the 1 um
+    smallest feature (a 1e-12 mm stopper vanished, a 1e-300 mm corner divided by zero)."""
+    from ..design.validate import MAX_LENGTH, MIN_FEATURE
+
     problems = []
     for names, least, what in ((positive, None, "positive"), (not_negative, 0.0, "not negative")):
         for name, v in dict(names).items():
             if not (is_finite_real(v) and (v > 0 if least is None else v >= least)):
                 problems.append(f"{name} = {v!r} must be a finite length in mm, {what}")
+            elif v > MAX_LENGTH:
+                problems.append(f"{name} = {v:g} mm is beyond the {MAX_LENGTH:g} mm (10 m) a mould may measure")
+            elif name != "tol" and 0 < v < MIN_FEATURE:
+                problems.append(f"{name} = {v:g} mm is below the {MIN_FEATURE:g} mm (1 um) smallest feature"
+                                + ("" if least is None else "; 0 for none"))
     if problems:
         raise GroovemorphError(f"{where}: " + "; ".join(problems))
 

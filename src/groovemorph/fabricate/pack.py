@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import GroovemorphError
+from ..units import is_finite_real
 
 MEASURES = ("aabb", "obb", "hull")
 
@@ -231,8 +232,11 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
     quarter models (design symmetry x/y) are mirrored about x = L/2, y = W/2 first.
     """
     results_dir = os.fspath(results_dir)
-    if width is not None and not (np.isfinite(width) and width > 0):
-        raise GroovemorphError(f"packing volume: sheet width = {width!r} mm must be positive")
+    from ..design.validate import MAX_LENGTH, MIN_FEATURE
+
+    if width is not None and not (is_finite_real(width) and MIN_FEATURE <= width <= MAX_LENGTH):
+        raise GroovemorphError(f"packing volume: sheet width = {width!r} mm must be a length from "
+                               f"{MIN_FEATURE:g} mm (1 um) to {MAX_LENGTH:g} mm (10 m)")
     if not os.path.isdir(results_dir):
         raise GroovemorphError(f"{results_dir}: not a results folder")
     frames = _frames(results_dir)

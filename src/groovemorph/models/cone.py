@@ -240,8 +240,9 @@ def _read_store(path) -> list[ATable]:
             data = json.load(fh)
     except (OSError, json.JSONDecodeError) as exc:
         raise GroovemorphError(f"{path}: cannot read A-table store ({exc})") from None
-    if data.get("format") != _STORE_FORMAT:
-        raise GroovemorphError(f"{path}: not an A-table store (format {data.get('format')!r})")
+    if not isinstance(data, dict) or data.get("format") != _STORE_FORMAT:
+        found = data.get("format") if isinstance(data, dict) else type(data).__name__
+        raise GroovemorphError(f"{path}: not an A-table store (format {found!r})")
     tables = []
     for i, entry in enumerate(data.get("tables", [])):
         try:
