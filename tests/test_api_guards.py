@@ -3,9 +3,11 @@ solver settings, a material, a protocol; an interruption keeps the run; the plot
 leave pyplot's backend alone (a notebook's inline backend and open figures survive)."""
 import dataclasses
 import json
+import os
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -282,3 +284,34 @@ def test_api_functions_say_what_they_take(tmp_path):
         analyze_results(tmp_path / "nope")
     with pytest.raises(GroovemorphError, match=r"exactly one of angle and height \(--angle, --height\)"):
         cone_target(10.0, 30.0)
+
+
+def test_the_source_revision_tells_uncommitted_changes_apart(tmp_path):
+    """Reference: git itself. A checkout with changes is "-dirty" plus a hash of its diff, so
+    two different changes record two different sources (the hash read an empty diff -- the
+    package folder's path spec -- and named no code)."""
+    import shutil
+
+    import groovemorph
+
+    src = tmp_path / "src"
+    shutil.copytree(Path(groovemorph.__file__).parent, src / "groovemorph", ignore=shutil.ignore_patterns("__pycache__"))
+    git = ["git", "-c", "user.email=t@t", "-c", "user.name=t", "-C", str(tmp_path)]
+    for args in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "x"]):
+        subprocess.run(git + args, check=True)
+    probe = [sys.executable, "-c", "from groovemorph.solve.simulate import source_revision; print(source_revision())"]
+
+    def revision():
+        return subprocess.run(probe, env={**os.environ, "PYTHONPATH": str(src)}, capture_output=True,
+                              text=True, check=True).stdout.strip()
+
+    clean = revision()
+    assert clean and "dirty" not in clean
+    seen = set()
+    for change in ("# one\n", "# two\n"):
+        with open(src / "groovemorph" / "units.py", "a") as fh:
+            fh.write(change)
+        rev = revision()
+        assert re.fullmatch(rf"{re.escape(clean)}-dirty\+[0-9a-f]{{10}}", rev), rev
+        seen.add(rev)
+    assert len(seen) == 2

@@ -391,7 +391,7 @@ def source_revision() -> str | None:
                 if _REVISION and _REVISION.endswith("-dirty"):   # which uncommitted changes: a hash of the diff
                     import hashlib
 
-                    diff = git("diff", "HEAD", "--no-ext-diff", "--", "src")
+                    diff = git("diff", "HEAD", "--no-ext-diff", "--", ":/src")   # (from the top: git -C is the package)
                     _REVISION += "+" + hashlib.sha256(diff.encode()).hexdigest()[:10]
         except (OSError, subprocess.SubprocessError):
             pass
