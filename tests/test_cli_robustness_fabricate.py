@@ -56,3 +56,10 @@ def test_pack_results_rejects_widths_out_of_range(tmp_path, width):
 def test_mould_sizes_out_of_range_are_refused(tmp_path, capsys, args, msg):
     assert main(["mould", "movie_s2_strip", "--out", str(tmp_path / "m.stl"), *args]) == 2
     assert msg in capsys.readouterr().err
+
+
+def test_an_empty_option_value_is_refused_not_read_as_the_default(tmp_path, capsys):
+    # --plate-thickness '' (a shell variable that was not set) made the 3 mm default silently
+    assert main(["mould", "movie_s2_strip", "--out", str(tmp_path / "m.stl"), "--plate-thickness", ""]) == 2
+    assert "--plate-thickness: '' is not a number followed by its unit" in capsys.readouterr().err
+    assert not (tmp_path / "m.stl").exists()

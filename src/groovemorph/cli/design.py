@@ -110,7 +110,7 @@ def _law(args):
         raise GroovemorphError(f"--max-runs {args.max_runs}: must be >= 0")
     m = _material(args.material)
     h = _length(args.thickness, "--thickness") or {"pdms": 1.5}.get(m.name.lower(), 2.0)
-    end = _time(args.law_end, "--law-end") if args.law_end else DEFAULT_END.get(m.name.lower(), 720.0)
+    end = _time(args.law_end, "--law-end") if args.law_end is not None else DEFAULT_END.get(m.name.lower(), 720.0)
     if end is None:
         raise GroovemorphError("--law-end: give a time, e.g. '12 min'")
     w0, g0, d0 = default_grid(m.name, h)

@@ -53,7 +53,8 @@ def _sizes(args, own: dict, other: dict, other_kind: str) -> dict:
         raise GroovemorphError(f"{', '.join(given)}: for --kind {other_kind} moulds only")
     opts = {}
     for flag, (attr, default) in own.items():
-        text = getattr(args, attr) or default
+        text = getattr(args, attr)
+        text = default if text is None else text   # an empty value is refused by the parse, not the default
         if text is None:
             opts[attr] = None
         elif attr == "margin":
