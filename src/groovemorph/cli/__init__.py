@@ -88,12 +88,16 @@ def _io_message(exc) -> str | None:
     return None
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None):
-    """Our warnings (a too-coarse mesh) as the CLI's other warnings: one line on stderr."""
-    if issubclass(category, MeshWarning):
-        print(f"warning: {message}", file=sys.stderr)
-    else:
-        warnings._showwarning_orig(message, category, filename, lineno, file, line)
+def _one_line_warnings(others):
+    """A warnings.showwarning that prints our warnings (a too-coarse mesh) as the CLI's other
+    warnings, one line on stderr, and hands the rest to ``others``."""
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, MeshWarning):
+            print(f"warning: {message}", file=sys.stderr)
+        else:
+            others(message, category, filename, lineno, file, line)
+
+    return show
 
 
 _TERMINATED = []   # SIGTERM seen (exit 143 instead of Ctrl-C's 130)
@@ -127,7 +131,7 @@ def main(argv=None) -> int:
     previous = _sigterm_as_interrupt()
     _TERMINATED.clear()
     shown = warnings.showwarning
-    warnings.showwarning = _show_warning
+    warnings.showwarning = _one_line_warnings(shown)
     try:
         return int(args._run(args) or 0)
     except GroovemorphError as exc:
