@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 
 from shapely.ops import unary_union
 from shapely.validation import explain_validity
@@ -92,8 +93,7 @@ def collect_problems(design: Design, indices=None, sheet_ok=True, thickness=None
                 "(one group lays out any number of parallel or radial grooves)"]
     problems = _non_finite(design) if sheet_ok and protocol_ok else []
     if sheet_ok and not problems:
-        problems = [_short(p) for p in _too_large(design.sheet, "design.sheet") + _too_large(design.grooves, "design.grooves")
-                    + _too_large(design.mesh, "design.mesh") + _too_large(design.min_wall, "design.min_wall")]
+        problems = _too_large(design)
     if problems:
         return problems
     if sheet_ok:
@@ -120,34 +120,40 @@ def collect_problems(design: Design, indices=None, sheet_ok=True, thickness=None
 # ---------------------------------------------------------------- NaN / inf
 
 
-def _non_finite(obj, where="design"):
-    out = []
+def _floats(obj, where):
+    """(path, value) of every float in a design's dataclass tree (``design.grooves[0].depth``)."""
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         for f in dataclasses.fields(obj):
-            if where.endswith("region") and f.name in ("xmin", "xmax", "ymin", "ymax"):
-                v = getattr(obj, f.name)
-                if isinstance(v, float) and math.isnan(v):
-                    out.append(f"{where}.{f.name}: nan is not a number")
-                continue
-            out += _non_finite(getattr(obj, f.name), f"{where}.{f.name}")
+            yield from _floats(getattr(obj, f.name), f"{where}.{f.name}")
     elif isinstance(obj, (tuple, list)):
         for k, v in enumerate(obj):
-            out += _non_finite(v, f"{where}[{k}]")
-    elif isinstance(obj, float) and not math.isfinite(obj):
-        out.append(f"{where}: {obj} is not finite")
+            yield from _floats(v, f"{where}[{k}]")
+    elif isinstance(obj, float):
+        yield where, obj
+
+
+#: a groove region's bounds, which may be infinite (no bound), not NaN
+_REGION_BOUND = re.compile(r"region\.[xy](?:min|max)$")
+
+
+def _non_finite(design):
+    out = []
+    for where, v in _floats(design, "design"):
+        if _REGION_BOUND.search(where):
+            if math.isnan(v):
+                out.append(f"{where}: nan is not a number")
+        elif not math.isfinite(v):
+            out.append(f"{where}: {v} is not finite")
     return [_short(p) for p in out]
 
 
-def _too_large(obj, where) -> list[str]:
-    """Lengths (and angles, far below the bound when valid) beyond MAX_LENGTH: infinite region
-    bounds stand for no bound and pass."""
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return [p for f in dataclasses.fields(obj) for p in _too_large(getattr(obj, f.name), f"{where}.{f.name}")]
-    if isinstance(obj, (tuple, list)):
-        return [p for k, v in enumerate(obj) for p in _too_large(v, f"{where}[{k}]")]
-    if isinstance(obj, float) and math.isfinite(obj) and abs(obj) > MAX_LENGTH:
-        return [f"{where}: {obj:g} mm is beyond the {MAX_LENGTH:g} mm (10 m) a design may measure"]
-    return []
+def _too_large(design) -> list[str]:
+    """Lengths of the sheet, grooves and mesh (and their angles, far below the bound when valid)
+    beyond MAX_LENGTH; infinite region bounds stand for no bound and pass."""
+    return [_short(f"{where}: {v:g} mm is beyond the {MAX_LENGTH:g} mm (10 m) a design may measure")
+            for part in ("sheet", "grooves", "mesh", "min_wall")
+            for where, v in _floats(getattr(design, part), f"design.{part}")
+            if math.isfinite(v) and abs(v) > MAX_LENGTH]
 
 
 def _short(problem):
