@@ -29,14 +29,12 @@ def load(path) -> Design:
     try:
         text = path.read_text(encoding="utf-8-sig")   # a byte-order mark (some Windows editors) is no TOML
     except FileNotFoundError:
-        import difflib
-
-        from ..examples import list_examples
+        from ..examples import closest_example, list_examples
 
         hint = ""
         if len(path.parts) == 1:   # a bare name: perhaps a misspelt example
-            close = difflib.get_close_matches(path.name.removesuffix(".toml"), list_examples(), n=1)
-            hint = (f" ({'did you mean ' + repr(close[0]) + '? ' if close else ''}the built-in examples, by bare "
+            close = closest_example(path.name)
+            hint = (f" ({'did you mean ' + repr(close) + '? ' if close else ''}the built-in examples, by bare "
                     f"name or as builtin:NAME: {', '.join(list_examples())})")
         raise DesignError(f"{path}: no such file{hint}") from None
     except (OSError, UnicodeDecodeError) as exc:

@@ -42,9 +42,15 @@ def example_path(name: str) -> Path:
     stem = name[:-5] if name.endswith(".toml") else name
     path = _HERE / f"{stem}.toml"
     if not path.is_file():
-        import difflib
-
-        hint = difflib.get_close_matches(stem, list_examples(), n=1)
-        more = f"; did you mean {hint[0]!r}?" if hint else ""
+        hint = closest_example(stem)
+        more = f"; did you mean {hint!r}?" if hint else ""
         raise GroovemorphError(f"no built-in example {name!r} (examples: {', '.join(list_examples())}){more}")
     return path
+
+
+def closest_example(name: str) -> str | None:
+    """The built-in example a misspelt ``name`` most likely means (difflib), or None."""
+    import difflib
+
+    close = difflib.get_close_matches(name.removesuffix(".toml"), list_examples(), n=1)
+    return close[0] if close else None
