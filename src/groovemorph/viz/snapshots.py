@@ -59,7 +59,6 @@ def _title(t_frame, want, label):
 def _checked(out, times, field):
     """The results folder's frames and summary, with ``times`` inside the frames' range and
     ``field`` among the frames' fields (a ResultsError naming what there is otherwise)."""
-    import json
     import os
 
     from ..analysis.results import ResultsError, open_results
@@ -75,7 +74,7 @@ def _checked(out, times, field):
     if field not in fields:
         raise ResultsError(f"snapshot field {field!r} is not in the frames: {', '.join(fields)}")
     frames = [(t, os.path.relpath(p, out)) for t, p in res.frames]   # names in the folder, as _frame joins them
-    return frames, json.loads((Path(out) / "summary.json").read_text())
+    return frames, res.summary
 
 
 def snapshot_sheet(out, times=None, path=None, zoom=None, field="polymer_fraction"):
