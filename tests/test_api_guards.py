@@ -254,6 +254,11 @@ def test_the_cli_prints_the_coarse_mesh_warning_once(tmp_path, capsys):
                  "--end", "1s"]) == 0
     err = capsys.readouterr().err
     assert err.count("0.2 mm elements at the exposed faces") == 1 and "MeshWarning" not in err
+    # the folder records the command line that made it (a `--end 1s` run is not a 1 s design);
+    # the Python API's runs record none
+    argv = ["simulate", "movie_s2_strip", "--out", str(tmp_path / "r"), "--size", "0.5mm", "--min-size", "0.2mm",
+            "--end", "1s"]
+    assert json.loads((tmp_path / "r" / "summary.json").read_text())["provenance"]["command"] == ["groovemorph", *argv]
 
 
 def test_the_summary_records_the_numerical_libraries(strip):
@@ -263,6 +268,7 @@ def test_the_summary_records_the_numerical_libraries(strip):
     prov = simulate(shorten(strip, 1.0), COARSE).summary["provenance"]
     assert (prov["numpy"], prov["scipy"]) == (numpy.__version__, scipy.__version__)
     assert "numba" in prov and "mkl" in prov and "omp_num_threads" in prov
+    assert "command" not in prov
 
 
 def test_api_functions_say_what_they_take(tmp_path):
@@ -284,6 +290,47 @@ def test_api_functions_say_what_they_take(tmp_path):
         analyze_results(tmp_path / "nope")
     with pytest.raises(GroovemorphError, match=r"exactly one of angle and height \(--angle, --height\)"):
         cone_target(10.0, 30.0)
+    with pytest.raises(GroovemorphError, match=r"shorten takes a Design, got str \(read a file"):
+        shorten("movie_s2_strip", 30.0)   # was an AttributeError
+
+
+@pytest.mark.parametrize("text", ['material = "pdms"\n', 'material = ["pdms"]\n', 'material = 3\n'])
+def test_a_material_file_whose_material_is_no_table_says_so(tmp_path, text):
+    from groovemorph.materials import load
+
+    (tmp_path / "m.toml").write_text(text)
+    with pytest.raises(MaterialError, match=r"m.toml: material: a table of parameters"):
+        load(tmp_path / "m.toml")   # was a TypeError (dict() of a string / list / int)
+
+
+def test_a_result_prints_in_one_line_pickles_and_gives_its_fields_in_memory(strip, tmp_path):
+    """Reference: the folder's own last VTU frame. The in-memory frame of Result.final_frame has
+    the same points, cells and fields (to the VTU's float64 round trip, exactly); the repr is one
+    line; a pickled Result keeps its arrays and summary bit for bit (without the problem)."""
+    import pickle
+
+    from groovemorph.analysis.results import open_results
+
+    run = simulate(shorten(strip, 4.0), COARSE, out=tmp_path / "r")
+    text = repr(run)
+    assert "\n" not in text and len(text) < 200 and text.startswith("Result('ok', 2D, ")
+    mem, disk = run.final_frame(), open_results(tmp_path / "r").frame()
+    assert mem.time == disk.time == run.times[-1]
+    np.testing.assert_array_equal(mem.points, disk.points)
+    assert mem.cells.keys() == disk.cells.keys()
+    for kind in mem.cells:
+        np.testing.assert_array_equal(mem.cells[kind], disk.cells[kind])
+    assert mem.point_data.keys() == disk.point_data.keys()
+    for name in mem.point_data:
+        np.testing.assert_array_equal(mem.point_data[name], disk.point_data[name])
+    back = pickle.loads(pickle.dumps(run))
+    np.testing.assert_array_equal(back.curvature, run.curvature)
+    assert back.summary == run.summary and back.problem is None
+    np.testing.assert_array_equal(back.final_state.x, run.final_state.x)
+    from groovemorph.analysis.results import ResultsError
+
+    with pytest.raises(ResultsError, match="open_results"):
+        back.final_frame()
 
 
 def test_the_source_revision_tells_uncommitted_changes_apart(tmp_path):

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 import trimesh
 
+import groovemorph
+
 from groovemorph.design import AnnulusSector, Design, GrooveGroup, Rectangle, Sheet
 from groovemorph.design.layout import grooves
 from groovemorph.errors import DesignError, GroovemorphError
@@ -146,12 +148,16 @@ def test_double_sided_and_too_deep():
 def test_stl_and_3mf_files(tmp_path):
     mesh = stamp_mould(S2, corner_radius=0.0)
     save_mould(mesh, tmp_path / "m.stl")
+    header = (tmp_path / "m.stl").read_bytes()[:80].decode("ascii")   # what made it (was empty)
+    assert header.startswith(f"groovemorph {groovemorph.__version__} stamp mould of {S2.name!r} (top-face grooves)")
     back = trimesh.load(tmp_path / "m.stl")
     assert back.is_watertight
     assert back.volume == pytest.approx(1741.5, rel=1e-6)        # float32 STL coordinates
     save_mould(mesh, tmp_path / "m.3mf")
     with zipfile.ZipFile(tmp_path / "m.3mf") as z:
         root = ET.fromstring(z.read("3D/3dmodel.model"))
+        about = root.find("{http://schemas.microsoft.com/3dmanufacturing/core/2015/02}metadata")
+        assert about.get("name") == "Application" and about.text.startswith(f"groovemorph {groovemorph.__version__} stamp")
         assert "3D/3dmodel.model" in z.read("_rels/.rels").decode()
     ns = {"m": "http://schemas.microsoft.com/3dmanufacturing/core/2015/02"}
     assert root.get("unit") == "millimeter"

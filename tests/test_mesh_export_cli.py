@@ -116,3 +116,5 @@ def test_the_mesh_folder_says_what_made_it(tmp_path):
     assert from_dict(rec["design"]) == load_design("movie_s2_strip")
     assert rec["options"]["size"] == 1.0 and rec["options"]["min_size"] is None and rec["options"]["dim"] == 2
     assert rec["version"] == __version__ and rec["dofs_p2p1p1"] > 0
+    assert rec["command"] == ["groovemorph", "mesh", "movie_s2_strip", "--out", str(tmp_path / "m"), "--size", "1mm",
+                              "--json"]   # the options as typed, not only as read

@@ -4,6 +4,8 @@ import json
 
 import pytest
 
+import groovemorph
+
 from groovemorph.cli import main
 from groovemorph.validation import all_cases
 from groovemorph.validation.base import Case, CaseResult
@@ -34,7 +36,8 @@ def test_render_one_row_per_claim_in_order(tmp_path):
     assert f"(groovemorph {groovemorph.__version__})" in md.splitlines()[2], "the version that made it"
     p = write_report(tmp_path, _cases(), results)
     assert p.read_text() == md
-    assert set(json.loads((tmp_path / "validation.json").read_text())) == {"a", "b"}
+    data = json.loads((tmp_path / "validation.json").read_text())
+    assert set(data) == {"a", "b", "made_by"} and data["made_by"]["version"] == groovemorph.__version__
 
 
 def test_registry_ids_unique_and_cover_issue_claims():

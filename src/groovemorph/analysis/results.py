@@ -27,19 +27,20 @@ class Frame:
     """One time of a result: reference ``points`` (N, 3) [mm] (2D: (x, z, 0)), ``cells``
     {"triangle"|"tetra": (M, k) int}, ``point_data`` {name: (N,) or (N, 3)}, time [s].
     Frames with quadratic cells (since 0.4) also hold "triangle6"|"tetra10" (corners, then
-    edge midpoints, io/frames.py), and "triangle"|"tetra" are their corners."""
+    edge midpoints, io/frames.py), and "triangle"|"tetra" are their corners. ``path``: the VTU
+    file; the results folder or None for a Result's in-memory frame (``Result.final_frame``)."""
 
     time: float
     points: np.ndarray
     cells: dict
     point_data: dict
-    path: Path
+    path: Path | None
 
     @property
     def displacement(self) -> np.ndarray:
         u = self.point_data.get("displacement")
         if u is None:
-            raise ResultsError(f"{self.path.name}: no 'displacement' point data")
+            raise ResultsError(f"{self.path.name if self.path else 'frame'}: no 'displacement' point data")
         return np.asarray(u, dtype=float).reshape(len(self.points), -1)
 
     @property
@@ -120,6 +121,15 @@ def read_pvd(path) -> list[tuple[float, Path]]:
     return out
 
 
+def with_corner_cells(cells: dict) -> dict:
+    """``cells`` with the corners of quadratic cells as linear cells too (frames since 0.4)."""
+    cells = dict(cells)
+    for quadratic, linear, k in (("triangle6", "triangle", 3), ("tetra10", "tetra", 4)):
+        if quadratic in cells and linear not in cells:
+            cells[linear] = cells[quadratic][:, :k]
+    return cells
+
+
 def load_frame(vtu_path, time: float = math.nan) -> Frame:
     """Read one VTU frame with meshio."""
     from ..io.frames import read_vtu
@@ -132,9 +142,7 @@ def load_frame(vtu_path, time: float = math.nan) -> Frame:
     cells = {}
     for block in m.cells:
         cells[block.type] = np.concatenate([cells[block.type], block.data]) if block.type in cells else block.data
-    for quadratic, linear, k in (("triangle6", "triangle", 3), ("tetra10", "tetra", 4)):
-        if quadratic in cells and linear not in cells:  # frames since 0.4: the corners as linear cells too
-            cells[linear] = cells[quadratic][:, :k]
+    cells = with_corner_cells(cells)
     pts = np.asarray(m.points, dtype=float)
     if pts.shape[1] == 2:
         pts = np.column_stack([pts, np.zeros(len(pts))])

@@ -132,6 +132,9 @@ def main(argv=None) -> int:
     _TERMINATED.clear()
     shown = warnings.showwarning
     warnings.showwarning = _one_line_warnings(shown)
+    from ..provenance import command_line
+
+    token = command_line.set(["groovemorph", *(sys.argv[1:] if argv is None else [str(a) for a in argv])])
     try:
         return int(args._run(args) or 0)
     except GroovemorphError as exc:
@@ -150,6 +153,7 @@ def main(argv=None) -> int:
         print(f"interrupted{': ' + str(exc) if str(exc) else ''}", file=sys.stderr)
         return 143 if _TERMINATED else 130
     finally:
+        command_line.reset(token)
         warnings.showwarning = shown
         for handler in previous:
             signal.signal(signal.SIGTERM, signal.SIG_DFL if handler is None else handler)

@@ -136,11 +136,11 @@ def _run_swelling(args) -> int:
 def _record_fit(args, fit) -> None:
     """What made the fitted material file, as TOML comments above its table: the data, the
     disk, the fit's misfit and the version (the file alone could not say where its D came from)."""
-    from .. import __version__
-    from ..solve.simulate import source_revision
+    from ..provenance import made_by
 
     path = Path(args.material_out)
-    head = [f"# fitted by groovemorph {__version__} (source {source_revision()}): fit swelling {args.data}",
+    by = made_by()
+    head = [f"# fitted by groovemorph {by['version']} (source {by['source']}): fit swelling {args.data}",
             f"#   --material {args.material} --thickness {args.thickness:g} mm --radius {args.radius:g} mm"
             + (" --fit-td" if args.fit_td else ""),
             f"#   rms misfit {fit.rms:.3e} over {fit.evaluations} disk simulations"]

@@ -12,7 +12,7 @@ HELP = "mesh a design (2D section or 3D solid), write mesh.vtu and design.png"
 DESCRIPTION = ("Mesh a design: --dim 2 is the plane-strain section of a strip with grooves across it "
                "(beta = 90 deg), graded toward every exposed face; --dim 3 the grooved solid, refined "
                "in and around the grooves (default: 2 when the design has a section, else 3). Writes "
-               "DIR/mesh.vtu, DIR/design.png and DIR/mesh.json (the counts, the design, the options and the version) "
+               "DIR/mesh.vtu, DIR/design.png and DIR/mesh.json (the counts, the design, the options, the version, the source revision and the command line) "
                "and prints element, vertex and DOF counts "
                "(P2 displacement + two P1 fields). Sizes need units, e.g. 0.25mm.")
 
@@ -101,10 +101,8 @@ def run(args) -> int:
 def _record(path, info, design, **options) -> None:
     """mesh.json: the printed summary with what made the mesh -- the design, the options (None:
     the mesher's default) and the version -- so the folder says how to make it again."""
-    from .. import __version__
     from ..design.io import to_dict
-    from ..solve.simulate import source_revision
+    from ..provenance import made_by
 
-    record = {**info, "design": to_dict(design), "options": options, "version": __version__,
-              "source": source_revision()}
+    record = {**info, "design": to_dict(design), "options": options, **made_by()}
     path.write_text(json.dumps(record, indent=2, default=str) + "\n")

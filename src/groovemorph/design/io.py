@@ -42,14 +42,6 @@ def load(path) -> Design:
     return loads(text, base_dir=path.parent, default_name=path.stem, source=str(path))
 
 
-def expect_design(obj, what: str) -> None:
-    """A GroovemorphError when ``obj`` is no Design: a file or example name handed to a function
-    of the Python API, which takes designs (``what`` names the function)."""
-    if not isinstance(obj, Design):
-        hint = " (read a file or an example with groovemorph.load_design)" if isinstance(obj, (str, Path)) else ""
-        raise GroovemorphError(f"{what} takes a Design, got {type(obj).__name__}{hint}")
-
-
 def load_design(name) -> Design:
     """Read and validate a design file, or a built-in example by its bare name ("pasta_strip":
     ``groovemorph.examples.list_examples()``); a file of that name in the working folder wins."""

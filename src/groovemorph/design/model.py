@@ -194,6 +194,18 @@ class Design:
     min_wall: float = 0.1
 
 
+def expect_design(obj, what: str) -> None:
+    """A GroovemorphError when ``obj`` is no Design: a file or example name handed to a function
+    of the Python API, which takes designs (``what`` names the function)."""
+    if not isinstance(obj, Design):
+        from pathlib import Path
+
+        from ..errors import GroovemorphError
+
+        hint = " (read a file or an example with groovemorph.load_design)" if isinstance(obj, (str, Path)) else ""
+        raise GroovemorphError(f"{what} takes a Design, got {type(obj).__name__}{hint}")
+
+
 def shorten(design: Design, end: float) -> Design:
     """The design with its protocol cut at ``end`` seconds (later stages dropped; an ``end`` at or
     past the protocol's end keeps it whole). ValueError unless ``end`` is a positive number."""
@@ -201,6 +213,7 @@ def shorten(design: Design, end: float) -> Design:
     import math
     import numbers
 
+    expect_design(design, "shorten")
     if isinstance(end, bool) or not isinstance(end, numbers.Real) or not math.isfinite(end) or end <= 0:
         raise ValueError(f"shorten: end = {end!r} must be a positive time in s")
 

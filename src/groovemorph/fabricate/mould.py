@@ -257,7 +257,7 @@ def stamp_mould(design, plate_thickness: float = 3.0, margin: float = 2.0, stopp
     sheet-thickness high (see module docstring). Arcs of curved outlines are polygons within
     ``tol`` [mm]. Returns a watertight trimesh [mm].
     """
-    from ..design.io import expect_design
+    from ..design.model import expect_design
     from ..design.shapes import outline_polygon
 
     expect_design(design, "stamp_mould")
@@ -276,7 +276,7 @@ def stamp_mould(design, plate_thickness: float = 3.0, margin: float = 2.0, stopp
                 + _box(X0, Y1 - stopper_width, -embed, X1, Y1, h))
     r = _radius(design, corner_radius)
     solid = plate + stoppers + _ridges(design, side, tol, plate_thickness, r)
-    return _finish(solid, side, "stamp", {"plate_thickness": plate_thickness, "margin": margin,
+    return _finish(solid, side, "stamp", {"design": design.name, "plate_thickness": plate_thickness, "margin": margin,
                                           "stopper_width": stopper_width, "stopper_height": h, "corner_radius": r})
 
 
@@ -286,7 +286,7 @@ def cast_mould(design, wall: float = 3.0, floor: float | None = None, tol: float
     ``floor`` [mm] thick (default ``wall``), a cavity of the outline as deep as the sheet is
     thick, ridges on the cavity floor with their tip corners rounded as :func:`stamp_mould`'s
     (see module docstring for the orientation)."""
-    from ..design.io import expect_design
+    from ..design.model import expect_design
     from ..design.shapes import outline_polygon
 
     expect_design(design, "cast_mould")
@@ -305,7 +305,7 @@ def cast_mould(design, wall: float = 3.0, floor: float | None = None, tol: float
     block = _box(x0 - wall, y0 - wall, -floor, x1 + wall, y1 + wall, h)
     r = _radius(design, corner_radius)
     solid = block - _prism(poly, 0.0, h + 1.0) + _ridges(design, side, tol, floor, r)
-    return _finish(solid, side, "cast", {"wall": wall, "floor": floor, "cavity_depth": h, "corner_radius": r})
+    return _finish(solid, side, "cast", {"design": design.name, "wall": wall, "floor": floor, "cavity_depth": h, "corner_radius": r})
 
 
 # --- analytic volumes (for checks and for the material estimate) --------------------------
@@ -369,21 +369,37 @@ def save_mould(mesh, path) -> None:
         os.makedirs(parent, exist_ok=True)
     except OSError as exc:
         raise GroovemorphError(f"{path}: cannot create the folder {parent} ({exc.strerror})") from None
-    if ext == ".stl":
-        mesh.export(path, file_type="stl")
+    about = _about(mesh)
+    if ext == ".stl":   # binary STL: its 80-byte header says what made it (never "solid": ASCII's mark)
+        data = bytearray(mesh.export(file_type="stl"))
+        data[:80] = about.encode("ascii", "replace")[:80].ljust(80, b" ")
+        with open(path, "wb") as fh:
+            fh.write(data)
     elif ext == ".3mf":
-        _write_3mf(mesh, path)
+        _write_3mf(mesh, path, about)
 
 
-def _write_3mf(mesh, path) -> None:
-    """Minimal 3MF core package: one object, one build item, millimetres."""
+def _about(mesh) -> str:
+    """What made a mould file, one line: the version and source, the kind, face and design."""
+    from ..provenance import made_by
+
+    by, m = made_by(), mesh.metadata
+    what = f"{m.get('kind', '')} mould of {m.get('design', '?')!r} ({m.get('side', '?')}-face grooves)".strip()
+    return f"groovemorph {by['version']} {what} source {by['source']}"
+
+
+def _write_3mf(mesh, path, about: str = "") -> None:
+    """Minimal 3MF core package: one object, one build item, millimetres; ``about`` as its
+    Application metadata."""
     import zipfile
+    from xml.sax.saxutils import escape
 
     verts = "".join(f'<vertex x="{x:.9g}" y="{y:.9g}" z="{z:.9g}"/>' for x, y, z in mesh.vertices)
     tris = "".join(f'<triangle v1="{a}" v2="{b}" v3="{c}"/>' for a, b, c in mesh.faces)
     model = ('<?xml version="1.0" encoding="UTF-8"?>\n'
              '<model unit="millimeter" xml:lang="en-US" '
              'xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02">'
+             f'<metadata name="Application">{escape(about)}</metadata>'
              '<resources><object id="1" type="model"><mesh>'
              f'<vertices>{verts}</vertices><triangles>{tris}</triangles>'
              '</mesh></object></resources><build><item objectid="1"/></build></model>')

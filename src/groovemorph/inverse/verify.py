@@ -191,10 +191,9 @@ def within(comparison: dict, names, tolerance=TOLERANCE) -> bool:
 
 
 def write_report(path, report: dict) -> None:
-    """The report as JSON, with the version and source that made it (``made_by``)."""
-    from .. import __version__
+    """The report as JSON, with the version, source and command line that made it (``made_by``)."""
     from ..analysis.report import json_safe
-    from ..solve.simulate import source_revision
+    from ..provenance import made_by
 
-    report = {**report, "made_by": {"version": __version__, "source": source_revision()}}
+    report = {**report, "made_by": made_by()}
     Path(path).write_text(json.dumps(json_safe(report), indent=2), encoding="utf-8")

@@ -55,25 +55,33 @@ def point_fields(problem, x, midpoints=None) -> dict:
     return fields
 
 
+def frame_geometry(problem, midpoints=None):
+    """(points (N, 3) [mm], meshio cell blocks, midpoints or None) of a frame of ``problem``:
+    the vertices then the edge midpoints with quadratic cells on simplex meshes, else the
+    vertices with linear cells."""
+    from ..solve.nodes import CELL_TYPES, EdgeMidpoints
+
+    mid = midpoints if midpoints is not None else EdgeMidpoints(problem)
+    mid = mid if mid.cells is not None else None   # quadratic cells: simplex meshes
+    pts = problem.vertex_points()
+    if mid is not None:
+        pts = np.vstack([pts, mid.points])
+        cells = [(CELL_TYPES[problem.dim][1], mid.cells)]
+    else:
+        cells = mesh_cells(problem.mesh)
+    points = np.zeros((len(pts), 3))
+    points[:, :pts.shape[1]] = pts
+    return points, cells, mid
+
+
 class FrameWriter:
     """Write a VTU frame whenever the time has advanced by ``every`` s (and the first/last)."""
 
     def __init__(self, out_dir, problem, every: float, start_index: int = 0, frames=None, midpoints=None):
-        from ..solve.nodes import CELL_TYPES, EdgeMidpoints
-
         self.out = Path(out_dir)
         self.problem = problem
         self.every = every
-        mid = midpoints if midpoints is not None else EdgeMidpoints(problem)
-        self.midpoints = mid if mid.cells is not None else None   # quadratic cells: simplex meshes
-        pts = problem.vertex_points()
-        if self.midpoints is not None:
-            pts = np.vstack([pts, mid.points])
-            self.cells = [(CELL_TYPES[problem.dim][1], mid.cells)]
-        else:
-            self.cells = mesh_cells(problem.mesh)
-        self.points = np.zeros((len(pts), 3))
-        self.points[:, :pts.shape[1]] = pts
+        self.points, self.cells, self.midpoints = frame_geometry(problem, midpoints)
         self.frames = list(frames or [])  # (time, filename)
         self.next_time = (self.frames[-1][0] + every) if self.frames else 0.0
 

@@ -90,6 +90,9 @@ def from_dict(table: dict, where: str = "material") -> Material:
     """Build a material from a TOML table: ``name`` (a preset, or a new name) plus any fields
     given with units, which override the preset's. A new name needs every field."""
     problems = []
+    if not isinstance(table, dict):   # `material = "pdms"` in a material file, or a list
+        raise MaterialError(f"{where}: a table of parameters ([material] with name = ... and values with "
+                            f"units), got {type(table).__name__} {table!r:.60}")
     table = dict(table)
     name = table.pop("name", None)
     if name is None:

@@ -8,8 +8,6 @@ the results folder is complete up to the failure and summary.json says where and
 from __future__ import annotations
 
 import math
-import os
-import platform
 import sys
 import time
 import warnings
@@ -19,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
+from ..provenance import provenance, source_revision
 from ..design.model import Design
 from ..errors import ConvergenceError, DesignError, GroovemorphError, MeshWarning, ResumeMismatch
 from ..physics.protocol import boundary_potential
@@ -52,6 +51,30 @@ class Result:
     @property
     def ok(self) -> bool:
         return self.summary["status"] == "ok"
+
+    def __repr__(self) -> str:   # one line, not every array and the whole summary
+        s = self.summary
+        peak = float(np.max(np.abs(self.curvature))) if len(self.curvature) else math.nan
+        return (f"Result({s.get('status')!r}, {s.get('dim')}D, {s.get('dofs')} dofs, {len(self.times)} steps to "
+                f"t = {s.get('reached_time_s', math.nan):g} s, peak |kappa| {peak:.4g} /mm, out={self.out!r})")
+
+    def __getstate__(self):   # picklable (a Dask worker's return, a notebook's cache): without the problem,
+        return {**self.__dict__, "problem": None}   # which holds NGSolve objects and closures
+
+    def final_frame(self):
+        """The last state's fields as an in-memory :class:`groovemorph.analysis.results.Frame`
+        (reference points [mm], quadratic cells, displacement, chemical_potential,
+        polymer_fraction, swelling_ratio: io/frames.py), no results folder needed. Needs the
+        run's problem (a Result read back from a pickle has none)."""
+        from ..analysis.results import Frame, ResultsError, with_corner_cells
+        from ..io.frames import frame_geometry, point_fields
+
+        if self.problem is None or self.final_state is None:
+            raise ResultsError("this Result carries no problem or state (unpickled, or no step taken): "
+                               "open its results folder with groovemorph.open_results")
+        points, cells, midpoints = frame_geometry(self.problem)
+        return Frame(float(self.final_state.t), points, with_corner_cells(dict(cells)),
+                     point_fields(self.problem, self.final_state.x, midpoints), self.out)
 
 
 def grooved_side(design: Design) -> int:
@@ -112,14 +135,13 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     folder that stops taking files (a full disk) ends the run as failed, with the history,
     summary and a checkpoint at the last step written if they still fit (``resume`` continues
     from there); if not even those can be written, a GroovemorphError carrying ``result``."""
+    from ..design.model import expect_design
     from ..design.validate import validate
     from ..io import checkpoint as ckpt
     from ..io.frames import FrameWriter
     from ..io.results import CurvatureLog, write_design, write_summary
 
-    if not isinstance(design, Design):
-        hint = " (read a file with groovemorph.load_design)" if isinstance(design, (str, Path)) else ""
-        raise GroovemorphError(f"simulate takes a Design, got {type(design).__name__}{hint}")
+    expect_design(design, "simulate")
     bad = settings_problems(settings)
     if bad:
         raise GroovemorphError("; ".join(bad))
@@ -260,9 +282,7 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
                    "compile_used": problem.compile, "precision_used": problem.precision,
                    "assembly_used": problem.assembly},
         "version": __version__,
-        "provenance": {"python": platform.python_version(), "ngsolve": _ngsolve_version(), **library_versions(),
-                       "omp_num_threads": os.environ.get("OMP_NUM_THREADS"), "machine": platform.machine(),
-                       "node": platform.node(), "source": source_revision()},
+        "provenance": provenance(),
     }
     saved = True
     if out is not None:
@@ -368,53 +388,3 @@ def _material_dict(material):
 
     return to_dict(material)
 
-
-def source_revision() -> str | None:
-    """``git describe --always --dirty`` of the checkout the package runs from (a "-dirty" suffix:
-    uncommitted changes, so the version alone does not name the code), or None when it is not a
-    git checkout (an installed wheel) or git is missing."""
-    import subprocess
-
-    global _REVISION
-    if _REVISION is False:
-        _REVISION = None
-        package = Path(__file__).resolve().parent.parent
-        try:
-            def git(*args):
-                done = subprocess.run(["git", "-C", str(package), *args], capture_output=True, text=True, timeout=10)
-                return done.stdout.strip() if done.returncode == 0 else ""
-
-            top = git("rev-parse", "--show-toplevel")
-            # the checkout must be groovemorph's own (src layout), not a project the package sits in
-            if top and (Path(top) / "src" / "groovemorph").resolve() == package:
-                _REVISION = git("describe", "--always", "--dirty") or None
-                if _REVISION and _REVISION.endswith("-dirty"):   # which uncommitted changes: a hash of the diff
-                    import hashlib
-
-                    diff = git("diff", "HEAD", "--no-ext-diff", "--", ":/src")   # (from the top: git -C is the package)
-                    _REVISION += "+" + hashlib.sha256(diff.encode()).hexdigest()[:10]
-        except (OSError, subprocess.SubprocessError):
-            pass
-    return _REVISION
-
-
-_REVISION = False   # not looked up yet (once per process)
-
-
-def library_versions() -> dict:
-    """Versions of the numerical libraries whose round-off a run carries (None: not installed)."""
-    from importlib.metadata import PackageNotFoundError, version
-
-    out = {}
-    for name in ("numpy", "scipy", "numba", "mkl"):
-        try:
-            out[name] = version(name)
-        except PackageNotFoundError:
-            out[name] = None
-    return out
-
-
-def _ngsolve_version():
-    import ngsolve
-
-    return ngsolve.__version__

@@ -75,14 +75,16 @@ def render(cases, results: dict, *, title="Validation against Tao et al., Sci. A
 
 
 def write_report(out, cases, results: dict, **kw) -> Path:
-    """Write OUT/validation.md and OUT/validation.json (the rows as data); returns the .md path."""
+    """Write OUT/validation.md and OUT/validation.json (the rows as data, by case id, and
+    ``made_by``: the version, source and command line); returns the .md path."""
     import json
 
     from ..analysis.report import json_safe
+    from ..provenance import made_by
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     md = out / "validation.md"
     md.write_text(render(cases, results, **kw))
-    (out / "validation.json").write_text(json.dumps(json_safe(results), indent=1))
+    (out / "validation.json").write_text(json.dumps(json_safe({**results, "made_by": made_by()}), indent=1))
     return md
