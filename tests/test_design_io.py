@@ -274,13 +274,21 @@ def test_svg_with_a_hole_or_an_unreadable_attribute_is_refused(tmp_path):
             '<path d="M0,0 H20 V20 H0 Z M5,5 H15 V15 H5 Z"/></svg>')
     with pytest.raises(DesignError, match=r"1 closed shape\(s\) inside the outline"):
         file_design(tmp_path, ring)
-    for bad in ('width="10mm" viewBox="0 0 0 10"', 'viewBox="a b c d"'):
+    for bad in ('width="10mm" viewBox="0 0 0 10"', 'viewBox="a b c d"', 'width="1.2.3mm" viewBox="0 0 10 4"'):
         svg = f'<svg xmlns="http://www.w3.org/2000/svg" {bad}><rect width="10" height="4"/></svg>'
         with pytest.raises(DesignError, match="cannot read the drawing"):
             file_design(tmp_path, svg, name="bad.svg")
     with pytest.raises(DesignError, match="cannot read the drawing"):
         file_design(tmp_path, '<svg xmlns="http://www.w3.org/2000/svg"><g transform="translate()">'
                     '<rect width="10" height="4"/></g></svg>', name="t.svg")
+    for bad in ('width="10em"', 'height="4ex"', 'width="10 mmm"'):   # read as 1 mm per user unit before 0.8.5
+        svg = f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 4" {bad}><rect width="10" height="4"/></svg>'
+        with pytest.raises(DesignError, match=r"a unit groovemorph does not read as a length"):
+            file_design(tmp_path, svg, name="u.svg")
+    pct = file_design(tmp_path, '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 20 8" width="100%">'
+                      '<rect width="20" height="8"/></svg>', name="p.svg")   # no physical size: user units as mm
+    xs, ys = zip(*pct.sheet.outline.points)
+    assert (max(xs) - min(xs), max(ys) - min(ys)) == pytest.approx((20.0, 8.0), abs=1e-12)
 
 
 def test_dxf_with_an_unknown_drawing_unit_is_refused(tmp_path):

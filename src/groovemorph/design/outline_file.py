@@ -6,7 +6,8 @@ The largest closed shape in the file is the outline. Curves are flattened to poi
 SVG: ``path`` (all commands: M L H V Z C S Q T A, absolute and relative), ``polygon``,
 ``polyline``, ``rect``, ``circle``, ``ellipse``, with ``transform`` attributes. Units: if
 the root has a ``viewBox`` and a ``width`` with a unit (mm, cm, in, pt, pc, px), one user
-unit is ``width / viewBox width``; otherwise one user unit is 1 mm. The y axis is flipped
+unit is ``width / viewBox width``; otherwise (no unit, or a percentage) one user unit is
+1 mm, and another unit (em, ex) is refused. The y axis is flipped
 (SVG y points down) so that the bottom-left corner of the viewBox (or of the page) is the
 origin and the drawing appears as seen in the editor.
 
@@ -122,9 +123,13 @@ def _clean(ring):
 
 
 def _length_mm(text):
-    m = re.fullmatch(r"\s*([-+0-9.eE]+)\s*([a-zA-Z%]*)\s*", text or "")
-    if not m:
+    """(number, unit or None) of an SVG length; (None, None) without one; ValueError when
+    the text is no length ("1.2.3mm")."""
+    if text is None or not text.strip():
         return None, None
+    m = re.fullmatch(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Z%]*)\s*", text)   # "10em": 10 em
+    if not m:
+        raise ValueError(f"length {text!r}")
     return float(m.group(1)), (m.group(2).lower() or None)
 
 
@@ -175,6 +180,11 @@ def _svg_rings(path):
     vb = [float(v) for v in re.split(r"[\s,]+", root.get("viewBox", "").strip()) if v]
     w, wu = _length_mm(root.get("width"))
     h, hu = _length_mm(root.get("height"))
+    for name, unit in (("width", wu), ("height", hu)):   # em, ex, a typo: no length to scale by
+        if unit not in _MM and unit not in (None, "%"):
+            raise OutlineFileError(f"{path}: the drawing's {name}={root.get(name)!r} is in {unit!r}, a unit "
+                                   f"groovemorph does not read as a length ({', '.join(_MM)}; none or % for "
+                                   "1 mm per user unit)")
     if len(vb) == 4 and w and wu in _MM:
         k = w * _MM[wu] / vb[2]
     if len(vb) == 4:
