@@ -104,6 +104,22 @@ def test_radial_groove_on_annulus_closed_form():
                                                rel=1e-12)
 
 
+def test_radial_grooves_from_a_far_centre_integrate_cleanly():
+    # reference: the groove's footprint polygon (arcs within 1e-6 mm: ~1e-7 of its area) times its depth (vertical
+    # walls). A centre 3 km away makes nearly parallel grooves; the chord integral hit round-off
+    # at its tight tolerance and scipy warned (IntegrationWarning) though its estimate was 1e-13
+    import dataclasses
+    import warnings
+
+    base = load(example_path("cone_sector"))
+    d = dataclasses.replace(base, grooves=(dataclasses.replace(base.grooves[0], center=(0.0, -3000.0)),))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        gs = grooves(d)
+        for g in gs[:3] + gs[-2:]:
+            assert groove_volume(d, g) == pytest.approx(g.depth * footprint(d, g, tol=1e-6).area, rel=1e-6)   # the arcs as chords
+
+
 def test_cone_sector_layout_fig4():
     d = load(example_path("cone_sector"))
     (lay,) = layout(d)

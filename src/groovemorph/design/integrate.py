@@ -7,7 +7,11 @@ groove (vertical clipping walls, so the chord does not depend on z).
 """
 from __future__ import annotations
 
-from scipy.integrate import quad
+import warnings
+
+from scipy.integrate import IntegrationWarning, quad
+
+from ..errors import GroovemorphError
 
 from .shapes import chord_intervals, clipped_outline
 
@@ -58,7 +62,12 @@ def chord_integral(outline, region, origin, direction, s_range, weight=None, t_r
     for a, b in zip(cuts[:-1], cuts[1:]):
         if b - a <= 1e-15 * scale:
             continue
-        val, _err = quad(f, a, b, limit=200, epsabs=1e-15 * scale * scale, epsrel=1e-13)
+        with warnings.catch_warnings():   # round-off at the tight tolerance (a radial centre far away):
+            warnings.simplefilter("ignore", IntegrationWarning)   # judged by the error estimate below
+            val, err = quad(f, a, b, limit=200, epsabs=1e-15 * scale * scale, epsrel=1e-13)
+        if not err <= 1e-9 * abs(val) + 1e-12 * scale * scale:
+            raise GroovemorphError(f"an area or groove volume of the outline did not converge (integral {val:.6g} "
+                                   f"+- {err:.2g} mm^2 over offsets {a:.6g} to {b:.6g} mm); please report the design")
         total += val
     return total
 
