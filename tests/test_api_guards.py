@@ -309,12 +309,14 @@ def test_a_result_prints_in_one_line_pickles_and_gives_its_fields_in_memory(stri
     line; a pickled Result keeps its arrays and summary bit for bit (without the problem)."""
     import pickle
 
-    from groovemorph.analysis.results import open_results
+    import groovemorph as gm
 
     run = simulate(shorten(strip, 4.0), COARSE, out=tmp_path / "r")
     text = repr(run)
     assert "\n" not in text and len(text) < 200 and text.startswith("Result('ok', 2D, ")
-    mem, disk = run.final_frame(), open_results(tmp_path / "r").frame()
+    s = run.summary   # the steps taken (not the rows: t = 0 is one) and summary.json's signed extremes
+    assert f" {s['steps']} steps " in text and f"{s['min_curvature_per_mm']:.4g} to {s['peak_curvature_per_mm']:.4g} /mm" in text
+    mem, disk = run.final_frame(), gm.open_results(tmp_path / "r").frame()
     assert mem.time == disk.time == run.times[-1]
     np.testing.assert_array_equal(mem.points, disk.points)
     assert mem.cells.keys() == disk.cells.keys()

@@ -170,6 +170,41 @@ def test_cone_correction_step(monkeypatch, tmp_path):
     assert design.grooves[0].angular_period == pytest.approx(0.7 * A / math.tan(target.cone_angle), rel=1e-9)
 
 
+def test_a_height_target_is_judged_and_corrected_by_the_heights(monkeypatch, tmp_path):
+    """Reference: a stand-in whose cone fit always hits the angle while the Eq. 6 heights are
+    those of tan(alpha) = 0.7 A / Delta theta (docs/inverse/cone25: fit +1.3 %, heights +45 %
+    and +74 %, judged "within 10 %" by the fit alone). A --height target is judged by the
+    heights and corrected through the angle they make, so one step hits them to 1e-8; an
+    --angle target met by the fit gets a note that the heights disagree."""
+    law = fake_law(spec("pdms", 1.5), widths=(1.0,), gaps=(1.5, 3.0, 6.5), depths=(0.75,))
+    A = law.a_table(1.0, 0.75).at(300.0)
+    span = 24.0
+
+    def fake_for(target):
+        def fake(design, settings, out):
+            h = span * math.sin(math.atan(0.7 * A / design.grooves[0].angular_period))
+            return {"cone_angle_fit_deg": math.degrees(target.cone_angle), "height_centre_mm": h,
+                    "height_edge_mm": h}, RUN
+        return fake
+
+    by_height = cone_target(12.0, 36.0, height=24.0 * math.sin(math.radians(15.0)))
+    assert by_height.given == "height" and by_height.to_dict()["given"] == "height"
+    monkeypatch.setattr(loop, "measure_cone", fake_for(by_height))
+    _, rep = loop.cone_loop(law, by_height, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+                            results_dir=tmp_path / "h", correct=True)
+    first = rep["iterations"][0]["comparison"]
+    assert first["cone_angle"]["rel_error"] == pytest.approx(0.0, abs=1e-12) and abs(first["height_centre"]["rel_error"]) > 0.1
+    assert len(rep["iterations"]) == 2 and rep["within_tolerance"]   # not stopped at run 0 by the fit
+    assert rep["final"]["height_centre"]["rel_error"] == pytest.approx(0.0, abs=1e-8)
+
+    by_angle = cone_target(12.0, 36.0, angle=math.radians(15.0))
+    monkeypatch.setattr(loop, "measure_cone", fake_for(by_angle))
+    _, rep = loop.cone_loop(law, by_angle, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+                            results_dir=tmp_path / "a", correct=True)
+    assert len(rep["iterations"]) == 1 and rep["within_tolerance"]
+    assert "no clean frustum" in rep["note"] and "height_centre" in rep["note"] and "cone_angle" not in rep["note"]
+
+
 @pytest.mark.parametrize("achieved_deg,note", [(89.96, "is no cone"), (80.0, "correction step out of reach")])
 def test_cone_correction_that_cannot_be_made_keeps_the_first_run(monkeypatch, tmp_path, achieved_deg, note):
     """A verified sector that curled into a cylinder (fit alpha -> 90 deg, as the coarse 3D run

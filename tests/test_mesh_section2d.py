@@ -199,8 +199,13 @@ def test_rounded_corner_settings_are_refused_in_3d(key, mesh):
 
     from groovemorph.solve.simulate import SolverSettings, build_mesh
 
+    from groovemorph.mesh import mesh_3d
+
+    design = dataclasses.replace(movie_s2(), mesh=mesh)
     with pytest.raises(DesignError, match=f"mesh.{key}: rounded groove corners are built in 2D sections only"):
-        build_mesh(dataclasses.replace(movie_s2(), mesh=mesh), SolverSettings(dim=3))
+        build_mesh(design, SolverSettings(dim=3))
+    with pytest.raises(DesignError, match=f"mesh.{key}: rounded groove corners are built in 2D sections only"):
+        mesh_3d(design)   # `groovemorph mesh --dim 3` meshed it with sharp corners without a word
 
 
 def test_rounded_corner_centres_and_the_fold_hint():

@@ -165,3 +165,13 @@ def test_every_problem_of_a_sweep_file_is_listed_at_once():
     for key in ("sweep.colour", "grooves.0.width.nmu", "grooves.0.gap", "[sample] n", "[map] measure"):
         assert any(key in p for p in probs), (key, probs)
     assert str(info.value).startswith("5 problems:\n  - ")
+    # two misspelt design keys and a bad [run] value: three lines (the keys came one at a time,
+    # and not at all beside a [run] problem)
+    data = {"base": "builtin:pasta_strip", "vary": {"grooves.0.widht": ["1 mm"], "sheet.thicknes": ["2 mm"]},
+            "run": {"dim": 4}}
+    with pytest.raises(SweepError) as info:
+        sweep_from_dict(data)
+    probs = info.value.problems
+    assert len(probs) == 3, probs
+    for key in ("[vary] grooves.0.widht: not a key", "[vary] sheet.thicknes: not a key", "dim"):
+        assert any(key in p for p in probs), (key, probs)

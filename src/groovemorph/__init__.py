@@ -5,7 +5,7 @@ analyse (curvature, helix, cone, fields) -> design back (inverse, mould, packagi
 """
 __version__ = "0.8.5"
 
-__all__ = ["__version__", "load_design", "simulate", "SolverSettings", "Result"]
+__all__ = ["__version__", "load_design", "simulate", "SolverSettings", "Result", "open_results"]
 
 
 def __getattr__(name):
@@ -18,4 +18,8 @@ def __getattr__(name):
         from .design.io import load_design
 
         return load_design
+    if name == "open_results":   # a results folder, read without the solver
+        from .analysis.results import open_results
+
+        return open_results
     raise AttributeError(f"module 'groovemorph' has no attribute {name!r}")

@@ -118,15 +118,18 @@ def free_cores(cap: int = 4) -> int:
     return max(1, min(cap, available_cores()))
 
 
-def add_threads_option(p, default: int = 1, scope: str = "a single run may use every free core") -> None:
-    """--threads: NGSolve task-manager threads (results agree to round-off)."""
-    p.add_argument("--threads", type=threads_arg, default=default,
+def add_threads_option(p, default: int | None = 1, scope: str = "a single run may use every free core") -> None:
+    """--threads: NGSolve task-manager threads (results agree to round-off); ``default`` None:
+    the free cores, at most 4 (:func:`free_cores`; the help says the rule, not this machine's count)."""
+    said = "the free cores, at most 4" if default is None else default
+    p.add_argument("--threads", type=threads_arg, default=free_cores() if default is None else default,
                    help=f"threads of NGSolve's task manager: its assembly (--assembly ngsolve) and the "
-                        f"factorizations (default {default}; {scope}; at most the cores available)")
+                        f"factorizations (default {said}; {scope}; at most the cores available)")
 
 
-def add_run_options(p, default_threads: int = 1) -> None:
-    """--threads and --linear-solver of the commands that run one simulation."""
+def add_run_options(p, default_threads: int | None = 1) -> None:
+    """--threads and --linear-solver of the commands that run one simulation (``default_threads``
+    as :func:`add_threads_option`'s)."""
     add_threads_option(p, default_threads)
     p.add_argument("--linear-solver", choices=("auto", "umfpack", "pardiso"), default="auto",
                    help="sparse direct solver (default auto: MKL Pardiso when installed, else UMFPACK)")

@@ -16,7 +16,8 @@ NAME = "demo"
 HELP = "run the built-in example (Movie S2 PDMS strip, 2D, swell then deswell)"
 DEMO_SIZE, DEMO_MIN_SIZE = 0.5, 1 / 64  # mm: bulk, first layer (the dried skin needs <= 1/64)
 #: groove-bottom corner radius of the demo [mm]: with 0.1 mm (the simulate default) the coarse
-#: demo mesh stalls at 575 s on a near-singular Jacobian; with 0.2 mm it runs through
+#: demo mesh stalled at 575 s before 0.8.2 and since runs through with 41 rejected steps
+#: (docs/status.md); with 0.2 mm it rejects few
 DEMO_CORNER_RADIUS = 0.2
 DEMO_STAGES = (("swell", 300.0), ("deswell", 300.0))  # s
 #: time scheme, time-step and Newton tolerances: backward Euler at 6x its default tolerances
@@ -29,10 +30,10 @@ DEMO_SCHEME, DEMO_U_TOL, DEMO_JS_TOL, DEMO_NEWTON_TOL = "euler", 2.4e-2, 6e-2, 1
 
 
 def add_args(p):
-    from ._common import add_run_options, free_cores
+    from ._common import add_run_options
 
     p.add_argument("--out", default="groovemorph-demo", help="results folder (default ./groovemorph-demo)")
-    add_run_options(p, default_threads=free_cores())
+    add_run_options(p, default_threads=None)
     p.add_argument("--quiet", action="store_true")
     p.add_argument("--json", action="store_true")
 

@@ -75,9 +75,9 @@ def _add_common(p, design=True):
     p.add_argument("--verify-size", help="verification mesh bulk size (2D default: --law-size; 3D default 1 mm)")
     p.add_argument("--verify-groove-size", help="3D verification mesh size in and around the grooves "
                                                 "(default 0.375 mm, as the validation's 3D runs)")
-    from ._common import add_run_options, free_cores
+    from ._common import add_run_options
 
-    add_run_options(p, default_threads=free_cores())  # of the verification runs
+    add_run_options(p, default_threads=None)  # of the verification runs
 
 
 def _lengths(text, flag):

@@ -13,7 +13,7 @@ DESCRIPTION = (
 
 
 def add_args(p):
-    from ._common import add_threads_option, free_cores
+    from ._common import add_threads_option
 
     p.add_argument("--quick", action="store_true", help="reduced sizes: coarse 2D meshes, 2 values per sweep, no 3D")
     p.add_argument("--out", default="validation_out", help="output folder (default ./validation_out)")
@@ -24,7 +24,7 @@ def add_args(p):
                    help="rewrite DIR/validation.md from the stored rows (DIR/cache/cases.json), run nothing")
     p.add_argument("--keep-raw", action="store_true", help="keep the raw results folders in DIR/cache/raw")
     p.add_argument("--json", action="store_true", help="print the rows of this run as JSON")
-    add_threads_option(p, free_cores(), "per simulation: the free cores; results agree to round-off "
+    add_threads_option(p, None, "per simulation; results agree to round-off "
                                          "whatever the count, so cached runs are reused")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 

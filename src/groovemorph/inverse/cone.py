@@ -30,6 +30,9 @@ class ConeTarget:
     inner_radius: float
     outer_radius: float
     sector_angle: float
+    #: what the user asked for, and what a verification judges: "angle" (the cone fit's alpha)
+    #: or "height" (the frustum's Eq. 6 heights at the centre line and at the edges)
+    given: str = "angle"
 
     @property
     def height(self) -> float:
@@ -39,7 +42,7 @@ class ConeTarget:
     def to_dict(self) -> dict:
         return {"cone_angle_deg": math.degrees(self.cone_angle), "inner_radius_mm": self.inner_radius,
                 "outer_radius_mm": self.outer_radius, "sector_angle_deg": math.degrees(self.sector_angle),
-                "height_mm": self.height}
+                "height_mm": self.height, "given": self.given}
 
 
 def cone_target(inner_radius: float, outer_radius: float, angle: float | None = None, height: float | None = None,
@@ -61,7 +64,7 @@ def cone_target(inner_radius: float, outer_radius: float, angle: float | None = 
     if not (math.isfinite(angle) and 0 < angle < 0.5 * math.pi):
         raise GroovemorphError(f"cone target: cone angle {math.degrees(angle):.6g} deg must lie in (0, 90) deg")
     check_wrap(sector_angle, angle, "cone target")
-    return ConeTarget(angle, inner_radius, outer_radius, sector_angle)
+    return ConeTarget(angle, inner_radius, outer_radius, sector_angle, "angle" if height is None else "height")
 
 
 def cone_design(target: ConeTarget, law: StripLaw, width: float, depth: float, angle_period: float, time: float,

@@ -263,6 +263,8 @@ def cone_loop(law: StripLaw, target: ConeTarget, time: float | None, limits: Fab
     tan_target = math.tan(target.cone_angle)
     pairs = [("cone_angle", "cone_angle_deg", "cone_angle_fit_deg"), ("height_centre", "height_mm", "height_centre_mm"),
              ("height_edge", "height_mm", "height_edge_mm")]
+    judged = ["height_centre", "height_edge"] if target.given == "height" else ["cone_angle"]   # what was asked for
+    span = target.outer_radius - target.inner_radius
     for it in range(runs):
         made = _corrected(it, report, lambda: design_cone(target, law, limits, time, name, scale, a_store=a_store,
                                                           **fixed))
@@ -277,9 +279,12 @@ def cone_loop(law: StripLaw, target: ConeTarget, time: float | None, limits: Fab
             break
         achieved, run = measure_cone(design, verify_settings, Path(results_dir) / f"iter_{it}")
         entry.update(achieved=achieved, run=run, comparison=compare(target.to_dict(), achieved, pairs))
-        if within(entry["comparison"], ["cone_angle"], tolerance) or it == runs - 1:
+        if within(entry["comparison"], judged, tolerance) or it == runs - 1:
             break
         a = achieved["cone_angle_fit_deg"]
+        if target.given == "height":   # corrected by the angle the heights make (Eq. 6), not the fit's
+            hs = [achieved.get(k) for k in ("height_centre_mm", "height_edge_mm")]
+            a = math.degrees(math.asin(min(1.0, 0.5 * sum(hs) / span))) if all(h and h > 0 for h in hs) else None
         if not a:
             report["note"] = "no correction: the verification gave no cone fit"
             break
@@ -289,5 +294,23 @@ def cone_loop(law: StripLaw, target: ConeTarget, time: float | None, limits: Fab
             break
         points.append((tan_target / scale, math.tan(math.radians(a))))   # (law A / Delta theta, achieved) tan(alpha)
         scale = correction_scale(points, tan_target)
-    return _finish(report, designs, ["cone_angle"], tolerance)
+    designs_and_report = _finish(report, designs, judged, tolerance)
+    _note_disagreeing_measures(report, judged, tolerance)
+    return designs_and_report
+
+
+def _note_disagreeing_measures(report, judged, tolerance) -> None:
+    """A note when the verdict's measure met the target but the cone's other measures (the fit's
+    angle, the Eq. 6 heights) miss it by more than the tolerance: the sector did not morph into a
+    clean frustum, and the verdict holds for the measure asked for only."""
+    final = report.get("final")
+    if not final or not report.get("within_tolerance"):
+        return
+    off = [f"{n} {100 * c['rel_error']:+.0f} %" for n, c in final.items()
+           if n not in judged and c.get("rel_error") is not None and abs(c["rel_error"]) > tolerance]
+    if off:
+        note = (f"the {'heights' if judged != ['cone_angle'] else 'cone fit'} met the target, the other measures "
+                f"not ({', '.join(off)}): Eq. 6 takes the as-made radii of a sheet that swells, and the sector is "
+                "no clean frustum; the verdict holds for the measure asked for (docs/inverse.md, Verification)")
+        report["note"] = note if not report.get("note") else f"{report['note']}; {note}"
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..design.model import Design
-from ..errors import MeshError
+from ..errors import DesignError, MeshError
 from .geometry import EXPOSED, SYMMETRY_X, SYMMETRY_Y, build_solid, groove_edges
 from .mesh2d import _check_positive, layer_heights
 
@@ -92,10 +92,16 @@ def mesh_3d(design: Design, size: float | None = None, groove_size: float | None
     to this geometric order (arcs of annulus sectors). ``min_size`` [mm], if given, adds
     prism boundary layers of heights min_size * growth**k at the exposed faces (split into
     tetrahedra; then ``order`` is ignored). Material "sheet"; boundaries "exposed" and
-    "symmetry_x"/"symmetry_y" for half/quarter models. MeshError if meshing fails."""
+    "symmetry_x"/"symmetry_y" for half/quarter models. MeshError if meshing fails; DesignError
+    for a design that asks for rounded groove corners (``[mesh] corner_radius`` or
+    ``corner_segments``: built in 2D sections only)."""
     import netgen.meshing as nm
     from netgen.occ import OCCGeometry
 
+    for key in ("corner_radius", "corner_segments"):   # asked for, and not what a 3D mesh would be
+        if getattr(design.mesh, key):
+            raise DesignError(f"mesh.{key}: rounded groove corners are built in 2D sections only; "
+                              "remove it (3D meshes keep sharp corners) or use --dim 2")
     size = default_size_3d(design) if size is None else size
     _check_positive(size=size, groove_size=groove_size, min_size=min_size)
     size, groove_size = solid_sizes(design, size, groove_size)

@@ -54,9 +54,10 @@ class Result:
 
     def __repr__(self) -> str:   # one line, not every array and the whole summary
         s = self.summary
-        peak = float(np.max(np.abs(self.curvature))) if len(self.curvature) else math.nan
-        return (f"Result({s.get('status')!r}, {s.get('dim')}D, {s.get('dofs')} dofs, {len(self.times)} steps to "
-                f"t = {s.get('reached_time_s', math.nan):g} s, peak |kappa| {peak:.4g} /mm, out={self.out!r})")
+        peak, low = s.get("peak_curvature_per_mm"), s.get("min_curvature_per_mm")
+        kappa = "" if peak is None else f", kappa {low:.4g} to {peak:.4g} /mm"   # summary.json's signed extremes
+        return (f"Result({s.get('status')!r}, {s.get('dim')}D, {s.get('dofs')} dofs, {s.get('steps')} steps to "
+                f"t = {s.get('reached_time_s', math.nan):g} s{kappa}, out={self.out!r})")
 
     def __getstate__(self):   # picklable (a Dask worker's return, a notebook's cache): without the problem,
         return {**self.__dict__, "problem": None}   # which holds NGSolve objects and closures
@@ -71,7 +72,7 @@ class Result:
 
         if self.problem is None or self.final_state is None:
             raise ResultsError("this Result carries no problem or state (unpickled, or no step taken): "
-                               "open its results folder with groovemorph.open_results")
+                               "open its results folder with groovemorph.open_results(folder)")
         points, cells, midpoints = frame_geometry(self.problem)
         return Frame(float(self.final_state.t), points, with_corner_cells(dict(cells)),
                      point_fields(self.problem, self.final_state.x, midpoints), self.out)
@@ -90,11 +91,7 @@ def build_mesh(design: Design, settings: SolverSettings):
 
     if settings.dim == 2:
         return meshing.mesh_2d(design, size=settings.size, min_size=settings.min_size)
-    for key in ("corner_radius", "corner_segments"):
-        if getattr(design.mesh, key):
-            raise DesignError(f"mesh.{key}: rounded groove corners are built in 2D sections only; "
-                              "remove it (3D meshes keep sharp corners) or use --dim 2")
-    return meshing.mesh_3d(design, size=settings.size)
+    return meshing.mesh_3d(design, size=settings.size)   # (refuses rounded corners: 2D sections only)
 
 
 def mesh_warnings(design: Design, settings: SolverSettings) -> list[str]:

@@ -169,6 +169,7 @@ def sweep_from_dict(data: dict, base_dir=None) -> SweepSpec:
     sample = attempt(_sample, attempt(_table, data, "sample") or {}, sampled)
     run = attempt(_run, attempt(_table, data, "run") or {})
     mp = attempt(_map, attempt(_table, data, "map") or {}, list(vary or {}))   # the keys as written
+    problems.extend(_unknown_keys(base, base_path.parent, axes, intervals))
     if not problems:
         attempt(_check_count, "sweep: the product of the [vary] entries" + (" times [sample] n" if sample else ""),
                 math.prod(len(a.values) for a in axes) * (sample.n if sample else 1))
@@ -177,7 +178,6 @@ def sweep_from_dict(data: dict, base_dir=None) -> SweepSpec:
     spec = SweepSpec(name=str(data.get("name", "sweep")), base=base, base_dir=base_path.parent,
                      base_source=base_source, axes=tuple(axes), intervals=tuple(intervals),
                      sample=sample, run=run, map=mp)
-    _check_keys_known(spec)
     return spec
 
 
@@ -444,27 +444,24 @@ def _copy(data):
     return copy.deepcopy(data)
 
 
-def _check_keys_known(spec: SweepSpec) -> None:
-    """Fail fast on a misspelt key: the design reader would reject it in every case."""
+def _unknown_keys(base: dict, base_dir, axes, intervals) -> list[str]:
+    """The [vary] keys the design reader would reject in every case (misspelt), one problem
+    each: listed with the file's other problems, not one at a time."""
     from ..design import from_dict
+    from ..design.io import fmt
     from ..errors import DesignError
 
-    for key in spec.keys:
-        if get_key(spec.base, key) is not None:
+    problems = []
+    for key, value in ([(a.key, a.values[0]) for a in axes]
+                       + [(i.key, fmt(i.low, i.kind) if i.kind else i.low) for i in intervals]):
+        if get_key(base, key) is not None:
             continue
-        data = _copy(spec.base)
-        axis = next((a for a in spec.axes if a.key == key), None)
-        if axis is not None:
-            value = axis.values[0]
-        else:
-            from ..design.io import fmt
-
-            iv = next(i for i in spec.intervals if i.key == key)
-            value = fmt(iv.low, iv.kind) if iv.kind else iv.low
+        data = _copy(base)
         set_key(data, key, value)
         try:
-            from_dict(data, spec.base_dir)
+            from_dict(data, base_dir)
         except DesignError as exc:
             unknown = [p for p in exc.problems if "unknown key" in p]
             if unknown:
-                raise SweepError(f"[vary] {key}: not a key of the design ({unknown[0]})") from None
+                problems.append(f"[vary] {key}: not a key of the design ({unknown[0]})")
+    return problems
