@@ -63,6 +63,15 @@ def test_mould_and_limit_sizes_of_the_wrong_kind_are_refused():
             stamp_mould(d, **kwargs)
     with pytest.raises(GroovemorphError, match="floor = nan"):
         cast_mould(d, floor=math.nan)
+    # the volume functions check as the moulds do (they returned -124.7 mm^3, nan, an AttributeError)
+    from groovemorph.fabricate.mould import cast_volume, stamp_volume
+
+    with pytest.raises(GroovemorphError, match="wall = -1"):
+        cast_volume(d, wall=-1.0)
+    with pytest.raises(GroovemorphError, match="plate_thickness = nan"):
+        stamp_volume(d, plate_thickness=math.nan)
+    with pytest.raises(GroovemorphError, match="stamp_volume takes a Design, got str"):
+        stamp_volume("pasta_strip")
     with pytest.raises(GroovemorphError, match="min_width \\(--min-width\\) = '0.5 mm'"):
         FabricationLimits(min_width="0.5 mm")
 

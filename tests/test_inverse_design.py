@@ -118,3 +118,18 @@ def test_cone_design_meets_eq5(tmp_path):
     with pytest.raises(GroovemorphError, match="out of reach"):
         # (a 60 deg sector: a 180 deg one cannot close on an 80 deg cone, which closes at 62.5 deg)
         design_cone(cone_target(12.0, 36.0, angle=math.radians(80.0), sector_angle=math.radians(60.0)), law, time=300.0)
+    assert info["grooves"] == len(layout(design)[0].grooves)
+
+
+def test_a_cone_design_with_room_for_one_groove_is_refused():
+    """Reference: the layout's own count. A flat cone on a 3-6 mm, 150 deg sector (8 deg by the
+    real PDMS law, h2 of session 29; 4 deg by this synthetic one: Delta theta = 61.5 deg) left
+    room for a single radial groove, which folds the sector about one line; it was returned as
+    a cone design. 5 deg (49 deg apart) gives two, and is designed; 2.5 deg leaves room for none."""
+    law = fake_law(spec("pdms", 1.5), widths=(1.0,), gaps=(1.5, 3.0, 6.5), depths=(0.75,))
+    target = lambda deg: cone_target(3.0, 6.0, angle=math.radians(deg), sector_angle=math.radians(150.0))  # noqa: E731
+    for deg, n in ((4.0, 1), (2.5, 0)):
+        with pytest.raises(GroovemorphError, match=rf"room for {n} groove\(s\) in the 150 deg sector"):
+            design_cone(target(deg), law, time=300.0)
+    design, info = design_cone(target(5.0), law, time=300.0)
+    assert info["grooves"] == len(layout(design)[0].grooves) == 2

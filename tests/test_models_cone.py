@@ -114,6 +114,20 @@ def test_cli_cone_bad_radii(capsys):
     assert rc == 2 and "radii" in capsys.readouterr().err
 
 
+def test_cli_cone_refuses_grooves_that_do_not_fit_and_options_it_would_ignore(capsys):
+    """Reference: Eq. 5 at alpha = 89 deg with A = 0.05 gives dtheta = 0.05 / tan(89 deg) =
+    8.73e-4 rad, a period s1 dtheta = 0.00873 mm at s1 = 10 mm: below a 1 mm groove (no gap),
+    printed as a layout before; beside --A the table's options were ignored without a word."""
+    base = ["model", "cone", "--inner-radius", "10mm", "--outer-radius", "30mm", "--A", "0.05"]
+    assert main([*base, "--cone-angle", "89deg", "--width", "1mm"]) == 2
+    err = capsys.readouterr().err
+    assert "groove period at s1, 0.008728 mm, is not above the groove width 1 mm" in err
+    assert main([*base, "--cone-angle", "20deg", "--width", "1mm", "--json"]) == 0   # 10 * 0.05/tan(20 deg) = 1.37 mm
+    capsys.readouterr()
+    assert main([*base, "--cone-angle", "20deg", "--time", "3min"]) == 2
+    assert "--time: pick A(t) from --a-table" in capsys.readouterr().err
+
+
 def test_cli_cone_reads_A_from_a_table_store(tmp_path, capsys):
     """model cone --a-table: A(t) interpolated linearly in the stored table (exact arithmetic),
     then Eq. 5 tan(alpha) = A / dtheta; 'peak' picks the largest A; a missing key is one line."""
@@ -121,10 +135,10 @@ def test_cli_cone_reads_A_from_a_table_store(tmp_path, capsys):
     save_A_table(ATable("pasta", 1.0, 1.0, 2.0, (60.0, 120.0, 480.0), (0.02, 0.04, 0.03), (0.99, 0.98, 0.97)), store)
     common = ["model", "cone", "--a-table", str(store), "--material", "pasta", "--width", "1mm", "--depth", "1mm",
               "--thickness", "2mm", "--inner-radius", "12mm", "--outer-radius", "36mm", "--json"]
-    assert main([*common, "--time", "90 s", "--cone-angle", "20deg"]) == 0
+    assert main([*common, "--time", "90 s", "--cone-angle", "15deg"]) == 0   # (20 deg: a 0.99 mm period, no gap)
     out = json.loads(capsys.readouterr().out)
     assert out["A"] == pytest.approx(0.03, rel=1e-12) and out["time_s"] == 90.0
-    assert math.radians(out["angle_period_deg"]) == pytest.approx(0.03 / math.tan(math.radians(20)), rel=1e-12)
+    assert math.radians(out["angle_period_deg"]) == pytest.approx(0.03 / math.tan(math.radians(15)), rel=1e-12)
     assert main([*common, "--time", "peak", "--angle-period", "10deg"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["A"] == 0.04 and out["time_s"] == 120.0

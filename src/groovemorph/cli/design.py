@@ -15,6 +15,7 @@ design and settings are the same (an interrupted loop resumes).
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 from ..errors import GroovemorphError
@@ -108,12 +109,20 @@ def _law(args):
 
     if args.max_runs < 0:
         raise GroovemorphError(f"--max-runs {args.max_runs}: must be >= 0")
+    from ..materials import closest_preset
+
     m = _material(args.material)
-    h = _length(args.thickness, "--thickness") or {"pdms": 1.5}.get(m.name.lower(), 2.0)
-    end = _time(args.law_end, "--law-end") if args.law_end is not None else DEFAULT_END.get(m.name.lower(), 720.0)
+    kind = closest_preset(m)   # the defaults below are a PDMS's or a pasta's
+    defaults = [flag for flag, v in (("--thickness", args.thickness), ("--law-end", args.law_end), ("--widths", args.widths),
+                                     ("--gaps", args.gaps), ("--depths", args.depths)) if v is None]
+    if kind != m.name.lower() and defaults and not getattr(args, "quiet", False):
+        print(f"note: material {m.name!r} is no preset; {', '.join(defaults)} default to those of the nearest "
+              f"preset, {kind}", file=sys.stderr)
+    h = _length(args.thickness, "--thickness") or {"pdms": 1.5}.get(kind, 2.0)
+    end = _time(args.law_end, "--law-end") if args.law_end is not None else DEFAULT_END.get(kind, 720.0)
     if end is None:
         raise GroovemorphError("--law-end: give a time, e.g. '12 min'")
-    w0, g0, d0 = default_grid(m.name, h)
+    w0, g0, d0 = default_grid(kind, h)
     widths = _lengths(args.widths, "--widths") or w0
     gaps = _lengths(args.gaps, "--gaps") or g0
     depths = _lengths(args.depths, "--depths") or d0
@@ -222,8 +231,8 @@ def _write(args, out, design, report) -> int:
     print(f"{report['kind']} design -> {out}")
     print(f"  grooves  w = {d['width_mm']:.4g} mm, " + (f"g = {d['gap_mm']:.4g} mm, " if "gap_mm" in d else "")
           + f"d = {d['depth_mm']:.4g} mm" + (f", beta = {d['groove_angle_deg']:.4g} deg" if "groove_angle_deg" in d else "")
-          + (f", Delta theta = {d['angle_period_deg']:.4g} deg (gap {d['gap_inner_mm']:.3g}-{d['gap_outer_mm']:.3g} mm)"
-             if "angle_period_deg" in d else "")
+          + (f", Delta theta = {d['angle_period_deg']:.4g} deg (gap {d['gap_inner_mm']:.3g}-{d['gap_outer_mm']:.3g} mm"
+             + (f", {d['grooves']} grooves" if "grooves" in d else "") + ")" if "angle_period_deg" in d else "")
           + f", swell {d['time_s']:.4g} s" + (" (predicted peak)" if d.get("at_peak") else ""))
     if "kappa_b_law_per_mm" in d:
         asked = report["target"].get("kappa_b_per_mm")

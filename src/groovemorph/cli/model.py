@@ -40,7 +40,8 @@ def add_args(parser):
     source.add_argument("--a-table", metavar="JSON", help="read A(t) from this A-table store (with --material, "
                         "--width, --depth, --thickness and --time)")
     c.add_argument("--material", help="with --a-table: the material the table is for (e.g. pasta)")
-    c.add_argument("--width", help="with --a-table: groove width w, e.g. 1mm")
+    c.add_argument("--width", help="groove width w, e.g. 1mm: picks the table with --a-table, and is checked "
+                                   "to fit at the inner radius (s1 dtheta > w)")
     c.add_argument("--depth", help="with --a-table: groove depth d, e.g. 1mm")
     c.add_argument("--thickness", help="with --a-table: sheet thickness h, e.g. 2mm")
     c.add_argument("--wall-tilt", default="0 deg", help="with --a-table: groove wall tilt (default 0 deg)")
@@ -102,9 +103,16 @@ def _A_from_table(args) -> tuple[float, dict]:
 
 
 def _run_cone(args) -> int:
+    from ..errors import GroovemorphError
+
     if args.a_table is not None:
         A, provenance = _A_from_table(args)
     else:
+        given = [f"--{n.replace('_', '-')}" for n in ("material", "depth", "thickness", "time")
+                 if getattr(args, n) is not None] + (["--wall-tilt"] if parse(args.wall_tilt, "angle", "--wall-tilt") else [])
+        if given:   # they pick A(t) from a table: beside --A they were silently ignored
+            raise GroovemorphError(f"{', '.join(given)}: pick A(t) from --a-table; with --A the model takes A as given "
+                                   "(--width alone checks the grooves fit)")
         A, provenance = parse(args.A, "dimensionless", "--A"), {}
     s1 = parse(args.inner_radius, "length", "--inner-radius")
     s2 = parse(args.outer_radius, "length", "--outer-radius")
@@ -116,6 +124,13 @@ def _run_cone(args) -> int:
         dtheta = angle_period_for(A, height=parse(args.height, "length", "--height"),
                                   inner_radius=s1, outer_radius=s2)
     pred = predict_cone(A, dtheta, s1, s2)
+    if args.width is not None:   # the grooves must fit side by side at the inner radius (g = s1 dtheta - w > 0)
+        w = parse(args.width, "length", "--width")
+        if not pred.period_inner > w:
+            raise GroovemorphError(f"the groove period at s1, {pred.period_inner:.4g} mm, is not above the groove width "
+                                   f"{w:g} mm: no gap between the grooves (s1 dtheta - w = {pred.period_inner - w:.3g} mm); "
+                                   "this cone angle or height is out of reach with this A -- a larger A (deeper or wider "
+                                   "grooves, another time) or a smaller angle")
     out = {**pred.to_dict(), **provenance}
     if args.sector_angle is not None:
         out["wrap_angle_deg"] = math.degrees(pred.wrap_angle(parse(args.sector_angle, "angle", "--sector-angle")))

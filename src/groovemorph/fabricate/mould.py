@@ -246,6 +246,32 @@ def _check_lengths(where, positive=(), not_negative=()) -> None:
         raise GroovemorphError(f"{where}: " + "; ".join(problems))
 
 
+def _checked_stamp(design, plate_thickness, margin, stopper_width, side, tol, what) -> str:
+    """The stamped face after the checks :func:`stamp_mould` and :func:`stamp_volume` share."""
+    from ..design.model import expect_design
+
+    expect_design(design, what)
+    side = _stamp_side(design, side)
+    _check_lengths("stamp mould", positive={"plate_thickness": plate_thickness, "stopper_width": stopper_width,
+                                            "tol": tol}, not_negative={"margin": margin})
+    _check_depths(design, side)
+    return side
+
+
+def _checked_cast(design, wall, floor, tol, what) -> str:
+    """The moulded face after the checks :func:`cast_mould` and :func:`cast_volume` share."""
+    from ..design.model import expect_design
+
+    expect_design(design, what)
+    sides = _sides(design)
+    if len(sides) > 1:
+        raise DesignError(f"design {design.name!r} has grooves on both faces: a one-part casting mould "
+                          "makes one face only (stamp each face, or make a two-part mould)")
+    _check_lengths("cast mould", positive={"wall": wall, "floor": floor, "tol": tol})
+    _check_depths(design, sides[0])
+    return sides[0]
+
+
 def stamp_mould(design, plate_thickness: float = 3.0, margin: float = 2.0, stopper_width: float = 3.0,
                 side: str | None = None, tol: float = 1e-3, corner_radius: float | None = None):
     """Stamping mould for the grooves on one face (``side``; default: the only grooved face).
@@ -257,15 +283,9 @@ def stamp_mould(design, plate_thickness: float = 3.0, margin: float = 2.0, stopp
     sheet-thickness high (see module docstring). Arcs of curved outlines are polygons within
     ``tol`` [mm]. Returns a watertight trimesh [mm].
     """
-    from ..design.model import expect_design
     from ..design.shapes import outline_polygon
 
-    expect_design(design, "stamp_mould")
-
-    side = _stamp_side(design, side)
-    _check_lengths("stamp mould", positive={"plate_thickness": plate_thickness, "stopper_width": stopper_width,
-                                            "tol": tol}, not_negative={"margin": margin})
-    _check_depths(design, side)
+    side = _checked_stamp(design, plate_thickness, margin, stopper_width, side, tol, "stamp_mould")
     h = design.sheet.thickness
     x0, y0, x1, y1 = outline_polygon(design.sheet.outline, tol).bounds
     X0, X1 = x0 - margin, x1 + margin
@@ -286,19 +306,10 @@ def cast_mould(design, wall: float = 3.0, floor: float | None = None, tol: float
     ``floor`` [mm] thick (default ``wall``), a cavity of the outline as deep as the sheet is
     thick, ridges on the cavity floor with their tip corners rounded as :func:`stamp_mould`'s
     (see module docstring for the orientation)."""
-    from ..design.model import expect_design
     from ..design.shapes import outline_polygon
 
-    expect_design(design, "cast_mould")
-
-    sides = _sides(design)
-    if len(sides) > 1:
-        raise DesignError(f"design {design.name!r} has grooves on both faces: a one-part casting mould "
-                          "makes one face only (stamp each face, or make a two-part mould)")
-    side = sides[0]
     floor = wall if floor is None else floor
-    _check_lengths("cast mould", positive={"wall": wall, "floor": floor, "tol": tol})
-    _check_depths(design, side)
+    side = _checked_cast(design, wall, floor, tol, "cast_mould")
     h = design.sheet.thickness
     poly = outline_polygon(design.sheet.outline, tol)
     x0, y0, x1, y1 = poly.bounds
@@ -332,7 +343,7 @@ def stamp_volume(design, plate_thickness: float = 3.0, margin: float = 2.0, stop
     thin bands at oblique clipping walls are taken at their mean length: ~1e-7 relative)."""
     from ..design.shapes import outline_polygon
 
-    side = _stamp_side(design, side)
+    side = _checked_stamp(design, plate_thickness, margin, stopper_width, side, tol, "stamp_volume")
     x0, y0, x1, y1 = outline_polygon(design.sheet.outline, tol).bounds
     lx, ly = x1 - x0 + 2 * margin, y1 - y0 + 2 * (margin + stopper_width)
     return (lx * ly * plate_thickness + 2 * lx * stopper_width * design.sheet.thickness
@@ -347,11 +358,12 @@ def cast_volume(design, wall: float = 3.0, floor: float | None = None, tol: floa
     from ..design.shapes import outline_polygon
 
     floor = wall if floor is None else floor
+    side = _checked_cast(design, wall, floor, tol, "cast_volume")
     poly = outline_polygon(design.sheet.outline, tol)
     x0, y0, x1, y1 = poly.bounds
     h = design.sheet.thickness
     block = (x1 - x0 + 2 * wall) * (y1 - y0 + 2 * wall) * (floor + h)
-    return block - poly.area * h + _ridge_volume(design, _sides(design)[0], _radius(design, corner_radius), tol)
+    return block - poly.area * h + _ridge_volume(design, side, _radius(design, corner_radius), tol)
 
 
 # --- files ------------------------------------------------------------------------------------

@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 
 from ..design.model import AnnulusSector, Design, GrooveGroup, Protocol, Sheet, Stage
+from ..design.layout import grooves
 from ..errors import DesignError, GroovemorphError
 from ..models import angle_period_for, check_wrap, predict_cone
 from .limits import FabricationLimits
@@ -65,6 +66,10 @@ def cone_target(inner_radius: float, outer_radius: float, angle: float | None = 
         raise GroovemorphError(f"cone target: cone angle {math.degrees(angle):.6g} deg must lie in (0, 90) deg")
     check_wrap(sector_angle, angle, "cone target")
     return ConeTarget(angle, inner_radius, outer_radius, sector_angle, "angle" if height is None else "height")
+
+
+#: fewest radial grooves a cone design may have (one folds the sector about a single line)
+MIN_CONE_GROOVES = 2
 
 
 def cone_design(target: ConeTarget, law: StripLaw, width: float, depth: float, angle_period: float, time: float,
@@ -148,17 +153,26 @@ def design_cone(target: ConeTarget, law: StripLaw, limits: FabricationLimits = F
                 hints["law"] = ("the radii set the gaps (s Delta theta - w): a sector of smaller radii, or a strip "
                                 "law over wider gaps (design law --gaps)")
                 continue
-            options.append((overlap, -abs(math.log(gap1 / g_lo)), w, d, A, t, dtheta, gap1, gap2, table))
+            try:
+                count = len(grooves(cone_design(target, law, w, d, dtheta, t, name)))
+            except DesignError:   # the layout's own "no groove fits"
+                count = 0
+            if count < MIN_CONE_GROOVES:   # one groove folds the sector about one line: no cone
+                rejected.append(f"w {w:g} mm, d {d:g} mm: Delta theta = {math.degrees(dtheta):.4g} deg leaves room for "
+                                f"{count} groove(s) in the {math.degrees(target.sector_angle):.4g} deg sector")
+                hints["count"] = "a larger sector angle or a larger cone angle makes room for more grooves"
+                continue
+            options.append((overlap, -abs(math.log(gap1 / g_lo)), w, d, A, t, dtheta, gap1, gap2, table, count))
     if not options:
         raise GroovemorphError(f"cone target {math.degrees(target.cone_angle):.4g} deg is out of reach within the "
                                f"fabrication limits: " + "; ".join(rejected)
                                + (f" ({'; '.join(hints.values())})" if hints else ""))
     options.sort(key=lambda o: (o[0], o[1]), reverse=True)
-    overlap, _, w, d, A, t, dtheta, gap1, gap2, table = options[0]
+    overlap, _, w, d, A, t, dtheta, gap1, gap2, table, count = options[0]
     design = cone_design(target, law, w, d, dtheta, t, name)
     pred = predict_cone(A, dtheta, target.inner_radius, target.outer_radius)
     report = {"width_mm": w, "depth_mm": d, "angle_period_deg": math.degrees(dtheta), "time_s": t,
-              "A": A, "A_key": table.key, "A_scale": A_scale, "gap_inner_mm": gap1, "gap_outer_mm": gap2,
+              "A": A, "A_key": table.key, "A_scale": A_scale, "grooves": count, "gap_inner_mm": gap1, "gap_outer_mm": gap2,
               "gap_overlap_with_law": overlap, "law_gaps_mm": [g_lo, g_hi], "at_peak": time is None, "prediction": pred.to_dict(),
               "wrap_angle_deg": math.degrees(pred.wrap_angle(target.sector_angle)),
               "rejected": rejected}

@@ -76,6 +76,24 @@ FIELDS = {
 }
 
 
+def closest_preset(material: Material) -> str:
+    """The preset ``material`` is (by name) or is nearest to (a fitted or edited material:
+    "pdms-fit"): the least sum of |ln| ratios of the positive parameters and of the solvent
+    fractions 1 - phi0, plus |chi - chi_preset|. What defaults that depend on the kind of
+    material (a strip law's thickness, end and grid) are taken from."""
+    key = str(material.name).lower()
+    if key in PRESETS:
+        return key
+
+    def distance(q: Material) -> float:
+        logs = [(getattr(material, f), getattr(q, f)) for f in ("diffusivity", "molar_volume", "shear_modulus",
+                                                                "bulk_modulus", "t_d", "temperature")]
+        logs.append((1.0 - material.phi0, 1.0 - q.phi0))
+        return sum(abs(math.log(a / b)) for a, b in logs) + abs(material.chi - q.chi)
+
+    return min(PRESETS, key=lambda k: distance(PRESETS[k]))
+
+
 def preset(name: str) -> Material:
     """The Table S1 preset ``name`` ("pdms" or "pasta")."""
     key = str(name).lower()
