@@ -149,7 +149,8 @@ def _record_fit(args, fit) -> None:
 
 #: fit kinds: name -> (help, add_args, run)
 KINDS = {
-    "compression": ("neo-Hookean C1 (G = 2 C1, E = 6 C1) from uniaxial compression, Methods Eq. 1",
+    "compression": ("neo-Hookean C1 (G = 2 C1, E = 6 C1) from uniaxial compression, Methods Eq. 1 (compression "
+                    "data only: positive magnitudes are read as compression, so a tension test would be misread)",
                     _add_compression, _run_compression),
     "swelling": ("diffusivity D (and t_d) from disk swelling R/R0(t), Fig. 2A, by running the disk simulation",
                  _add_swelling, _run_swelling),
