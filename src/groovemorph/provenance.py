@@ -17,10 +17,12 @@ command_line: contextvars.ContextVar = contextvars.ContextVar("groovemorph_comma
 
 def made_by() -> dict:
     """The short record: version, source revision, and the command line if the CLI runs."""
-    out = {"version": __version__, "source": source_revision()}
-    if command_line.get() is not None:
-        out["command"] = command_line.get()
-    return out
+    return {"version": __version__, "source": source_revision(), **_command()}
+
+
+def _command() -> dict:
+    """{"command": [...]} while the CLI runs, else {} (a run of the Python API)."""
+    return {} if command_line.get() is None else {"command": command_line.get()}
 
 
 def provenance() -> dict:
@@ -30,9 +32,7 @@ def provenance() -> dict:
 
     out = {"python": platform.python_version(), "ngsolve": ngsolve.__version__, **library_versions(),
            "omp_num_threads": os.environ.get("OMP_NUM_THREADS"), "machine": platform.machine(),
-           "node": platform.node(), "source": source_revision()}
-    if command_line.get() is not None:
-        out["command"] = command_line.get()
+           "node": platform.node(), "source": source_revision(), **_command()}
     return out
 
 
