@@ -12,7 +12,8 @@ HELP = "mesh a design (2D section or 3D solid), write mesh.vtu and design.png"
 DESCRIPTION = ("Mesh a design: --dim 2 is the plane-strain section of a strip with grooves across it "
                "(beta = 90 deg), graded toward every exposed face; --dim 3 the grooved solid, refined "
                "in and around the grooves (default: 2 when the design has a section, else 3). Writes "
-               "DIR/mesh.vtu, DIR/design.png and DIR/mesh.json (the counts, the design, the options, the version, the source revision and the command line) "
+               "DIR/mesh.vtu, DIR/design.png and DIR/mesh.json (the counts, the design, the options, the version, "
+               "the source revision and the command line) "
                "and prints element, vertex and DOF counts "
                "(P2 displacement + two P1 fields). Sizes need units, e.g. 0.25mm.")
 
