@@ -159,3 +159,19 @@ def test_the_given_tolerances_reach_the_error_test(block, monkeypatch):
         seen.clear()
         list(run(problem, bc, 20.0, StepSettings(scheme=scheme, u_tol=3e-3, js_tol=7e-3), thickness=1.0))
         assert seen and set(seen) == {(3e-3, 7e-3)}
+
+
+def test_quadratic_extrapolation_is_exact_on_quadratics():
+    """Reference: the Lagrange extrapolation through three levels (stepping._quadratic, Newton's
+    start and BDF2's error reference) reproduces a quadratic in t exactly at any later time
+    and unequal spacing, to 1e-12 (its error constant P dt (dt + dt_1)(dt + dt_1 + dt_2)/6 x'''
+    vanishes)."""
+    from groovemorph.solve.stepping import State, _quadratic
+    a, b, c = np.array([0.3, -1.0]), np.array([2.0, 0.5]), np.array([-0.7, 1.1])
+    x = lambda t: a + b * t + c * t * t  # noqa: E731
+    levels = [State(t, 0.0, k, x(t)) for k, t in enumerate((1.0, 1.4, 2.5))]
+    for t in (2.6, 3.9, 7.0):
+        np.testing.assert_allclose(_quadratic(*levels, t), x(t), rtol=1e-12)
+    cubic = _quadratic(*[State(s.t, 0.0, 0, s.t ** 3 * np.ones(1)) for s in levels], 3.0)
+    # x''' = 6: error -(t - t0)(t - t1)(t - t2) of the cubic's interpolant
+    assert 27.0 - cubic[0] == pytest.approx((3.0 - 1.0) * (3.0 - 1.4) * (3.0 - 2.5), rel=1e-12)

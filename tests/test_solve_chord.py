@@ -78,3 +78,39 @@ def test_chord_steps_stop_when_they_do_not_contract(broyden):
     assert history[-1] == pytest.approx(np.linalg.norm(residual(x)), rel=1e-12)
     _, taken, done, _ = _steps(dataclasses.replace(settings, chord_contraction=0.0), x0)
     assert taken == 0 and not done
+
+
+@pytest.mark.parametrize("theta", [0.3, 0.7])
+def test_accepted_chord_state_is_within_the_tolerance(theta):
+    """Reference: a linear system A x = B with the approximate inverse M = (1 - theta) A^-1, on
+    which plain chord steps contract by exactly theta (e_j+1 = (I - M A) e_j = theta e_j). The
+    acceptance test |d| < tol (1 - theta) bounds the error left, theta |d| / (1 - theta), by
+    theta tol: the accepted state must be within tol of the root in the scaled max norm (an
+    acceptance at |d| < tol alone leaves up to 2.3 tol at theta = 0.7), after as many steps as
+    the contraction needs, and the contraction estimate must read theta."""
+    settings = NewtonSettings(broyden=False)
+    x = ROOT + np.array([1.0, -0.5, 0.25]) * 2e-6
+    dx = (1.0 - theta) / theta * (x - ROOT)     # the step that brought e/theta to e
+    res = A @ x - A @ ROOT
+    a_inv = np.linalg.inv(A)
+    seen = []
+
+    def simplified(r):
+        v = (1.0 - theta) * (a_inv @ r)
+        seen.append(np.sqrt(np.sum((v / SCALES) ** 2)))
+        return v
+
+    def residual_norm(xv):
+        res[:] = A @ xv - A @ ROOT
+        return float(np.linalg.norm(res))
+
+    history = []
+    out, taken, done = _chord_steps(x, dx, res, SCALES, np.ones(3, dtype=bool), settings, simplified,
+                                    residual_norm, history)
+    error = np.max(np.abs(out - ROOT) / SCALES)
+    assert done and error < theta * settings.tol * (1 + 1e-9)
+    # steps taken until |d_j| = (1 - theta) |e_j| < tol (1 - theta), i.e. |e_j| < tol, from |e_0|
+    e0 = np.max(np.abs(x - ROOT) / SCALES)
+    assert taken == int(np.ceil(np.log(settings.tol / e0) / np.log(theta)))
+    ratios = np.array(seen[1:]) / np.array(seen[:-1])
+    np.testing.assert_allclose(ratios, theta, rtol=1e-6)

@@ -34,24 +34,29 @@ H = 1.0   # mm
 TIMES = (0.25, 0.5)   # t / tau, tau = H^2 / D
 
 
-def fe_uptake(mat, bc, end, nz):
-    """Solvent taken up per unit width [mm] at TIMES, FE column of nz x 1 cells (h = H/nz)."""
+def fe_uptake(mat, bc, end, nz, times=TIMES, states=None):
+    """Solvent taken up per unit width [mm] at ``times`` (t / tau), FE column of nz x 1 cells
+    (h = H/nz); the steps also land on the protocol's stage switches. ``states``: a list the
+    run's states are appended to."""
     a = H / nz
     geo = SplineGeometry()
     geo.AddRectangle((0, 0), (a, H), bcs=["bottom", "symmetry_x", "exposed", "symmetry_x"])
     prob = GelProblem(ngs.Mesh(geo.GenerateMesh(maxh=a)), mat)
-    stops = [f * end / TIMES[-1] for f in TIMES]
+    stops = [f * end / times[-1] for f in times]
     out, v0 = {}, None
-    for t, st in run(prob, bc, end, StepSettings(dt_max=end / 200), stops=stops, thickness=H):
+    for t, st in run(prob, bc, end, StepSettings(dt_max=end / 200), stops=stops + bc.stage_starts()[1:],
+                     thickness=H):
         v0 = prob.solvent_volume(st.x) if v0 is None else v0
+        if states is not None:
+            states.append(st)
         for s in stops:
             if abs(t - s) < 1e-9:
                 out[s] = (prob.solvent_volume(st.x) - v0) / a
     return [out[s] for s in stops]
 
 
-def column_1d_uptake(mat, bc, end, cells=300):
-    """The same uptake from the 1D reduction (module docstring)."""
+def column_1d_uptake(mat, bc, end, cells=300, times=TIMES):
+    """The same uptake from the 1D reduction (module docstring) at ``times`` (t / tau)."""
     def lam_of(js):   # P_zz(diag(1, 1, lambda), J^s) = 0
         return brentq(lambda l: first_piola(mat, np.diag([1.0, 1.0, l]), js)[2, 2], 0.2, 20.0, xtol=1e-15)
 
@@ -68,7 +73,7 @@ def column_1d_uptake(mat, bc, end, cells=300):
         flux = -0.5 * (m[1:] + m[:-1]) * np.diff(np.interp(j, grid, mu)) / dz
         return -np.diff(np.concatenate([[0.0], flux])) / np.append(dz / 2, np.full(cells - 1, dz))
 
-    stops = [f * end / TIMES[-1] for f in TIMES]
+    stops = [f * end / times[-1] for f in times]
     sol = solve_ivp(rhs, (0, end), np.ones(cells), method="BDF", t_eval=stops, rtol=1e-8, atol=1e-11,
                     jac_sparsity=diags([1, 1, 1], [-1, 0, 1], shape=(cells, cells), dtype=float))
     assert sol.status == 0
@@ -91,6 +96,31 @@ def test_column_uptake_matches_the_1d_reduction(name, nz, tol):
     ref = column_1d_uptake(mat, bc, end)
     assert ref[0] > 0.05 and ref[1] > ref[0]     # well into the transient, not near equilibrium
     np.testing.assert_allclose(fe, ref, rtol=tol)
+
+
+def test_column_through_a_swell_deswell_switch():
+    """The same column swollen to tau/4 and then dried (the Fermi-Dirac switch of Eq. 6 and its
+    drop of the boundary potential to the as-made value) to tau/2. Reference: the 1D reduction
+    under the same boundary potential, the uptake after the switch at tau/3 and tau/2 to 5e-3.
+    Measured (2026-12-25), h = H/40: -3.2e-3 / -1.9e-3 (H/80: -1.8e-3 / -1.1e-3, H/160: -1.5e-3
+    / -0.9e-3; the 1D solution moves by 8e-5 from 300 to 800 cells). At the switch itself the
+    freshly dried skin is thinner than an element: -1.5 % at H/40, -0.6 % at H/80, so it is
+    not compared. The stepping's restart at a stage switch (stepping.run): a step lands on
+    the switch exactly, the next one is backward Euler from t_d / 50 without history (an
+    extrapolation across the switch would predict more swelling)."""
+    mat = PRESETS["pdms"]
+    tau = H * H / mat.diffusivity
+    bc = boundary_potential(mat, Protocol((Stage("swell", tau / 4), Stage("deswell", tau / 4))))
+    times = (1 / 3, 0.5)
+    states = []
+    fe = fe_uptake(mat, bc, tau / 2, 40, times=times, states=states)
+    ref = column_1d_uptake(mat, bc, tau / 2, times=times)
+    assert 0.05 < ref[1] < ref[0] < 0.2   # drying: the uptake (0.23 at the switch) falls
+    np.testing.assert_allclose(fe, ref, rtol=5e-3)
+    k = next(i for i, st in enumerate(states) if abs(st.t - tau / 4) < 1e-9)
+    switch, after = states[k], states[k + 1]
+    assert not switch.history and states[k - 1].history
+    assert after.dt == pytest.approx(mat.t_d / 50, rel=1e-12) and after.order == 1
 
 
 def test_axisymmetric_column_uptake_matches_the_1d_reduction():

@@ -7,7 +7,8 @@ estimates the local error from the predictor-corrector difference (Milne's devic
   steps of every stage under BDF2):
   e ~ dt / (dt + dt_1) (x - x_lin), x_lin the linear extrapolation of the last two levels.
   The Taylor weight is dt / (2 dt + dt_1) (x_Euler - x ~ dt^2/2 x'', x_lin - x ~
-  -dt (dt + dt_1)/2 x''), so this one reads the local error 1.5x (equal steps) to 2x high: a
+  -dt (dt + dt_1)/2 x''), so this one reads the local error (2 w + 1)/(w + 1) times high,
+  w = dt / dt_1 (1.2 after a cut by four, 1.5 for equal steps, 1.67 after a doubling): a
   deliberate safety factor, measured in 0.8.5 on the Movie S2 strip (2D default mesh, 0-200 s):
   the Taylor weight took 92 steps, 223 Newton iterations, 13 rejected, peak 0.06337 /mm; this
   one 100 steps, 194 iterations, 5 rejected, peak 0.06342 /mm (docs/model.md, "Time stepping");
