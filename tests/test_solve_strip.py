@@ -236,6 +236,35 @@ def test_cli_simulate_settings_from_reproduces_a_run(tmp_path, capsys):
     assert "unknown setting(s) tolerance_typo" in capsys.readouterr().err
 
 
+def test_cli_resume_says_what_differs_and_how_to_resume(tmp_path, capsys, monkeypatch):
+    """`simulate --resume` on a folder made with other options names each difference with both
+    values and how to resume: --end to the time it was run to, --settings-from the folder for
+    its solver settings -- which after a hard stop (no summary.json) come from the checkpoint;
+    resumed so, the run ends with the uninterrupted run's steps and curvatures (the CSV's digits: 1e-8)."""
+    from groovemorph.design.model import shorten
+
+    ex = str(example_path("movie_s2_strip"))
+    design = shorten(load(example_path("movie_s2_strip")), 6.0)
+    settings = SolverSettings(size=0.5, min_size=0.05, checkpoint_every=5)
+    full = simulate(design, settings, out=tmp_path / "full")
+    out = tmp_path / "a"
+    killed_run(monkeypatch, design, settings, out, at_step=13, signal=SystemExit)
+    assert not (out / "summary.json").exists() and (out / "checkpoint.npz").exists()
+    capsys.readouterr()
+    assert main(["simulate", ex, "--out", str(out), "--resume", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "protocol swell 6 s in the checkpoint, swell 600 s + deswell 600 s now" in err
+    assert "settings.size = 0.5 in the checkpoint, unset now" in err and "settings.min_size = 0.05" in err
+    assert "--end 6s resumes it" in err and f"--settings-from {out} takes the solver settings" in err
+    assert main(["simulate", ex, "--out", str(out), "--resume", "--settings-from", str(out), "--end", "6s",
+                 "--quiet"]) == 0
+    a = json.loads((out / "summary.json").read_text())
+    assert a["solver"]["size"] == 0.5 and a["solver"]["min_size"] == 0.05
+    assert a["steps"] == full.summary["steps"]
+    k = np.loadtxt(out / "curvature.csv", delimiter=",", skiprows=1)[:, 1]
+    assert np.allclose(k, full.curvature, rtol=1e-8, atol=1e-15)
+
+
 def test_cli_simulate_writes_results_folder(tmp_path, capsys):
     """simulate writes summary.json with the documented keys, curvature.csv, frames and plot;
     --reuse-factorization on is stored and factorizes less often than Newton iterates; the

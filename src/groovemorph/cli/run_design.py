@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 import sys
 import warnings
 from pathlib import Path
@@ -56,9 +57,17 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
         warn_coarse_grooves(design, size=settings.size)
     else:
         warn_coarse_layers(settings.size, settings.min_size)
+    from ..errors import ResumeMismatch
+
     with warnings.catch_warnings():   # printed above, before the run starts
         warnings.simplefilter("ignore", MeshWarning)
-        result = simulate(design, settings, out=out, resume=resume, quiet=quiet)
+        try:
+            result = simulate(design, settings, out=out, resume=resume, quiet=quiet)
+        except ResumeMismatch as exc:
+            explained = _explain_resume_mismatch(out, design, settings)
+            if explained is None:
+                raise
+            raise ResumeMismatch(explained) from exc
     starts = boundary_potential(design.material, design.protocol).stage_starts()[1:]
     plot_curvature(result.times, result.curvature, result.curvature_fit, path=f"{out}/curvature.png",
                    title=f"{design.name} ({design.material.name}, {dim}D)", stage_starts=starts)
@@ -67,6 +76,57 @@ def run_design(design, out, dim=2, size=None, min_size=None, end=None, resume=Fa
 
         snapshot_sheet(out, path=f"{out}/snapshots.png")
     return result
+
+
+def _explain_resume_mismatch(out, design, settings) -> str | None:
+    """What differs between a results folder's checkpoint and the run asked for, with both
+    values and how to resume it (the options it was made with); None when only the version
+    differs (simulate's own message says that)."""
+    from ..io import checkpoint
+    from ..solve.simulate import _resume_identity
+
+    saved = checkpoint.load(out)[4]
+    diffs = [d for d in checkpoint.differences(saved, _resume_identity(design, settings)) if d[0] != "version"]
+    if not diffs:
+        return None
+    parts, hints = [], []
+    for key, then, now in diffs[:6]:
+        if key == "design.protocol.stages":
+            parts.append(f"protocol {_stages(then)} in the checkpoint, {_stages(now)} now")
+            end = _stages_end(then)
+            if end is not None and end < design.protocol.end_time:
+                cut = _resume_identity(shorten(design, end), settings)["design"]["protocol"]["stages"]
+                if json.loads(json.dumps(cut, default=str)) == then:
+                    hints.append(f"--end {end:g}s resumes it to the end it was run to (a longer run starts afresh)")
+        else:
+            parts.append(f"{key} = {_short(then)} in the checkpoint, {_short(now)} now")
+    if len(diffs) > 6:
+        parts.append(f"and {len(diffs) - 6} more")
+    if any(k.startswith("settings.") for k, _, _ in diffs):
+        hints.append(f"--settings-from {out} takes the solver settings it was made with")
+    if any(k.startswith("design.") and k != "design.protocol.stages" for k, _, _ in diffs):
+        hints.append("the design has changed since it was made")
+    hints.append("or run into a new folder (without --resume this one starts afresh)")
+    return f"cannot resume from {out}: {'; '.join(parts)}. To resume: {'; '.join(hints)}"
+
+
+def _stages(stages) -> str:
+    if not isinstance(stages, list):
+        return _short(stages)
+    return " + ".join(f"{st.get('kind')} {st.get('duration')}" if isinstance(st, dict) else _short(st) for st in stages)
+
+
+def _stages_end(stages) -> float | None:
+    """The total duration [s] of a checkpoint's stages (their durations are "600 s" strings)."""
+    try:
+        return sum(float(str(st["duration"]).removesuffix(" s")) for st in stages)
+    except (TypeError, KeyError, ValueError):
+        return None
+
+
+def _short(value) -> str:
+    text = "unset" if value is None else value if isinstance(value, str) else json.dumps(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _present(out):

@@ -31,7 +31,8 @@ def add_args(p):
                         "docs/model.md)")
     add_run_options(p)
     p.add_argument("--settings-from", metavar="RESULTS_DIR",
-                   help="run with the solver settings of an earlier run (its summary.json: mesh sizes, "
+                   help="run with the solver settings of an earlier run (its summary.json, or the checkpoint a hard "
+                        "stop left: mesh sizes, "
                         "dimension, time scheme and tolerances, discretization) instead of the options above, "
                         "to reproduce it, e.g. the demo's: simulate DIR/design.toml --settings-from DIR; "
                         "--threads, --end and --resume still apply")
@@ -100,6 +101,8 @@ def _settings_from(args):
     if given:
         raise GroovemorphError(f"--settings-from sets the solver settings: do not also give {', '.join(given)}")
     path = Path(args.settings_from)
+    if path.is_dir() and not (path / "summary.json").exists() and (path / "checkpoint.npz").exists():
+        return _settings_from_checkpoint(path)
     path = path / "summary.json" if path.is_dir() else path
     try:
         summary = json.loads(path.read_text(encoding="utf-8"))
@@ -110,3 +113,17 @@ def _settings_from(args):
     if not isinstance(summary, dict) or "solver" not in summary:
         raise GroovemorphError(f"--settings-from: {path} has no 'solver' settings")
     return settings_from_dict(summary["solver"], where=f"{path}: solver")
+
+
+def _settings_from_checkpoint(folder):
+    """The solver settings a killed run's checkpoint records (a hard stop leaves no summary.json):
+    those that change results; the round-off-only ones (threads, linear solver) at their defaults."""
+    from ..errors import GroovemorphError
+    from ..io import checkpoint
+    from ..solve.settings import settings_from_dict
+
+    identity = checkpoint.load(folder)[4]
+    if not isinstance(identity, dict) or not isinstance(identity.get("settings"), dict):
+        raise GroovemorphError(f"--settings-from: {folder} has no summary.json, and its checkpoint (written "
+                               "before 0.6.3) records no settings")
+    return settings_from_dict(identity["settings"], where=f"{folder}/{checkpoint.FILE}: settings")

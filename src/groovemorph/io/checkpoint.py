@@ -53,9 +53,10 @@ def load(out_dir):
                                "without --resume, to start the run afresh") from None
 
 
-def mismatch(saved: dict | None, now: dict) -> list[str]:
-    """The dotted keys where a checkpoint's identity and the run's differ (leaves compared as
-    JSON data); [] when they agree or the checkpoint has none (written before 0.6.3)."""
+def differences(saved: dict | None, now: dict) -> list[tuple[str, object, object]]:
+    """(dotted key, the checkpoint's value, the run's value) where a checkpoint's identity and
+    the run's differ (leaves compared as JSON data); [] when they agree or the checkpoint has
+    none (written before 0.6.3)."""
     if saved is None:
         return []
     now = json.loads(json.dumps(now, default=str))
@@ -66,7 +67,12 @@ def mismatch(saved: dict | None, now: dict) -> list[str]:
             for k in sorted(set(a) | set(b)):
                 walk(a.get(k), b.get(k), f"{path}.{k}" if path else k)
         elif a != b:
-            out.append(path)
+            out.append((path, a, b))
 
     walk(saved, now, "")
     return out
+
+
+def mismatch(saved: dict | None, now: dict) -> list[str]:
+    """The dotted keys of :func:`differences`."""
+    return [key for key, _, _ in differences(saved, now)]
