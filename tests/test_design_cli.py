@@ -63,6 +63,20 @@ def test_check_bad_design_exit_2_lists_all(tmp_path, capsys):
         assert msg in cap.err
 
 
+def test_check_refuses_rounded_corners_a_design_without_section(tmp_path, capsys):
+    """[mesh] corner_radius on a design whose every mesh is 3D (inclined grooves: no 2D section)
+    is refused by check as by mesh and simulate (mesh_3d keeps sharp corners), exit 2; on a
+    section it passes (a 2D run rounds them)."""
+    text = example_path("helix_strip").read_text() + '\n[mesh]\ncorner_radius = "0.2 mm"\n'
+    (tmp_path / "h.toml").write_text(text)
+    assert main(["check", str(tmp_path / "h.toml")]) == 2
+    err = capsys.readouterr().err
+    assert "mesh.corner_radius: rounded groove corners are built in 2D sections only" in err
+    assert main(["mesh", str(tmp_path / "h.toml"), "--out", str(tmp_path / "m")]) == 2
+    assert "mesh.corner_radius: rounded groove corners are built in 2D sections only" in capsys.readouterr().err
+    assert main(["check", "movie_s2_strip"]) == 0   # its 0.1 mm corners: a section
+
+
 def test_check_missing_file(tmp_path, capsys):
     assert main(["check", str(tmp_path / "none.toml")]) == 2
     assert "no such file" in capsys.readouterr().err

@@ -489,3 +489,26 @@ def test_newton_stops_on_stagnation_only_below_the_floor():
     assert not _stagnated(0.6e-6, 1e-6, floor)        # the same rate above the floor
     assert not _stagnated(0.4e-9, 1e-9, floor)        # below it but still halving
     assert _stagnated(floor, floor, floor)
+
+
+@pytest.mark.parametrize("name,says", [("movie_s2_strip", None), ("pasta_strip", None),
+                                       ("helix_strip", "grooves at 60 deg to the length"),
+                                       ("saddle", "grooves on both faces"), ("cone_sector", "radial grooves"),
+                                       ("rose", "a polygon outline")])
+def test_simulate_notes_when_the_curvature_line_does_not_describe_the_shape(name, says, tmp_path, capsys):
+    """The one-screen summary's curvature is the end-tangent measure of a strip with grooves
+    across it; for grooves on both faces, inclined or radial grooves or another outline (the
+    user's S-shaped double-sided strip read "peak 0.00000 /mm at t = 0") a note says so and
+    points to `groovemorph analyze`; the strips of the paper's Figs. 1-3 get none."""
+    from types import SimpleNamespace
+
+    from groovemorph.cli.run_design import measure_note, report
+
+    design = load(example_path(name))
+    note = measure_note(design)
+    assert (note is None) if says is None else (says in note and "groovemorph analyze" in note)
+    first = simulate(strip("pdms", (("swell", 2.0),)), COARSE, out=tmp_path / "r")
+    capsys.readouterr()
+    report(SimpleNamespace(summary=first.summary, out=first.out), design=design)
+    printed = capsys.readouterr().out
+    assert ("note " in printed) == (says is not None)

@@ -59,6 +59,19 @@ def _rounded_section_volume(design):
     return section_area(whole) * design.sheet.outline.width, r
 
 
+def _refuse_corners_without_section(design) -> None:
+    """[mesh] corner_radius / corner_segments on a design with no 2D section: every mesh of it is
+    3D, which keeps sharp corners and refuses them (mesh.mesh_3d), so check says so too."""
+    from ..errors import DesignError
+    from ..mesh import has_section
+
+    asked = [key for key in ("corner_radius", "corner_segments") if getattr(design.mesh, key)]
+    if asked and not has_section(design):
+        raise DesignError([f"mesh.{key}: rounded groove corners are built in 2D sections only, and this design has "
+                           "none (a rectangle with grooves across it): remove it (3D meshes keep "
+                           "sharp corners)" for key in asked])
+
+
 def _summary_lines(s) -> list[str]:
     lines = ["# summary"]
     for g in s["groups"]:
@@ -78,6 +91,7 @@ def run(args) -> int:
     from ._common import load_design
 
     design = load_design(args.design)
+    _refuse_corners_without_section(design)
     s = summary(design)
     if args.json:
         print(json.dumps({"design": io.to_dict(design), "summary": s}, indent=2))

@@ -155,7 +155,34 @@ def _most_negative(s) -> str:
     return f"{_k(k)} at t = {_t(s['time_of_min_s'])}{note}"
 
 
-def report(result, as_json=False) -> int:
+def measure_note(design) -> str | None:
+    """Why the end-tangent curvature does not describe this design's shape (grooves on both
+    faces, inclined or radial grooves, an outline that is no rectangle), or None."""
+    import math
+
+    reasons = []
+    if len({g.side for g in design.grooves}) == 2:
+        reasons.append("grooves on both faces")
+    inclined = sorted({round(math.degrees(g.angle), 1) for g in design.grooves
+                       if g.pattern == "parallel" and abs(math.degrees(g.angle) - 90.0) > 0.5})
+    if inclined:
+        reasons.append(f"grooves at {', '.join(f'{a:g}' for a in inclined)} deg to the length")
+    if any(g.pattern == "radial" for g in design.grooves):
+        reasons.append("radial grooves")
+    if design.sheet.outline.kind != "rectangle":
+        reasons.append(f"a{'n' if design.sheet.outline.kind[0] in 'aeiou' else ''} "
+                       f"{design.sheet.outline.kind.replace('_', ' ')} outline")
+    if not reasons:
+        return None
+    return (f"the curvature above is one number for a strip with grooves across it (the angle between the end "
+            f"tangents of a line along its length, over that length); with {' and '.join(reasons)} the sheet "
+            "bends otherwise: `groovemorph analyze` on the results folder fits a helix, a screw and a cone and "
+            "maps the curvatures")
+
+
+def report(result, as_json=False, design=None) -> int:
+    """Print the one-screen summary of a run (or summary.json with ``as_json``); ``design``: the
+    run's, for a note when the curvature line does not describe its shape."""
     s = result.summary
     if as_json:
         print_json(s)
@@ -174,5 +201,8 @@ def report(result, as_json=False) -> int:
             f"final curvature   {_k(s['final_curvature_per_mm'])}",
             f"results           {result.out}/ ({', '.join(_present(result.out))})",
         ]
+        note = measure_note(design) if design is not None else None
+        if note:
+            lines.append(f"note              {note}")
         print("\n".join(lines))
     return 0 if s["status"] == "ok" else 1

@@ -69,7 +69,7 @@ def run(args) -> int:
                         end=args.end, resume=args.resume, quiet=args.quiet,
                         stepping=StepSettings(scheme=args.time_scheme), width=args.width.replace("-", "_"),
                         settings=settings, **run_options(args))
-    return report(result, as_json=args.json)
+    return report(result, as_json=args.json, design=design)
 
 
 def _with_groove_size(design, size: float, dim: int):
