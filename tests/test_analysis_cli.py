@@ -360,3 +360,17 @@ def test_frames_and_snapshots_refuse_times_and_fields_they_do_not_have(strip2d, 
     fig = snapshot_sheet(d, times=[40.0, 75.0])
     titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
     assert titles[:2] == ["t = 37.5 s (the frame nearest 40 s)", "t = 75.0 s"]
+
+
+def test_analyze_says_which_helix_measure_to_read():
+    """Below a full turn the centre-line fit and the screw motion can disagree (a user's 45 deg
+    strip: fit radius 46.9 mm, pitch 865 mm, 0.028 loops; screw 2.99 mm, 94 mm, 0.31 loops):
+    analyze then says to read the screw (docs/results.md); over a turn, or when the two agree
+    within 20 %, it adds nothing."""
+    from groovemorph.cli.analyze import _which_helix
+
+    screw = {"radius": 2.99, "pitch": 94.0, "loops": 0.31}
+    hint = _which_helix({"radius": 46.9, "pitch": 865.0, "loops": 0.028}, screw)
+    assert hint and "read the screw" in hint and "0.028 loops" in hint
+    assert _which_helix({"radius": 46.9, "pitch": 865.0, "loops": 1.5}, screw) is None
+    assert _which_helix({"radius": 3.1, "pitch": 90.0, "loops": 0.3}, screw) is None

@@ -37,3 +37,15 @@ def test_every_command_and_option_is_in_the_reference():
                     missing.append(f"{name}: {flag}")
     assert not missing, "docs/cli.md is not current (python -m groovemorph.cli._reference > docs/cli.md): " + \
         ", ".join(missing)
+
+
+def test_british_and_american_spellings_run_the_same_command():
+    """`analyse` runs analyze and `mold` runs mould (README itself writes "analyse"); the
+    reference lists each command once, under its own name."""
+    from groovemorph.cli import analyze, mould
+
+    parser = build_parser()
+    assert parser.parse_args(["analyse", "r"])._run is analyze.run
+    assert parser.parse_args(["mold", "d.toml", "--out", "m.stl"])._run is mould.run
+    names = [name for name, _ in _sections(parser, "groovemorph")]
+    assert "groovemorph analyze" in names and "groovemorph analyse" not in names and "groovemorph mold" not in names

@@ -132,6 +132,13 @@ def test_results_folder_2d_section(tmp_path, symmetric):
     peak = pack_results(out, frame="peak", width=W)          # nearest frame to 290 s is the 300 s one
     assert peak.source["morphed_frame"] == "fields_00001.vtu"
     assert 0 < peak.saving["aabb"] < res.saving["aabb"]
+    # a time with its unit: the nearest frame (as analyze --time); outside the frames an error
+    assert pack_results(out, frame="4 min", width=W).source["morphed_frame"] == "fields_00001.vtu"
+    assert pack_results(out, frame="590s", width=W).source["morphed_time_s"] == 600.0
+    with pytest.raises(GroovemorphError, match="the frames span t = 0 to 600 s"):
+        pack_results(out, frame="11 min", width=W)
+    with pytest.raises(GroovemorphError, match="or a time with its unit"):
+        pack_results(out, frame="middle", width=W)
 
 
 def test_cli_pack(tmp_path, capsys):

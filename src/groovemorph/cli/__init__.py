@@ -58,7 +58,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"groovemorph {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for mod in _subcommands():
-        p = sub.add_parser(mod.NAME, help=mod.HELP, description=getattr(mod, "DESCRIPTION", mod.HELP))
+        p = sub.add_parser(mod.NAME, help=mod.HELP, description=getattr(mod, "DESCRIPTION", mod.HELP),
+                           aliases=getattr(mod, "ALIASES", ()))   # British/American spellings
         mod.add_args(p)
         p.set_defaults(_run=mod.run)
     return parser

@@ -22,9 +22,15 @@ the commands are for: [README.md](../README.md); what they write: [results.md](r
 
 
 def _subparsers(parser):
+    """name -> subparser, each once (an alias, e.g. analyse for analyze, maps to its parser)."""
     for action in parser._actions:
         if isinstance(action, argparse._SubParsersAction):
-            return action.choices
+            seen, out = set(), {}
+            for name, sub in action.choices.items():
+                if id(sub) not in seen:
+                    seen.add(id(sub))
+                    out[name] = sub
+            return out
     return {}
 
 

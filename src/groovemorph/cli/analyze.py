@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 NAME = "analyze"
+ALIASES = ("analyse",)
 HELP = "measure a results folder (curvature, helix, cone, curvature maps, regions, disk swelling)"
 DESCRIPTION = ("Compute the shape measures that apply to the design of a results folder written by "
                "'groovemorph simulate', print them, and save DIR/analysis.json and PNG plots.")
@@ -86,6 +87,9 @@ def _print_text(rep):
             print(f"  helix from the screw motion of its cross-sections: radius {_fmt(sw['radius'], 'mm')}, pitch "
                   f"{_fmt(sw['pitch'], 'mm')}, gamma {_fmt(math.degrees(sw['gamma']), 'deg')}, loops {_fmt(sw['loops'])}, "
                   f"kappa_b {_fmt(sw['kappa_b'], '1/mm')}, section misfit {_fmt(sw['misfit'], 'mm')}")
+            hint = _which_helix(f, sw)
+            if hint:
+                print(f"  {hint}")
         if "eq1" in hx:
             e = hx["eq1"]
             print(f"  Eq. 1: gamma_bar {_fmt(math.degrees(e['gamma_bar_rad']), 'deg')}, pitch with gamma_bar "
@@ -156,3 +160,19 @@ def run(args) -> int:
     else:
         _print_text(rep)
     return 0
+
+
+def _which_helix(fit: dict, screw: dict) -> str | None:
+    """Which of the two helix measures to read when they differ (docs/results.md: the screw
+    below a full turn, where a centre line barely fixes a helix's axis)."""
+    loops = fit.get("loops")
+    if loops is not None and loops >= 1.0:
+        return None
+    def apart(a, b):
+        return a is None or b is None or abs(a - b) > 0.2 * max(abs(a), abs(b))
+
+    if loops is None or apart(fit.get("pitch"), screw.get("pitch")) or apart(fit.get("radius"), screw.get("radius")):
+        return (f"below a full turn ({_fmt(loops)} loops) the centre line fixes a helix poorly: read the screw "
+                "motion's (docs/results.md)")
+    return None
+

@@ -153,8 +153,10 @@ def _out(args):
     out = Path(args.out)
     if out.suffix != ".toml":
         raise GroovemorphError(f"--out {args.out}: the design file must end in .toml")
-    if not out.parent.exists():
-        raise GroovemorphError(f"--out {args.out}: folder {out.parent} does not exist")
+    try:   # made now, as mould and mesh make theirs: a long --verify must not end unable to write
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise GroovemorphError(f"--out {args.out}: cannot make folder {out.parent} ({exc.strerror or exc})") from None
     return out, args.name or out.stem
 
 

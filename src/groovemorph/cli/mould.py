@@ -15,6 +15,7 @@ import os
 from ..errors import GroovemorphError
 
 NAME = "mould"
+ALIASES = ("mold",)
 HELP = "stamp or casting mould for a design, as a watertight STL/3MF"
 
 

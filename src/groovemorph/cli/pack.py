@@ -1,6 +1,6 @@
 """``groovemorph pack RESULTS_DIR``: packing volume of the flat sheet vs the morphed shape.
 
-    groovemorph pack results/helix [--frame last|first|peak|N] [--width 5mm] [--json]
+    groovemorph pack results/helix [--frame last|first|peak|N|TIME] [--width 5mm] [--json]
 
 Saving = 1 - V_flat / V_morphed for the axis-aligned box, the minimum oriented box and
 the convex hull (Applications: the paper reports 59-86 % for Fig. 6, up to 60 % for a helix);
@@ -26,7 +26,7 @@ def add_args(parser):
     parser.add_argument("--frame", default="last",
                         help="morphed frame: last (default), first, peak (the frame nearest summary.json's "
                              "time_of_peak_s, the peak over every step; analyze's frame peak may be "
-                             "another frame) or an index")
+                             "another frame), an index, or a time with its unit (e.g. 300s: the nearest frame)")
     parser.add_argument("--width", help="sheet width for extruding a 2D section (default: from the design)")
     parser.add_argument("--json", action="store_true", help="print JSON")
 

@@ -212,11 +212,29 @@ def _frame_index(frames, frame, summary, results_dir) -> int:
     try:
         index = int(frame)
     except (TypeError, ValueError):
-        index = None
+        index = _frame_at_time(frames, frame)
     if index is None or not -len(frames) <= index < len(frames):
-        raise GroovemorphError(f"frame {frame!r}: expected last, first, peak or an index "
-                               f"in [-{len(frames)}, {len(frames) - 1}]")
+        raise GroovemorphError(f"frame {frame!r}: expected last, first, peak, an index "
+                               f"in [-{len(frames)}, {len(frames) - 1}] or a time with its unit (e.g. 300s)")
     return index % len(frames)
+
+
+def _frame_at_time(frames, frame) -> int | None:
+    """The frame nearest a time with its unit ("482 s", "8 min"), as analyze --time takes it; None
+    for what is no time; a time outside the frames' is an error."""
+    from ..units import parse
+
+    if not isinstance(frame, str):
+        return None
+    try:
+        t = parse(frame, "time", "frame")
+    except GroovemorphError:
+        return None
+    times = [ft for ft, _ in frames]
+    span = max(times[-1] - times[0], 1e-9)
+    if not times[0] - 1e-6 * span <= t <= times[-1] + 1e-6 * span:
+        raise GroovemorphError(f"frame {frame!r}: the frames span t = {times[0]:g} to {times[-1]:g} s")
+    return int(np.argmin([abs(ft - t) for ft in times]))
 
 
 def pack_results(results_dir, frame="last", width: float | None = None) -> PackSaving:
@@ -224,7 +242,8 @@ def pack_results(results_dir, frame="last", width: float | None = None) -> PackS
 
     Flat shape: the reference (as-made) points of the first VTU frame. Morphed shape: the
     deformed points (points + displacement) of ``frame``: "last" (default), "first",
-    "peak" (the frame nearest summary.json's time_of_peak_s) or an integer index.
+    "peak" (the frame nearest summary.json's time_of_peak_s), an integer index or a time with
+    its unit ("300 s": the nearest frame).
     A 2D section is extruded by the sheet ``width`` [mm] (default: from design.toml /
     summary.json) times its width stretch: 1 in plane strain, the frames' ``width_stretch``
     F33 for a free-width section (refused for free-width folders made before 0.8.1, whose
