@@ -71,7 +71,30 @@ def test_pack_with_a_corrupt_summary_or_frame(tmp_path, capsys):
     # for library callers (a sweep, a notebook)
     (tmp_path / "summary.json").write_text(json.dumps({"status": "ok", "dim": 2}))
     assert main(["pack", str(tmp_path), "--width", "5mm"]) == 2
-    assert "fields_00000.vtu: not a readable VTU frame" in _err(capsys)
+    cap = capsys.readouterr()
+    assert "fields_00000.vtu: not a readable VTU frame" in cap.err and "Traceback" not in cap.err
+    # meshio's own print goes into the message, not on the terminal beside it
+    assert "SystemExit" not in cap.err and "\nError: Couldn't read" not in cap.err and cap.out == ""
+
+
+def test_analyze_leaves_out_the_torn_last_frame_of_a_killed_run(tmp_path, capsys):
+    """A run stopped while writing its last frame (no summary.json or status not ok) is analysed
+    without that frame, with a note that says so; a finished run's unreadable frame stays an
+    error (rc 2), never a traceback."""
+    out = tmp_path / "r"
+    assert main(["simulate", "movie_s2_strip", "--out", str(out), "--size", "0.5mm", "--min-size", "0.05mm",
+                 "--end", "4s", "--quiet"]) == 0
+    last = sorted(out.glob("fields_*.vtu"))[-1]
+    last.write_bytes(last.read_bytes()[:2000])
+    capsys.readouterr()
+    assert main(["analyze", str(out), "--no-plots"]) == 2
+    assert f"{last.name}: not a readable VTU frame" in _err(capsys)
+    summary = json.loads((out / "summary.json").read_text())
+    (out / "summary.json").write_text(json.dumps({**summary, "status": "interrupted"}))
+    assert main(["analyze", str(out), "--no-plots", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert any(n.startswith("left out the last frame, t = 4 s") for n in report["notes"])
+    assert report["frames"] == len(list(out.glob("fields_*.vtu"))) - 1
 
 
 @pytest.mark.parametrize("command", [["mesh", "movie_s2_strip", "--out", "{out}"],

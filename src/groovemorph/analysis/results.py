@@ -258,5 +258,25 @@ def open_results(path) -> Results:
         raise ResultsError(f"{pvd}: lists missing frame files: {', '.join(missing[:3])}")
     summary = read_summary(path)
     design, note = read_design(path)
+    notes = [note] if note else []
+    frames = _without_a_torn_last_frame(frames, summary, notes)
     dim = summary.get("dim") if isinstance(summary, dict) else None
-    return Results(path, frames, summary, design, dim, [note] if note else [])
+    return Results(path, frames, summary, design, dim, notes)
+
+
+def _without_a_torn_last_frame(frames, summary, notes) -> list:
+    """``frames`` without its last one when a run that did not finish (no summary.json, or a
+    status other than ok: killed while writing) left it unreadable, with a note; a finished
+    run's frames are kept, an unreadable one is then an error where it is read."""
+    from ..io.frames import read_vtu
+
+    finished = isinstance(summary, dict) and summary.get("status") == "ok"
+    if finished or not frames:
+        return frames
+    try:
+        read_vtu(frames[-1][1])
+    except GroovemorphError as exc:
+        notes.append(f"left out the last frame, t = {frames[-1][0]:.6g} s: {exc} (the run stopped while writing "
+                     "it; --resume rewrites it)")
+        return frames[:-1]
+    return frames

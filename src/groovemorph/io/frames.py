@@ -16,6 +16,7 @@ from them as the solver does.
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 import meshio
@@ -109,12 +110,22 @@ def read_vtu(path):
     """meshio's mesh of one VTU frame, or a GroovemorphError naming the file (meshio reports a
     file it cannot parse by printing and calling sys.exit, which would end a sweep or a
     notebook: caught here)."""
+    import contextlib
+    import io
+
     from ..errors import GroovemorphError
 
+    said = io.StringIO()   # what meshio prints before its sys.exit goes into the message, not the terminal
     try:
-        return meshio.read(path)
+        with contextlib.redirect_stdout(said), contextlib.redirect_stderr(said):
+            mesh = meshio.read(path)
     except (Exception, SystemExit) as exc:
-        raise GroovemorphError(f"{path}: not a readable VTU frame ({type(exc).__name__}: {exc})") from None
+        why = said.getvalue().strip().removeprefix("Error: ") if isinstance(exc, SystemExit) else ""
+        why = why or f"{type(exc).__name__}: {exc}"
+        raise GroovemorphError(f"{path}: not a readable VTU frame ({why}; truncated, or not VTU)") from None
+    if said.getvalue():
+        sys.stderr.write(said.getvalue())   # meshio's warnings about a file it did read
+    return mesh
 
 
 def read_pvd(path) -> list[tuple[float, str]]:
