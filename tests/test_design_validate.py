@@ -104,6 +104,8 @@ def test_two_groups_on_one_face_overlap():
     msg = one_problem(text)
     assert msg.startswith("grooves[0] (top, parallel) and grooves[1] (top, parallel): grooves overlap on the "
                           "top face (")
+    assert msg.endswith("put one group on the other face (the paper's orthogonal double-sided grooves) or in its "
+                        "own region")   # what to do instead of a waffle
 
 
 def test_two_groups_on_one_face_leave_thin_wall():
@@ -134,12 +136,15 @@ def test_tilt_out_of_range():
     assert msg == f"{G0}: wall_tilt -5 deg must lie in [0, 90) deg"
 
 
-@pytest.mark.parametrize("angle, shown", [("400 deg", "400 deg"), ("-30 deg", "-30 deg"), ("180 deg", "180 deg")])
-def test_groove_line_angle_out_of_range(angle, shown):
-    # a line's direction lies in [0, 180) deg; from Python an angle of 60 (meant as degrees) is
-    # 60 rad = 3437.75 deg, which was accepted as 17.7 deg
+@pytest.mark.parametrize("angle, shown, same", [("400 deg", "400 deg", "40 deg"), ("-30 deg", "-30 deg", "150 deg"),
+                                               ("180 deg", "180 deg", "0 deg")])
+def test_groove_line_angle_out_of_range(angle, shown, same):
+    # a line's direction lies in [0, 180) deg, and the message names the angle in it that gives
+    # the same lines; from Python an angle of 60 (meant as degrees) is 60 rad = 3437.75 deg,
+    # which was accepted as 17.7 deg
     msg = one_problem(BASE.replace('depth = "1 mm"', f'depth = "1 mm"\nangle = "{angle}"'))
     assert msg.startswith(f"{G0}: angle {shown} must lie in [0, 180) deg (beta of Fig. 3A")
+    assert f"{shown} gives the same lines as {same};" in msg
     d = dataclasses.replace(loads(BASE), grooves=(dataclasses.replace(loads(BASE).grooves[0], angle=60.0),))
     assert any("angle 3437.75 deg must lie in [0, 180) deg" in p and "math.radians(60)" in p for p in validate(d))
 

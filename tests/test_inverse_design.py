@@ -42,6 +42,13 @@ def test_cone_target_inverts_eq5_eq6(alpha_deg, A):
     assert cone_target(12.0, 36.0, height=t.height).cone_angle == pytest.approx(t.cone_angle, rel=1e-12)
 
 
+def test_cone_target_of_a_whole_disk_says_why():
+    """A 360 deg sector is refused with the reason (Eq. 5's sector laid on a cone wraps sector /
+    cos(alpha): a whole disk would overlap itself), as `model cone` explains it."""
+    with pytest.raises(GroovemorphError, match=r"must lie in \(0, 360\) deg: .* wraps sector / cos\(alpha\)"):
+        cone_target(12.0, 36.0, angle=math.radians(20.0), sector_angle=2 * math.pi)
+
+
 # --- curvature search on the synthetic law ------------------------------------------------
 
 def test_curvature_gap_solves_eq2_exactly():

@@ -32,11 +32,23 @@ def test_dimensionless_accepts_numbers():
     ("nan mm", "length", "sheet.width: value 'nan mm' is not finite"),
     (True, "length", "sheet.width: True has no unit"),
     ([1, "mm"], "length", "sheet.width: expected a quantity with a unit as a string"),
+    # units are case-sensitive ("MM" is megamolar, "DEG" unknown): the message says what was meant
+    ("15 MM", "length", "sheet.width: '15 MM' is not a length (expected a unit like mm; units are "
+                        "case-sensitive: did you mean '15 mm'?)"),
+    ("1 DEG", "angle", "sheet.width: cannot read '1 DEG' as a quantity (UndefinedUnitError"),
 ])
 def test_errors_name_the_key(value, kind, message):
     with pytest.raises(UnitError) as info:
         parse(value, kind, "sheet.width")
     assert str(info.value).startswith(message)
+
+
+def test_case_hint_only_where_lower_case_is_the_kind():
+    with pytest.raises(UnitError, match=r"did you mean '1 deg'\?\)$"):
+        parse("1 DEG", "angle", "a")
+    with pytest.raises(UnitError) as info:     # "s" is no length: no hint
+        parse("3 S", "length", "a")
+    assert "case-sensitive" not in str(info.value)
 
 
 def test_format_is_inverse_of_parse():

@@ -96,17 +96,32 @@ def parse(value, kind: str, key: str = "value") -> float:
             unit_text = "1" + unit_text
         q = ureg.Quantity(float(m.group(1)), unit_text)
     except Exception as exc:  # pint raises several error types
-        raise UnitError(f"{key}: cannot read {value!r} as a quantity ({type(exc).__name__}: {exc})") from None
+        raise UnitError(f"{key}: cannot read {value!r} as a quantity ({type(exc).__name__}: {exc}"
+                        f"{_case_hint(m.group(1), m.group(2).strip(), kind)})") from None
     if not isinstance(q, ureg.Quantity) or q.unitless:
         raise UnitError(f"{key}: {value!r} has no unit; write it with one, e.g. \"{value} {_example_unit(kind)}\"")
     if q.dimensionality != _dimensionality(kind):
         article = "an" if kind[0] in "aeiou" else "a"
         raise UnitError(f"{key}: {value!r} is not {article} {kind.replace('_', ' ')} "
-                        f"(expected a unit like {_example_unit(kind)})")
+                        f"(expected a unit like {_example_unit(kind)}{_case_hint(m.group(1), unit_text, kind)})")
     x = float(q.to(unit).magnitude)
     if not math.isfinite(x):
         raise UnitError(f"{key}: value {value!r} is not finite")
     return x
+
+
+def _case_hint(number: str, unit_text: str, kind: str) -> str:
+    """"; units are case-sensitive: did you mean '15 mm'?" when the unit in lower case is one of
+    ``kind`` ("15 MM" reads as megamolar), else ""."""
+    lower = unit_text.lower()
+    if lower == unit_text:
+        return ""
+    try:
+        if ureg.Quantity(1.0, lower).dimensionality == _dimensionality(kind):
+            return f"; units are case-sensitive: did you mean '{number} {lower}'?"
+    except Exception:  # noqa: BLE001 -- pint raises several error types; no hint then
+        pass
+    return ""
 
 
 def _example_unit(kind):

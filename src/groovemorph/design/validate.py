@@ -256,8 +256,12 @@ def _group(design, i, g: GrooveGroup, thickness):
     if g.pattern == "parallel" and not -1e-12 <= g.angle < math.pi * (1 - 1e-12):
         # a line's direction: beta and beta + 180 deg are the same lines (from Python the angle is
         # in rad: 60 meant as degrees is 3438 deg)
-        out.append(f"{lab}: angle {_deg(g.angle)} must lie in [0, 180) deg (beta of Fig. 3A, from the length axis; "
-                   "in a design built in Python, radians: math.radians(60))")
+        folded = g.angle % math.pi if math.isfinite(g.angle) else None
+        if folded is not None and math.isclose(folded, math.pi, rel_tol=1e-12):
+            folded = 0.0
+        same = "" if folded is None else f"; {_deg(g.angle)} gives the same lines as {_deg(folded)}"
+        out.append(f"{lab}: angle {_deg(g.angle)} must lie in [0, 180) deg (beta of Fig. 3A, from the length axis"
+                   f"{same}; in a design built in Python, radians: math.radians(60))")
     if not 0 <= g.wall_tilt < math.pi / 2:
         out.append(f"{lab}: wall_tilt {_deg(g.wall_tilt)} must lie in [0, 90) deg")
     elif g.width > 0 and g.depth > 0 and g.bottom_width <= 0:
@@ -342,7 +346,9 @@ def _between_groups(design, prints):
                 overlap = ua.intersection(ub).area
                 if overlap > _AREA_EPS:
                     out.append(f"{label(a, ga)} and {label(b, gb)}: grooves overlap on the {ga.side} face "
-                               f"({format_quantity(overlap, 'dimensionless', digits=4)} mm^2)")
+                               f"({format_quantity(overlap, 'dimensionless', digits=4)} mm^2): crossing grooves "
+                               "on one face (a waffle) are not modelled; put one group on the other face (the "
+                               "paper's orthogonal double-sided grooves) or in its own region")
                 else:
                     dist = ua.distance(ub)
                     if dist < wall_min - 1e-9:

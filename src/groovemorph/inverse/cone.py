@@ -56,7 +56,9 @@ def cone_target(inner_radius: float, outer_radius: float, angle: float | None = 
         raise GroovemorphError(f"cone target: radii must satisfy 0 < inner ({inner_radius!r} mm) < outer "
                                f"({outer_radius!r} mm)")
     if not (math.isfinite(sector_angle) and 0 < sector_angle < 2 * math.pi):
-        raise GroovemorphError(f"cone target: sector angle {math.degrees(sector_angle):.6g} deg must lie in (0, 360) deg")
+        raise GroovemorphError(f"cone target: sector angle {math.degrees(sector_angle):.6g} deg must lie in (0, 360) "
+                               "deg: a flat sector laid on a cone of angle alpha wraps sector / cos(alpha) about "
+                               "its axis, so a whole disk would overlap itself; the cone closes at 360 cos(alpha)")
     if height is not None:
         span = outer_radius - inner_radius
         if not (math.isfinite(height) and 0 < height < span):
