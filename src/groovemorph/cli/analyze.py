@@ -107,7 +107,9 @@ def _print_text(rep):
     rg = m.get("regions")
     if rg and "polymer_fraction" in rg:
         vals = {k: _at(v, i) for k, v in rg["polymer_fraction"].items()}
-        print(f"  polymer fraction at {at}: " + ", ".join(f"{k} {_fmt(v)}" for k, v in vals.items()))
+        print(f"  polymer fraction at {at}: " + ", ".join(f"{k} {_fmt(v)}" for k, v in vals.items())
+              + (" (top and bottom: the exposed faces, which follow the bath's potential, Eq. 6; the protrusion "
+                 "centre lags: Fig. 1B/E)" if {"top", "bottom"} <= set(vals) else ""))
     sf = m.get("surface")
     if sf:
         K, H = sf["gaussian_curvature_per_mm2"], sf["mean_curvature_per_mm"]
