@@ -98,6 +98,8 @@ def _explain_resume_mismatch(out, design, settings) -> str | None:
                 cut = _resume_identity(shorten(design, end), settings)["design"]["protocol"]["stages"]
                 if json.loads(json.dumps(cut, default=str)) == then:
                     hints.append(f"--end {end:g}s resumes it to the end it was run to (a longer run starts afresh)")
+                    continue
+            hints.append("the design's [protocol] has changed since it was made")
         else:
             parts.append(f"{key} = {_short(then)} in the checkpoint, {_short(now)} now")
     if len(diffs) > 6:
