@@ -55,59 +55,217 @@ class HelixFit:
         return d
 
 
-def _frame(a):
-    ref = np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    e1 = np.cross(a, ref)
-    e1 /= np.linalg.norm(e1)
-    return e1, np.cross(a, e1)
+def _frames(A):
+    """Orthonormal frames (e1, e2) normal to unit axes A (K, 3): e1 = a x ref / |a x ref|
+    with ref = x (y where |a_x| >= 0.9), e2 = a x e1."""
+    ref = np.zeros_like(A)
+    ref[np.abs(A[:, 0]) < 0.9, 0] = 1.0
+    ref[np.abs(A[:, 0]) >= 0.9, 1] = 1.0
+    e1 = np.cross(A, ref)
+    e1 /= np.sqrt((e1 * e1).sum(axis=1))[:, None]
+    return e1, np.cross(A, e1)
 
 
-def _circle2d(uv):
-    c = uv.mean(axis=0)
-    x, y = (uv - c).T
-    z = x * x + y * y
-    zm = z.mean()
-    z0 = (z - zm) / (2 * math.sqrt(zm))
-    v = np.linalg.svd(np.column_stack([z0, x, y]), full_matrices=False)[2][-1]
-    a0 = v[0] / (2 * math.sqrt(zm))
-    if abs(a0) < 1e-9 / math.sqrt(zm):
-        return None
-    centre = -v[1:3] / (2 * a0) + c
-    r = math.sqrt(max(v[1] ** 2 + v[2] ** 2 + 4 * a0 * a0 * zm, 0.0)) / (2 * abs(a0))
-    return centre, r
+def _frame_floats(ax, ay, az):
+    """_frames for one axis, in floats (numpy's overhead dominates at this size): the
+    rows a, e1, e2 and |a x ref|."""
+    if abs(ax) < 0.9:                              # a x (1, 0, 0)
+        gx, gy, gz = 0.0, az, -ay
+    else:                                          # a x (0, 1, 0)
+        gx, gy, gz = -az, 0.0, ax
+    g = math.sqrt(gx * gx + gy * gy + gz * gz)
+    gx, gy, gz = gx / g, gy / g, gz / g
+    return ((ax, ay, az), (gx, gy, gz), (ay * gz - az * gy, az * gx - ax * gz, ax * gy - ay * gx)), g
+
+
+def _cross(u, v):
+    """u x v of 3-tuples, in floats."""
+    return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+
+
+def _tilt_derivatives(rows, g, norm, E):
+    """Derivatives of the unit axis a and of its frame (e1, e2) (rows of _frame_floats,
+    g = |a x ref|) along the 2 tilts a0 + t_k e_k of the unnormalised axis (|.| = norm),
+    E = (e_1, e_2) tuples: [(da, de1, de2)] per tilt, in floats."""
+    a, f1 = rows[0], rows[1]
+    ref = (1.0, 0.0, 0.0) if abs(a[0]) < 0.9 else (0.0, 1.0, 0.0)
+    out = []
+    for e in E:
+        ae = a[0] * e[0] + a[1] * e[1] + a[2] * e[2]
+        da = tuple((e[i] - a[i] * ae) / norm for i in range(3))
+        dg = _cross(da, ref)                       # d(a x ref), then the normalisation's
+        f1dg = f1[0] * dg[0] + f1[1] * dg[1] + f1[2] * dg[2]
+        de1 = tuple((dg[i] - f1[i] * f1dg) / g for i in range(3))
+        u, v = _cross(da, f1), _cross(a, de1)      # d(a x e1)
+        out.append((da, de1, tuple(u[i] + v[i] for i in range(3))))
+    return out
+
+
+def _unwrap(t):
+    """np.unwrap along the last axis, in place, for angles from arctan2 (steps below 2 pi):
+    the same result at a third of the cost."""
+    k = np.rint((t[..., 1:] - t[..., :-1]) * (0.5 / math.pi))
+    t[..., 1:] -= (2 * math.pi) * k.cumsum(axis=-1)
+    return t
 
 
 def _geometry(p, a, c):
     """Axial coordinate h, radial distance rho and unwrapped angle theta about axis (a, c)."""
-    e1, e2 = _frame(a)
-    w = p - c
-    h = w @ a
-    x, y = w @ e1, w @ e2
-    return h, np.hypot(x, y), np.unwrap(np.arctan2(y, x))
+    F = np.array(_frame_floats(*a.tolist())[0]).T
+    h, x, y = ((p - c) @ F).T
+    return h, np.hypot(x, y), _unwrap(np.arctan2(y, x))
+
+
+def _cos_gamma(r, slope):
+    """cos(gamma) = |r| / hypot(r, slope) and its derivatives in r and slope."""
+    if not (r or slope):
+        return 1.0, 0.0, 0.0
+    H = math.hypot(r, slope)
+    return abs(r) / H, math.copysign(slope * slope, r) / H ** 3, -abs(r) * slope / H ** 3
+
+
+class _Model:
+    """Residuals of a helix about the start axis a0 (frame e1, e2) and centre c0 in the 7
+    parameters (axis tilt along e1, e2; centre shift along e1, e2; r; slope = dh/dtheta; h0),
+    and their analytic Jacobian. The geometry of the last parameters is kept: MINPACK asks
+    for the Jacobian where it last evaluated the residuals. ``best`` = (cost, parameters) of
+    the lowest cost evaluated; residuals() raises _Stalled when the fit stalls (_STALL_EVALS)."""
+
+    def __init__(self, p, a0, e1, e2, c0):
+        self.p, self.a0, self.c0 = p, a0, c0
+        self.E = np.array([e1, e2])
+        self._E = (tuple(e1.tolist()), tuple(e2.tolist()))
+        self._key, self._geo = None, None
+        self.best, self._evals, self._mark = (math.inf, None), 0, math.inf
+
+    def _state(self, prm):
+        key = prm.tobytes()
+        if key != self._key:
+            u = (self.a0 + prm[0:2] @ self.E).tolist()
+            norm = math.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+            rows, g = _frame_floats(u[0] / norm, u[1] / norm, u[2] / norm)
+            F = np.array(rows).T                   # columns a, e1, e2
+            w = self.p - (self.c0 + prm[2:4] @ self.E)
+            h, x, y = (w @ F).T
+            self._key = key
+            self._geo = (norm, rows, g, F, w, h, x, y, np.hypot(x, y), _unwrap(np.arctan2(y, x)))
+        return self._geo
+
+    def residuals(self, prm):
+        """Radial residuals rho - r, then axial ones (h - h0 - slope theta) cos(gamma)."""
+        geo = self._state(prm)
+        h, rho, th = geo[5], geo[8], geo[9]
+        cosg = _cos_gamma(prm[4], prm[5])[0]
+        out = np.empty(2 * len(h))
+        n = len(h)
+        np.subtract(rho, prm[4], out=out[:n])
+        np.multiply(h - prm[6] - prm[5] * th, cosg, out=out[n:])
+        self._watch(0.5 * float(out @ out), prm)
+        return out
+
+    def _watch(self, cost, prm):
+        """Keep the best point; raise _Stalled when the last _STALL_EVALS evaluations lowered
+        the cost by less than _STALL_GAIN of the mean squared residual (2 cost / 2N)."""
+        if cost < self.best[0]:
+            self.best = (cost, prm.copy())
+        self._evals += 1
+        if self._evals % _STALL_EVALS == 1:
+            cost = self.best[0]                    # mean squared residual: 2 cost / 2N
+            if self._mark - cost < _STALL_GAIN * cost / len(self.p):
+                raise _Stalled
+            self._mark = cost
+
+    def jacobian(self, prm):
+        """d residuals / d prm, (2N, 7)."""
+        norm, rows, g, F, w, h, x, y, rho, th = self._state(prm)
+        r, slope, h0 = prm[4], prm[5], prm[6]
+        cosg, dc_dr, dc_ds = _cos_gamma(r, slope)
+        n = len(h)
+        # dh, dx, dy per point for the 4 geometric parameters, w @ C + b: the 2 tilts turn the
+        # unit axis and its frame, the 2 centre shifts move every w by -e
+        (da1, d11, d21), (da2, d12, d22) = _tilt_derivatives(rows, g, norm, self._E)
+        sh = (self.E @ F).tolist()                     # e_k . (a, e1, e2)
+        C = np.array([[da1[i], da2[i], 0.0, 0.0, d11[i], d12[i], 0.0, 0.0, d21[i], d22[i], 0.0, 0.0]
+                      for i in range(3)])
+        b = np.array([0.0, 0.0, -sh[0][0], -sh[1][0], 0.0, 0.0, -sh[0][1], -sh[1][1], 0.0, 0.0,
+                      -sh[0][2], -sh[1][2]])
+        m = w @ C + b
+        inv = 1.0 / np.where(rho > 0, rho, np.inf)    # on the axis: 0
+        xi, yi = (x * inv)[:, None], (y * inv)[:, None]
+        dx, dy = m[:, 4:8], m[:, 8:12]
+        J = np.empty((2 * n, 7))
+        J[:n, :4] = xi * dx + yi * dy                 # d rho; d theta = (x dy - y dx) / rho^2
+        J[n:, :4] = (m[:, 0:4] - (slope * inv)[:, None] * (xi * dy - yi * dx)) * cosg
+        J[:n, 4:] = 0.0
+        J[:n, 4] = -1.0
+        A = h - h0 - slope * th
+        J[n:, 4] = A * dc_dr
+        J[n:, 5] = A * dc_ds - th * cosg
+        J[n:, 6] = -cosg
+        return J
+
+
+class _Stalled(Exception):
+    """A fit that no longer improves (_Model._watch)."""
+
+
+_STALL_EVALS = 50     # a fit stalls when this many evaluations lower its cost by less
+_STALL_GAIN = 1e-3    # than this fraction of the mean squared residual (far below noise)
 
 
 def _residuals(prm, p, a0, e1, e2, c0):
-    a = a0 + prm[0] * e1 + prm[1] * e2
-    a = a / np.linalg.norm(a)
-    c = c0 + prm[2] * e1 + prm[3] * e2
-    r, slope, h0 = prm[4], prm[5], prm[6]
-    h, rho, th = _geometry(p, a, c)
-    cosg = abs(r) / math.hypot(r, slope) if (r or slope) else 1.0
-    return np.concatenate([rho - r, (h - h0 - slope * th) * cosg])
+    """Residuals of the helix of parameters prm about the start (a0, e1, e2, c0) (_Model)."""
+    return _Model(p, a0, e1, e2, c0).residuals(prm)
 
 
-def _initial(p, a):
-    e1, e2 = _frame(a)
-    uv = np.column_stack([p @ e1, p @ e2])
-    circ = _circle2d(uv)
-    if circ is None:
-        return None
-    (cu, cv), r = circ
-    c = cu * e1 + cv * e2
-    h, _, th = _geometry(p, a, c)
-    A = np.column_stack([np.ones_like(th), th])
-    h0, slope = np.linalg.lstsq(A, h, rcond=None)[0]
-    return c, np.array([0.0, 0.0, 0.0, 0.0, r, slope, h0])
+def _jacobian(prm, p, a0, e1, e2, c0):
+    """Analytic Jacobian of _residuals."""
+    return _Model(p, a0, e1, e2, c0).jacobian(prm)
+
+
+def _circles2d(U, V):
+    """Algebraic circle fits to the rows of point sets (U, V) (K, N) at once: centres (K, 2),
+    radii (K,), and a mask of the fits that are circles (not straight lines)."""
+    c = np.column_stack([U.mean(axis=1), V.mean(axis=1)])
+    x, y = U - c[:, :1], V - c[:, 1:]
+    z = x * x + y * y
+    zm = z.mean(axis=1)
+    ok = zm > 0
+    sq = np.sqrt(np.where(ok, zm, 1.0))[:, None]
+    z0 = (z - zm[:, None]) / (2 * sq)
+    v = np.linalg.svd(np.stack([z0, x, y], axis=2), full_matrices=False)[2][:, -1]
+    a0 = v[:, 0] / (2 * sq[:, 0])
+    ok &= np.abs(a0) >= 1e-9 / sq[:, 0]
+    a0 = np.where(ok, a0, 1.0)
+    centre = -v[:, 1:3] / (2 * a0[:, None]) + c
+    r = np.sqrt(np.maximum(v[:, 1] ** 2 + v[:, 2] ** 2 + 4 * a0 * a0 * zm, 0.0)) / (2 * np.abs(a0))
+    return centre, r, ok
+
+
+def _starts(p, A):
+    """Initial helices about the unit axes A (K, 3), all at once: the circle fit to the
+    projection, then h linear in theta. (sum of squared residuals, a0, e1, e2, c0, x0) per
+    axis whose projection is not straight, sorted by the sum."""
+    e1, e2 = _frames(A)
+    centre, r, ok = _circles2d(e1 @ p.T, e2 @ p.T)
+    A, e1, e2, r, centre = A[ok], e1[ok], e2[ok], r[ok], centre[ok]
+    C = centre[:, :1] * e1 + centre[:, 1:] * e2
+    w = p[None] - C[:, None]                        # (K, N, 3)
+    h = np.einsum("knj,kj->kn", w, A)
+    x, y = np.einsum("knj,kj->kn", w, e1), np.einsum("knj,kj->kn", w, e2)
+    th = _unwrap(np.arctan2(y, x))
+    tc = th - th.mean(axis=1, keepdims=True)        # least-squares line h = h0 + slope theta
+    num, den = (tc * h).sum(axis=1), (tc * tc).sum(axis=1)
+    slope = np.divide(num, den, out=np.zeros_like(num), where=den > 0)
+    h0 = h.mean(axis=1) - slope * th.mean(axis=1)
+    cosg = np.where((r != 0) | (slope != 0), np.abs(r) / np.maximum(np.hypot(r, slope), 1e-300), 1.0)
+    res_r = np.hypot(x, y) - r[:, None]
+    res_h = (h - h0[:, None] - slope[:, None] * th) * cosg[:, None]
+    cost = (res_r * res_r).sum(axis=1) + (res_h * res_h).sum(axis=1)
+    X = np.zeros((len(A), 7))
+    X[:, 4], X[:, 5], X[:, 6] = r, slope, h0
+    order = np.argsort(cost, kind="stable")
+    return [(float(cost[i]), A[i], e1[i], e2[i], C[i], X[i]) for i in order]
 
 
 def _candidate_axes(p):
@@ -143,6 +301,21 @@ _N_SPHERE = 64
 _N_REFINED = 5
 
 
+def _refine(model, x0):
+    """Levenberg-Marquardt (MINPACK lmder, the analytic Jacobian) from x0: (cost, x). A fit
+    that stalls (a flat valley: short or nearly straight centre lines, where radius and pitch
+    are barely determined) ends at its best point."""
+    from scipy.optimize import leastsq
+
+    try:
+        x, _, info, _, _ = leastsq(model.residuals, x0, Dfun=model.jacobian, full_output=True,
+                                   xtol=1e-12, ftol=1e-12, gtol=1e-12, maxfev=800)
+    except _Stalled:
+        return model.best
+    f = info["fvec"]
+    return 0.5 * float(f @ f), x
+
+
 def fit_helix(points) -> HelixFit:
     """Least-squares helix through an ordered 3D centre line ``points`` (N, 3) [mm], N >= 6.
 
@@ -151,12 +324,13 @@ def fit_helix(points) -> HelixFit:
     (together ~ the distance of each point from the helix), by Levenberg-Marquardt from
     several axis starts (best-fit plane normal, normal of the principal normals and of the
     tangent cone of a smoothed copy, 64 directions over the half sphere), ranked by their
-    initial cost; the best 5 are refined and the lowest minimum kept, so partial loops
-    (n < 1) and noisy lines reach the global minimum. Conditioning degrades as n -> 0: with
-    noise of 0.4 % of r, r and p come within ~1 % for n >= 1 and ~5 % for n = 0.5.
+    initial cost; the best 5 are refined (MINPACK, analytic Jacobian) and the lowest minimum
+    kept, so partial loops (n < 1) and noisy lines reach the global minimum. Conditioning
+    degrades as n -> 0: with noise of 0.4 % of r, r and p come within ~1 % for n >= 1 and
+    ~5 % for n = 0.5. Short, nearly straight noisy lines (n << 1) leave a valley along which
+    the cost barely changes and r and p are undetermined: a refinement ends there when 50
+    evaluations lower its cost by less than 1e-3 of the mean squared residual.
     Units: mm, rad (see HelixFit)."""
-    from scipy.optimize import least_squares
-
     p = as_points(points)
     if p.shape[1] != 3 or len(p) < 6:
         raise ValueError(f"fit_helix needs an (N, 3) centre line with N >= 6, got shape {p.shape}")
@@ -172,28 +346,19 @@ def fit_helix(points) -> HelixFit:
         d = vt[0] if vt[0] @ (q[-1] - q[0]) >= 0 else -vt[0]
         return HelixFit(tuple(float(v) for v in d), tuple(float(v) for v in p[0]), math.inf, math.nan,
                         math.pi / 2, 0.0, 1, 0.0, arc)
-    starts = []
-    for a0 in _candidate_axes(q):
-        init = _initial(q, a0)
-        if init is not None:
-            e1, e2 = _frame(a0)
-            r0 = _residuals(init[1], q, a0, e1, e2, init[0])
-            starts.append((float(r0 @ r0), a0, e1, e2, init))
-    starts.sort(key=lambda t: t[0])
+    starts = _starts(q, np.array(_candidate_axes(q)))
     best = None
-    for cost0, a0, e1, e2, (c0, x0) in starts[:_N_REFINED]:
-        if best is not None and cost0 > 100.0 * best[0].cost + 1e-24:
+    for cost0, a0, e1, e2, c0, x0 in starts[:_N_REFINED]:
+        if best is not None and cost0 > 100.0 * best[0] + 1e-24:
             continue  # a start this far above the best minimum found is another basin
-        sol = least_squares(_residuals, x0, args=(q, a0, e1, e2, c0), method="lm", xtol=1e-12,
-                            ftol=1e-12, gtol=1e-12, max_nfev=800)
-        if best is None or sol.cost < best[0].cost:
-            best = (sol, a0, e1, e2, c0)
+        cost, x = _refine(_Model(q, a0, e1, e2, c0), x0)
+        if best is None or cost < best[0]:
+            best = (cost, x, a0, e1, e2, c0)
     if best is None:  # every projection looked straight: a planar, nearly straight curve
         d = vt[0] if vt[0] @ (q[-1] - q[0]) >= 0 else -vt[0]
         return HelixFit(tuple(float(v) for v in d), tuple(float(v) for v in p[0]), math.inf, math.nan,
                         math.pi / 2, 0.0, 1, 0.0, arc)
-    sol, a0, e1, e2, c0 = best
-    x = sol.x
+    cost, x, a0, e1, e2, c0 = best
     a = a0 + x[0] * e1 + x[1] * e2
     a /= np.linalg.norm(a)
     c = c0 + x[2] * e1 + x[3] * e2
@@ -211,7 +376,7 @@ def fit_helix(points) -> HelixFit:
     pitch = 2 * math.pi * abs(slope) * scale
     radius = r * scale
     gamma = math.atan2(pitch, 2 * math.pi * radius)
-    rms = math.sqrt(2 * sol.cost / len(q)) * scale
+    rms = math.sqrt(2 * cost / len(q)) * scale
     return HelixFit(tuple(float(v) for v in a), tuple(float(v) for v in foot * scale + mean),
                     float(radius), float(pitch), float(gamma), float(abs(turn) / (2 * math.pi)),
                     hand, float(rms), arc)
