@@ -84,3 +84,19 @@ def test_negative_infinity_is_a_value_on_the_command_line(capsys):
     assert main(["model", "helix", "--length", "-inf mm", "--angle", "60deg", "--curvature", "0.05/mm"]) == 2
     err = capsys.readouterr().err
     assert "usage:" not in err and "error:" in err
+
+
+def test_an_option_value_without_unit_is_one_line(tmp_path, capsys):
+    """An option's value refused by its unit check (`--end 60`) is one line naming the option
+    and pointing to --help, without argparse's usage (the user review: 12 lines of usage before
+    the one that mattered); a missing argument keeps the usage."""
+    from groovemorph.cli import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "movie_s2_strip", "--out", str(tmp_path / "r"), "--end", "60"])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and "usage:" not in err and len(err.strip().splitlines()) == 1
+    assert "argument --end: '60' has no unit" in err and "groovemorph simulate --help" in err
+    with pytest.raises(SystemExit):
+        main(["simulate", "movie_s2_strip"])
+    assert "usage:" in capsys.readouterr().err

@@ -51,6 +51,14 @@ class _Parser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = re.compile(r"^-(?:\.?\d|inf|nan)", re.I)
 
+    def error(self, message):
+        """A value an option refused ("argument --end: '60' has no unit ...") in one line, as
+        our own checks report; argparse's usage stays for what is about the command line itself
+        (a missing or unknown argument, an invalid choice)."""
+        if message.startswith("argument ") and "invalid choice" not in message:
+            self.exit(2, f"{self.prog}: error: {message} (every option: {self.prog} --help)\n")
+        super().error(message)
+
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="groovemorph",
