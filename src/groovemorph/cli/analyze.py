@@ -170,6 +170,7 @@ def _which_helix(fit: dict, screw: dict) -> str | None:
     loops = fit.get("loops")
     if loops is not None and loops >= 1.0:
         return None
+
     def apart(a, b):
         return a is None or b is None or abs(a - b) > 0.2 * max(abs(a), abs(b))
 
