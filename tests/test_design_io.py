@@ -101,6 +101,26 @@ def test_material_as_preset_string():
     assert d.material == preset("pasta")
 
 
+def test_material_from_a_file_next_to_the_design(tmp_path):
+    """[material] file = "fit.toml" reads a material file (as `fit --material-out` writes it) relative
+    to the design file, its other keys overriding the file's; `material = "fit.toml"` is the same;
+    a missing file is one of the design's problems; the design writes the material out whole, so
+    a results folder's design.toml needs no file (equal after the round trip)."""
+    from groovemorph import materials
+
+    fitted = preset("pdms").replace(diffusivity=2.7e-3, t_d=21.0)
+    materials.save(fitted, tmp_path / "fit.toml")
+    text = S2.replace('[material]\nname = "pdms"', '[material]\nfile = "fit.toml"\nchi = "0.2"')
+    (tmp_path / "d.toml").write_text(text)
+    d = load(tmp_path / "d.toml")
+    assert d.material == fitted.replace(chi=0.2)
+    (tmp_path / "e.toml").write_text(S2.replace('[material]\nname = "pdms"', 'material = "fit.toml"'))
+    assert load(tmp_path / "e.toml").material == fitted
+    assert loads(dumps(d)) == d
+    assert any("material file" in p and "nowhere.toml not found" in p
+               for p in problems_of(S2.replace('name = "pdms"', 'file = "nowhere.toml"'), base_dir=tmp_path))
+
+
 def test_name_defaults_to_file_stem(tmp_path):
     (tmp_path / "my_strip.toml").write_text(S2)
     assert load(tmp_path / "my_strip.toml").name == "my_strip"

@@ -35,7 +35,8 @@ def _add_compression(p):
                    help="folder for <stem>_fit.json and <stem>_fit.png (default: the folder of DATA.csv)")
     p.add_argument("--max-strain", type=float, default=0.08, help="fit window |strain| <= this (default 0.08)")
     p.add_argument("--confidence", type=float, default=0.95, help="confidence level of the interval (default 0.95)")
-    p.add_argument("--material-out", metavar="TOML", help="write a material with G = 2 C1, K = 100 G")
+    p.add_argument("--material-out", metavar="TOML", help="write a material with G = 2 C1, K = 100 G (a design uses it "
+                   "with [material] file = \"TOML\")")
     p.add_argument("--base", default="pasta", help="preset for the other material parameters (default pasta)")
     p.add_argument("--name", help="material name (default <base>-fit)")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -91,7 +92,8 @@ def _add_swelling(p):
     p.add_argument("--thickness", required=True, type=mesh_quantity("--thickness"), help="disk thickness H")
     p.add_argument("--radius", type=mesh_quantity("--radius"), default=5.0, help="disk radius R0 (default 5 mm)")
     p.add_argument("--fit-td", action="store_true", help="fit t_d (Eq. 6) as well as D")
-    p.add_argument("--material-out", metavar="TOML", help="write the fitted material")
+    p.add_argument("--material-out", metavar="TOML", help="write the fitted material (a design uses it with "
+                   "[material] file = \"TOML\")")
     p.add_argument("--quiet", action="store_true", help="no progress lines (one per disk simulation)")
     p.add_argument("--json", action="store_true", help="print JSON")
 

@@ -69,7 +69,7 @@ def from_dict(data: dict, base_dir=None) -> Design:
     r.keys(data, TOP_KEYS, "design")
     name = r.string(data, "name", "design", default="design")
     min_wall = r.quantity(data, "min_wall", "length", "design", default=0.1)
-    material = _read_material(r, data)
+    material = _read_material(r, data, base_dir)
     sheet_t = r.table(data, "sheet", required=True)
     sheet, thickness = read_sheet(r, sheet_t, base_dir) if sheet_t is not None else (None, None)
     raw_grooves = data.get("grooves", [])
@@ -100,21 +100,41 @@ def _default(name):
     return {f.name: f for f in dataclasses.fields(Design)}[name].default_factory()
 
 
-def _read_material(r: Reader, data):
+def _read_material(r: Reader, data, base_dir=None):
     raw = data.get("material")
     if raw is None:
         r.add("design: missing [material] table (name = \"pdms\" or \"pasta\", or a full parameter set)")
         return None
     if isinstance(raw, str):
-        raw = {"name": raw}
+        raw = {"file": raw} if raw.lower().endswith(".toml") else {"name": raw}
     if not isinstance(raw, dict):
-        r.add(f"material: expected a table or a preset name, got {raw!r}")
+        r.add(f"material: expected a table, a preset name or a material file, got {raw!r}")
         return None
     try:
+        if "file" in raw:
+            return _material_file(raw, base_dir)
         return materials.from_dict(raw, where="material")
     except GroovemorphError as exc:
         r.add(str(exc))
         return None
+
+
+def _material_file(raw: dict, base_dir):
+    """[material] file = "fit.toml" (a material file as `groovemorph fit --material-out` writes,
+    relative to the design file), its other keys overriding that file's values."""
+    from pathlib import Path
+
+    file = raw["file"]
+    if not isinstance(file, str) or not file:
+        raise GroovemorphError(f"material.file: expected the path of a material TOML file, got {file!r}")
+    path = Path(file)
+    if not path.is_absolute() and base_dir is not None:
+        path = Path(base_dir) / path
+    material = materials.load(path)
+    overrides = {k: v for k, v in raw.items() if k != "file"}
+    if not overrides:
+        return material
+    return materials.from_dict({**materials.to_dict(material), **overrides}, where=f"material (from {file})")
 
 
 # ---------------------------------------------------------------- writing
