@@ -5,7 +5,7 @@ Points X(theta_i) on an exact helix (radius R = 5 mm, pitch p = 2 pi R tan(gamma
 N = 200 points evenly spaced in theta, random pose) plus isotropic Gaussian noise of standard
 deviation sigma = 0.05 mm (1 % of R) in 3D, fixed seeds 0-9.
 
-* What the fit minimises (analysis/helix.py ``_residuals``): per point the radial residual
+* What the fit minimises (analysis/helix.py ``_Model.residuals``): per point the radial residual
   rho - r and the axial residual at the same angle times cos(gamma), cos(gamma) = r / hypot(r,
   p / 2 pi). On the cylinder unrolled the helix is a line at angle gamma, so the second term is
   the in-surface distance perpendicular to it: together the two are, to first order in

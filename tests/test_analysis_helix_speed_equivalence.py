@@ -38,11 +38,11 @@ def test_analytic_jacobian_matches_finite_differences(seed):
     c0 = 0.1 * rng.normal(size=3)
     prm = 0.05 * rng.normal(size=7)
     prm[4:6] = 1.0 + 0.2 * rng.random(), 0.5 * rng.normal()
-    J = H._jacobian(prm, q, a0, e1, e2, c0)
+    J = H._Model(q, a0, e1, e2, c0).jacobian(prm)
     for k in range(7):
         d = np.zeros(7)
         d[k] = 1e-6
-        fd = (H._residuals(prm + d, q, a0, e1, e2, c0) - H._residuals(prm - d, q, a0, e1, e2, c0)) / 2e-6
+        fd = (H._Model(q, a0, e1, e2, c0).residuals(prm + d) - H._Model(q, a0, e1, e2, c0).residuals(prm - d)) / 2e-6
         assert np.abs(J[:, k] - fd).max() < 1e-6 * np.abs(fd).max()
 
 
@@ -73,7 +73,7 @@ def _reference_start(q, a):
     h, _, th = H._geometry(q, a, C)
     h0, slope = np.linalg.lstsq(np.column_stack([np.ones_like(th), th]), h, rcond=None)[0]
     x0 = np.array([0, 0, 0, 0, r, slope, h0])
-    res = H._residuals(x0, q, a, e1, e2, C)
+    res = H._Model(q, a, e1, e2, C).residuals(x0)
     return float(res @ res), C, x0
 
 

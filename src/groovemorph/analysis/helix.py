@@ -55,20 +55,10 @@ class HelixFit:
         return d
 
 
-def _frames(A):
-    """Orthonormal frames (e1, e2) normal to unit axes A (K, 3): e1 = a x ref / |a x ref|
-    with ref = x (y where |a_x| >= 0.9), e2 = a x e1."""
-    ref = np.zeros_like(A)
-    ref[np.abs(A[:, 0]) < 0.9, 0] = 1.0
-    ref[np.abs(A[:, 0]) >= 0.9, 1] = 1.0
-    e1 = np.cross(A, ref)
-    e1 /= np.sqrt((e1 * e1).sum(axis=1))[:, None]
-    return e1, np.cross(A, e1)
-
-
 def _frame_floats(ax, ay, az):
-    """_frames for one axis, in floats (numpy's overhead dominates at this size): the
-    rows a, e1, e2 and |a x ref|."""
+    """The orthonormal frame normal to the unit axis a = (ax, ay, az): e1 = a x ref / |a x ref|
+    with ref = x (y where |a_x| >= 0.9), e2 = a x e1, in floats (numpy's overhead dominates at
+    this size): the rows a, e1, e2 and |a x ref|."""
     if abs(ax) < 0.9:                              # a x (1, 0, 0)
         gx, gy, gz = 0.0, az, -ay
     else:                                          # a x (0, 1, 0)
@@ -76,6 +66,12 @@ def _frame_floats(ax, ay, az):
     g = math.sqrt(gx * gx + gy * gy + gz * gz)
     gx, gy, gz = gx / g, gy / g, gz / g
     return ((ax, ay, az), (gx, gy, gz), (ay * gz - az * gy, az * gx - ax * gz, ax * gy - ay * gx)), g
+
+
+def _frames(A):
+    """The frames (e1, e2), each (K, 3), of the unit axes A (K, 3) (_frame_floats)."""
+    rows = [_frame_floats(*a)[0] for a in A.tolist()]
+    return np.array([r[1] for r in rows]), np.array([r[2] for r in rows])
 
 
 def _cross(u, v):
@@ -211,16 +207,6 @@ class _Stalled(Exception):
 
 _STALL_EVALS = 50     # a fit stalls when this many evaluations lower its cost by less
 _STALL_GAIN = 1e-3    # than this fraction of the mean squared residual (far below noise)
-
-
-def _residuals(prm, p, a0, e1, e2, c0):
-    """Residuals of the helix of parameters prm about the start (a0, e1, e2, c0) (_Model)."""
-    return _Model(p, a0, e1, e2, c0).residuals(prm)
-
-
-def _jacobian(prm, p, a0, e1, e2, c0):
-    """Analytic Jacobian of _residuals."""
-    return _Model(p, a0, e1, e2, c0).jacobian(prm)
 
 
 def _circles2d(U, V):
