@@ -119,10 +119,13 @@ def _stages(stages) -> str:
 
 
 def _stages_end(stages) -> float | None:
-    """The total duration [s] of a checkpoint's stages (their durations are "600 s" strings)."""
+    """The total duration [s] of a checkpoint's stages (their durations with units, "600 s")."""
+    from ..errors import GroovemorphError
+    from ..units import parse
+
     try:
-        return sum(float(str(st["duration"]).removesuffix(" s")) for st in stages)
-    except (TypeError, KeyError, ValueError):
+        return sum(parse(st["duration"], "time") for st in stages)
+    except (TypeError, KeyError, GroovemorphError):
         return None
 
 
