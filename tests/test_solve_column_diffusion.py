@@ -145,3 +145,19 @@ def test_axisymmetric_column_uptake_matches_the_1d_reduction():
         v0 = prob.solvent_volume(st.x) if v0 is None else v0
         fe.update({s: (prob.solvent_volume(st.x) - v0) / (a * a / 2) for s in stops if abs(t - s) < 1e-9})
     np.testing.assert_allclose([fe[s] for s in stops], column_1d_uptake(mat, bc, end), rtol=1.5e-3)
+
+
+def test_a_stage_with_its_own_time_scale_restarts_at_its_own_t_d_over_50():
+    """Eq. 6 per stage: a deswell stage with t_d a quarter of the material's ramps four times
+    faster, so the stepping's restart at the switch is that stage's t_d / 50 (before 0.8.6 the
+    first stage's t_d / 50 for every stage: four times too large a first step here); the run's
+    first step is the first stage's t_d / 50. Exact: the step sizes are set, not computed."""
+    mat = PRESETS["pdms"]
+    tau = H * H / mat.diffusivity
+    fast = mat.t_d / 4
+    bc = boundary_potential(mat, Protocol((Stage("swell", tau / 8), Stage("deswell", tau / 8, t_d=fast))))
+    states = []
+    fe_uptake(mat, bc, tau / 4, 8, times=(1.0,), states=states)
+    k = next(i for i, st in enumerate(states) if abs(st.t - tau / 8) < 1e-9)
+    assert states[1].dt == pytest.approx(mat.t_d / 50, rel=1e-12)
+    assert states[k + 1].dt == pytest.approx(fast / 50, rel=1e-12) and states[k + 1].order == 1

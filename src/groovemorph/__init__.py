@@ -3,7 +3,7 @@
 Pipeline: design (grooves on an outline) -> mesh -> simulate (transient gel FE) ->
 analyse (curvature, helix, cone, fields) -> design back (inverse, mould, packaging).
 """
-__version__ = "0.8.5"
+__version__ = "0.8.6"
 
 __all__ = ["__version__", "load_design", "simulate", "SolverSettings", "Result", "open_results"]
 

@@ -63,9 +63,9 @@ def _refuse_corners_without_section(design) -> None:
     """[mesh] corner_radius / corner_segments on a design with no 2D section: every mesh of it is
     3D, which keeps sharp corners and refuses them (mesh.mesh_3d), so check says so too."""
     from ..errors import DesignError
-    from ..mesh import has_section
+    from ..mesh import has_section, rounded_corners_asked
 
-    asked = [key for key in ("corner_radius", "corner_segments") if getattr(design.mesh, key)]
+    asked = rounded_corners_asked(design)
     if asked and not has_section(design):
         raise DesignError([f"mesh.{key}: rounded groove corners are built in 2D sections only, and this design has "
                            "none (a rectangle with grooves across it): remove it (3D meshes keep "

@@ -83,6 +83,13 @@ def _min_feature_3d(design: Design) -> float:
     return min(s for s in sizes if s > 0)
 
 
+def rounded_corners_asked(design) -> list[str]:
+    """The design's [mesh] keys that ask for rounded groove corners (``corner_radius``,
+    ``corner_segments``): built in 2D sections only, refused by mesh_3d (and by ``check`` on a
+    design with no 2D section)."""
+    return [key for key in ("corner_radius", "corner_segments") if getattr(design.mesh, key)]
+
+
 def mesh_3d(design: Design, size: float | None = None, groove_size: float | None = None,
             order: int = 1, min_size: float | None = None, growth: float = 1.35):
     """Tetrahedral mesh (ngsolve.Mesh) of the grooved solid of ``design``.
@@ -98,10 +105,10 @@ def mesh_3d(design: Design, size: float | None = None, groove_size: float | None
     import netgen.meshing as nm
     from netgen.occ import OCCGeometry
 
-    for key in ("corner_radius", "corner_segments"):   # asked for, and not what a 3D mesh would be
-        if getattr(design.mesh, key):
-            raise DesignError(f"mesh.{key}: rounded groove corners are built in 2D sections only; "
-                              "remove it (3D meshes keep sharp corners) or use --dim 2")
+    asked = rounded_corners_asked(design)   # and not what a 3D mesh would be
+    if asked:
+        raise DesignError(f"mesh.{asked[0]}: rounded groove corners are built in 2D sections only; "
+                          "remove it (3D meshes keep sharp corners) or use --dim 2")
     size = default_size_3d(design) if size is None else size
     _check_positive(size=size, groove_size=groove_size, min_size=min_size)
     size, groove_size = solid_sizes(design, size, groove_size)

@@ -195,6 +195,10 @@ def simulate(design: Design, settings: SolverSettings = SolverSettings(), out=No
     recent = (recent + [None, None, None])[:3]  # newest first
     start = recent[0]
     bar = None
+    if not quiet:   # a large 3D run factorizes for minutes before its first step: say what it is solving
+        print(f"{design.name}: {problem.dim}D mesh of {mesh.nv:,} vertices and {mesh.ne:,} elements, "
+              f"{problem.ndof:,} dofs; {'resuming at t = ' + format(start.t, 'g') + ' s, ' if start else ''}"
+              f"running to {end:g} s", file=sys.stderr, flush=True)
     if not quiet and sys.stderr.isatty():
         from tqdm import tqdm
 

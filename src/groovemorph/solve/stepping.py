@@ -58,7 +58,7 @@ class StepSettings:
 
     u_tol: float | None = None     #: local error per step in u [mm]; None: DEFAULT_TOLERANCES x thickness
     js_tol: float | None = None    #: local error per step in J^s [-]; None: DEFAULT_TOLERANCES
-    dt_initial: float | None = None  #: first step [s]; None = t_d / 50
+    dt_initial: float | None = None  #: first step [s] of each stage; None = the stage's t_d / 50
     dt_min: float = 1e-6           #: give up below this step [s]
     dt_max: float | None = None    #: None = end time / 40
     grow_max: float = 2.0
@@ -159,6 +159,16 @@ def _scales(problem, length):
     return s
 
 
+def _first_step(settings: StepSettings, bc, t: float) -> float:
+    """The first step [s] of the stage that starts at ``t`` (a run's start or a stage switch):
+    ``settings.dt_initial``, else that stage's t_d / 50 (Eq. 6's ramp resolved by ~50 steps;
+    a stage with its own t_d restarts at its own scale, not the first stage's)."""
+    if settings.dt_initial:
+        return settings.dt_initial
+    law = [law for law in bc.laws if law.start <= t * (1 + 1e-12) + 1e-9][-1]
+    return law.t_d / 50.0
+
+
 def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), start: State | None = None,
         previous: State | None = None, previous2: State | None = None, stops=(),
         thickness: float = 1.0) -> Iterator[tuple[float, State]]:
@@ -175,8 +185,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
     settings = settings.resolved(problem.dim)
     u_tol, js_tol = settings.tolerances(thickness)
     dt_max = settings.dt_max or end_time / 40.0
-    first_t_d = bc.laws[0].t_d
-    dt = settings.dt_initial or first_t_d / 50.0
+    dt = _first_step(settings, bc, 0.0)
     scales = _scales(problem, thickness)
     stops = sorted(set([s for s in list(stops) + [end_time] if s > 0]))
     if start is None:
@@ -256,7 +265,7 @@ def run(problem, bc, end_time: float, settings: StepSettings = StepSettings(), s
         dt_next = dt * grow
         prev2, prev = prev, state
         if any(abs(t_new - s) < 1e-9 for s in stops) and t_new < end_time:
-            dt_next = settings.dt_initial or first_t_d / 50.0  # a stage switch: restart small
+            dt_next = _first_step(settings, bc, t_new)  # a stage switch: restart small
             prev = prev2 = None
         state = State(t_new, dt, state.step + 1, x_new, rep.iterations, total_its, rejected, err, dt_next,
                       history=prev is not None, order=order, chord_iterations=rep.chord_iterations,
