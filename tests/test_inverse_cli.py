@@ -33,8 +33,16 @@ def test_curvature_command_writes_a_valid_design(tmp_path, pasta_cache, capsys):
     rep = json.loads(capsys.readouterr().out)
     d = load(out)
     g = d.grooves[0]
-    # reference: Eq. 2 exact in the synthetic law -> g = A(240 s) / kappa - w
-    assert g.gap == pytest.approx(A_true(1.5, 1.0, 2.0, 240.0) / 0.016 - 1.5, rel=1e-9)
+    # reference: Eq. 2 exact in the synthetic law -> g = A(240 s) / kappa - w, to the 1 um the
+    # design file is written to (--length-step); the report's kappa is the law's there
+    assert g.gap == round(A_true(1.5, 1.0, 2.0, 240.0) / 0.016 - 1.5, 3)
+    assert rep["iterations"][0]["design"]["kappa_b_law_per_mm"] == pytest.approx(A_true(1.5, 1.0, 2.0, 240.0) / (g.gap + 1.5), rel=1e-9)
+    rc = main(["design", "curvature", "--target", "0.016/mm", "--time", "4 min", "--material", "pasta", "--cache",
+               str(pasta_cache), "--width", "1.5mm", "--depth", "1mm", "--out", str(tmp_path / "fine.toml"),
+               "--length-step", "0mm", "--json"])
+    capsys.readouterr()
+    assert rc == 0 and load(tmp_path / "fine.toml").grooves[0].gap == pytest.approx(
+        A_true(1.5, 1.0, 2.0, 240.0) / 0.016 - 1.5, rel=1e-9)
     assert d.protocol.end_time == 240.0 and d.material.name == "pasta"
     assert rep["iterations"][0]["design"]["solved_for"] == "gap"
     assert (tmp_path / "strip.design.json").exists()
@@ -49,9 +57,10 @@ def test_helix_command(tmp_path, pasta_cache, capsys):
     text = capsys.readouterr().out
     assert "helix design" in text and "beta" in text
     g = load(out).grooves[0]
-    # Eq. 1: sin(gamma) = n p / L, beta = 90 deg - gamma; kappa_b = 2 pi n / L
-    assert g.angle == pytest.approx(math.pi / 2 - math.asin(0.5 * 15 / 80), rel=1e-12)
-    assert kappa_true(g.width, g.gap, g.depth, 2.0, 300.0) == pytest.approx(2 * math.pi * 0.5 / 80, rel=1e-9)
+    # Eq. 1: sin(gamma) = n p / L, beta = 90 deg - gamma; kappa_b = 2 pi n / L; beta to the
+    # 0.01 deg and the gap to the 1 um the file is written to (--angle-step, --length-step)
+    assert math.degrees(g.angle) == pytest.approx(round(90 - math.degrees(math.asin(0.5 * 15 / 80)), 2), abs=1e-12)
+    assert kappa_true(g.width, g.gap, g.depth, 2.0, 300.0) == pytest.approx(2 * math.pi * 0.5 / 80, rel=1e-3)
     assert main(["check", str(out)]) == 0
 
 
@@ -63,14 +72,16 @@ def test_cone_command_and_A_table(tmp_path, pdms_cache, capsys):
     rep = json.loads(capsys.readouterr().out)
     g = load(out).grooves[0]
     A = A_true(1.0, 0.75, 1.5, 300.0)
-    assert g.angular_period == pytest.approx(A / math.tan(math.radians(15)), rel=1e-9)   # Eq. 5
+    # Eq. 5, to the 0.01 deg the file is written to (--angle-step)
+    assert math.degrees(g.angular_period) == pytest.approx(round(math.degrees(A / math.tan(math.radians(15))), 2), abs=1e-12)
     assert (pdms_cache / "A_tables.json").exists()
     # the stored A table is what `groovemorph model cone` takes: same cone angle back
     assert main(["model", "cone", "--A", repr(rep["iterations"][0]["design"]["A"]), "--angle-period",
                  f"{math.degrees(g.angular_period)!r} deg", "--inner-radius", "12mm", "--outer-radius", "36mm",
                  "--json"]) == 0
     m = json.loads(capsys.readouterr().out)
-    assert m["cone_angle_deg"] == pytest.approx(15.0, rel=1e-9)
+    assert m["cone_angle_deg"] == pytest.approx(rep["iterations"][0]["design"]["prediction"]["cone_angle_deg"], rel=1e-9)
+    assert m["cone_angle_deg"] == pytest.approx(15.0, rel=1e-3)
     assert main(["check", str(out)]) == 0
 
 

@@ -13,6 +13,9 @@ from groovemorph.inverse import (FabricationLimits, cone_target, design_cone, de
                                  solve_curvature)
 from groovemorph.models import angle_period_for, predict_cone, predict_helix
 
+#: limits without the rounding of the chosen numbers (inverse/limits.py): the analytic checks
+EXACT = FabricationLimits(length_step=0, angle_step=0, time_step=0)
+
 
 # --- geometric models: inverse o forward = identity (exact, 1e-12) --------------------------
 
@@ -56,7 +59,7 @@ def test_curvature_gap_solves_eq2_exactly():
     law = fake_law()
     t = TIMES[96]   # 480 s, a stored time
     target = 0.012
-    sol = solve_curvature(law, target, t, width=1.5, depth=1.0)
+    sol = solve_curvature(law, target, t, EXACT, width=1.5, depth=1.0)
     g_exact = A_true(1.5, 1.0, 2.0, t) / target - 1.5
     assert sol.solved == "gap"
     assert sol.gap == pytest.approx(g_exact, rel=1e-9)
@@ -65,7 +68,7 @@ def test_curvature_gap_solves_eq2_exactly():
 
 def test_curvature_at_peak_and_free_width_depth():
     law = fake_law()
-    sol = solve_curvature(law, 0.03, None)
+    sol = solve_curvature(law, 0.03, None, EXACT)
     assert sol.at_peak and sol.time == 300.0          # synthetic f(t) peaks at tau = 300 s
     assert kappa_true(sol.width, sol.gap, sol.depth, 2.0, 300.0) == pytest.approx(0.03, rel=1e-9)
     assert (sol.width, sol.depth) in {(w, d) for w in law.widths for d in law.depths}
@@ -99,7 +102,7 @@ def test_infeasible_target_gives_the_reachable_range():
 def test_helix_design_meets_eq1_with_the_law():
     law = fake_law()
     t = helix_target(0.5, 15.0, 80.0)
-    design, sol, pred = design_helix(t, law, time=300.0)
+    design, sol, pred = design_helix(t, law, EXACT, time=300.0)
     assert not validate(design)
     g = design.grooves[0]
     assert g.angle == pytest.approx(t.groove_angle, rel=1e-12)
@@ -112,7 +115,7 @@ def test_cone_design_meets_eq5(tmp_path):
     law = fake_law(spec("pdms", 1.5), widths=(1.0,), gaps=(1.5, 3.0, 6.5), depths=(0.75,))
     t = cone_target(12.0, 36.0, angle=math.radians(15.0))
     store = tmp_path / "A.json"
-    design, info = design_cone(t, law, time=300.0, a_store=store)
+    design, info = design_cone(t, law, EXACT, time=300.0, a_store=store)
     assert not validate(design)
     g = design.grooves[0]
     A = A_true(1.0, 0.75, 1.5, 300.0)             # Eq. 2 exact in the synthetic law
@@ -126,6 +129,54 @@ def test_cone_design_meets_eq5(tmp_path):
         # (a 60 deg sector: a 180 deg one cannot close on an 80 deg cone, which closes at 62.5 deg)
         design_cone(cone_target(12.0, 36.0, angle=math.radians(80.0), sector_angle=math.radians(60.0)), law, time=300.0)
     assert info["grooves"] == len(layout(design)[0].grooves)
+
+
+def _is_multiple(x, step):
+    return abs(x / step - round(x / step)) < 1e-9
+
+
+def test_the_chosen_numbers_are_rounded_and_predicted_as_rounded():
+    """Reference: the synthetic law (Eq. 2 exact) and Eqs. 1, 5 evaluated at the rounded values.
+    By default the solved gap is a multiple of 1 um, beta and a cone's Delta theta of 0.01 deg,
+    a peak time of 0.1 s (inverse/limits.py; before 0.8.6 design files said "gap =
+    2.4145334277527843 mm"); the prediction is the law's at those values (to 1e-12), within
+    |dkappa/dg| x 0.5 um of the target, and the written design reads back to the same floats."""
+    from groovemorph.design.io import dumps, loads
+
+    law = fake_law()
+    lim = FabricationLimits()
+    sol = solve_curvature(law, 0.012, 480.0, lim, width=1.5, depth=1.0)
+    assert _is_multiple(sol.gap, 1e-3)
+    assert sol.kappa == pytest.approx(kappa_true(1.5, sol.gap, 1.0, 2.0, 480.0), rel=1e-9)
+    assert sol.kappa == pytest.approx(0.012, abs=0.012 / (sol.gap + 1.5) * 0.5e-3 * 1.01)
+    peak = solve_curvature(law, 0.03, None, lim)
+    assert _is_multiple(peak.time, 0.1) and _is_multiple(peak.gap, 1e-3)
+
+    t = helix_target(0.5, 15.0, 80.0)
+    design, sol, pred = design_helix(t, law, lim, time=300.0)
+    g = design.grooves[0]
+    assert _is_multiple(math.degrees(g.angle), 0.01) and _is_multiple(g.gap, 1e-3)
+    assert abs(math.degrees(g.angle - t.groove_angle)) <= 0.005 + 1e-9
+    again = predict_helix(80.0, g.angle, sol.kappa).to_dict()
+    assert pred["pitch_mm"] == pytest.approx(again["pitch_mm"], rel=1e-12)
+    text = dumps(design)
+    assert "gap = \"" + f"{g.gap:g} mm" + "\"" in text and loads(text) == design
+
+    claw = fake_law(spec("pdms", 1.5), widths=(1.0,), gaps=(1.5, 3.0, 6.5), depths=(0.75,))
+    cone, info = design_cone(cone_target(12.0, 36.0, angle=math.radians(15.0)), claw, lim, time=300.0)
+    c = cone.grooves[0]
+    assert _is_multiple(math.degrees(c.angular_period), 0.01)
+    assert info["prediction"]["cone_angle_deg"] == pytest.approx(
+        math.degrees(predict_cone(info["A"], c.angular_period, 12.0, 36.0).cone_angle), rel=1e-12)
+    assert info["prediction"]["cone_angle_deg"] == pytest.approx(15.0, rel=1e-3)
+    assert loads(dumps(cone)) == cone
+
+
+def test_rounding_steps_are_checked():
+    with pytest.raises(GroovemorphError, match="length_step"):
+        FabricationLimits(length_step=-1e-3)
+    assert FabricationLimits(length_step=0).round_length(1.23456789) == 1.23456789
+    assert FabricationLimits().round_length(0.4996, lo=0.5) == 0.5   # within the limits
 
 
 def test_a_cone_design_with_room_for_one_groove_is_refused():

@@ -8,6 +8,9 @@ import pytest
 
 from _inverse_fake import fake_law, spec
 from groovemorph.inverse import FabricationLimits, cone_target, helix_target
+
+#: the stand-ins test the corrections' arithmetic (to 1e-8): no rounding of the chosen numbers
+EXACT = FabricationLimits(length_step=0, angle_step=0, time_step=0)
 from groovemorph.inverse import loop
 from groovemorph.solve.simulate import SolverSettings
 
@@ -22,7 +25,7 @@ def test_curvature_correction_step(monkeypatch, tmp_path):
         return {"kappa_b_per_mm": 0.8 * law.kappa(g.width, g.gap, g.depth, time)}, RUN
 
     monkeypatch.setattr(loop, "measure_curvature", fake)
-    design, rep = loop.curvature_loop(law, 0.012, 300.0, FabricationLimits(), {"width": 1.5, "depth": 1.0},
+    design, rep = loop.curvature_loop(law, 0.012, 300.0, EXACT, {"width": 1.5, "depth": 1.0},
                                       SolverSettings(), tmp_path, correct=True)
     its = rep["iterations"]
     assert its[0]["comparison"]["kappa_b"]["rel_error"] == pytest.approx(-0.2, rel=1e-9)
@@ -47,7 +50,7 @@ def test_helix_correction_step(monkeypatch, tmp_path):
                 "pitch_mm": 2 * math.pi / k * math.sin(gamma), "loops": stretch * 80.0 * k / (2 * math.pi)}, RUN
 
     monkeypatch.setattr(loop, "measure_helix", fake)
-    design, rep = loop.helix_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+    design, rep = loop.helix_loop(law, target, 300.0, EXACT, {}, verify_settings=SolverSettings(),
                                   results_dir=tmp_path, correct=True)
     final = rep["final"]
     assert abs(rep["iterations"][0]["comparison"]["pitch"]["rel_error"]) > 0.1
@@ -87,7 +90,7 @@ def _coupled_loop(monkeypatch, tmp_path, target, stretch, bending, helix_angle, 
                 "loops": stretch * target.length * k / (2 * math.pi)}, RUN
 
     monkeypatch.setattr(loop, "measure_helix", fake)
-    design, rep = loop.helix_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+    design, rep = loop.helix_loop(law, target, 300.0, EXACT, {}, verify_settings=SolverSettings(),
                                   results_dir=tmp_path, correct=correct, tolerance=tolerance)
     return rep, [max(abs(i["comparison"][n]["rel_error"]) for n in ("pitch", "loops")) for i in rep["iterations"]]
 
@@ -148,7 +151,7 @@ def test_helix_pitch_out_of_reach(monkeypatch, tmp_path):
                 "loops": 0.6 * 80.0 * k / (2 * math.pi)}, RUN          # developed length 48 mm < 75 mm
 
     monkeypatch.setattr(loop, "measure_helix", fake)
-    design, rep = loop.helix_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+    design, rep = loop.helix_loop(law, target, 300.0, EXACT, {}, verify_settings=SolverSettings(),
                                   results_dir=tmp_path, correct=2)
     assert len(rep["iterations"]) == 1 and "pitch out of reach" in rep["note"]
     assert rep["within_tolerance"] is False
@@ -164,7 +167,7 @@ def test_cone_correction_step(monkeypatch, tmp_path):
         return {"cone_angle_fit_deg": a}, RUN
 
     monkeypatch.setattr(loop, "measure_cone", fake)
-    design, rep = loop.cone_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+    design, rep = loop.cone_loop(law, target, 300.0, EXACT, {}, verify_settings=SolverSettings(),
                                  results_dir=tmp_path, correct=True)
     assert rep["final"]["cone_angle"]["rel_error"] == pytest.approx(0.0, abs=1e-8)
     assert design.grooves[0].angular_period == pytest.approx(0.7 * A / math.tan(target.cone_angle), rel=1e-9)
@@ -190,7 +193,7 @@ def test_a_height_target_is_judged_and_corrected_by_the_heights(monkeypatch, tmp
     by_height = cone_target(12.0, 36.0, height=24.0 * math.sin(math.radians(15.0)))
     assert by_height.given == "height" and by_height.to_dict()["given"] == "height"
     monkeypatch.setattr(loop, "measure_cone", fake_for(by_height))
-    _, rep = loop.cone_loop(law, by_height, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+    _, rep = loop.cone_loop(law, by_height, 300.0, EXACT, {}, verify_settings=SolverSettings(),
                             results_dir=tmp_path / "h", correct=True)
     first = rep["iterations"][0]["comparison"]
     assert first["cone_angle"]["rel_error"] == pytest.approx(0.0, abs=1e-12) and abs(first["height_centre"]["rel_error"]) > 0.1
@@ -199,7 +202,7 @@ def test_a_height_target_is_judged_and_corrected_by_the_heights(monkeypatch, tmp
 
     by_angle = cone_target(12.0, 36.0, angle=math.radians(15.0))
     monkeypatch.setattr(loop, "measure_cone", fake_for(by_angle))
-    _, rep = loop.cone_loop(law, by_angle, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+    _, rep = loop.cone_loop(law, by_angle, 300.0, EXACT, {}, verify_settings=SolverSettings(),
                             results_dir=tmp_path / "a", correct=True)
     assert len(rep["iterations"]) == 1 and rep["within_tolerance"]
     assert "no clean frustum" in rep["note"] and "height_centre" in rep["note"] and "cone_angle" not in rep["note"]
@@ -213,7 +216,7 @@ def test_cone_correction_that_cannot_be_made_keeps_the_first_run(monkeypatch, tm
     law = fake_law(spec("pdms", 1.5), widths=(1.0,), gaps=(1.5, 3.0, 6.5), depths=(0.75,))
     target = cone_target(12.0, 36.0, angle=math.radians(15.0))
     monkeypatch.setattr(loop, "measure_cone", lambda design, settings, out: ({"cone_angle_fit_deg": achieved_deg}, RUN))
-    design, rep = loop.cone_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+    design, rep = loop.cone_loop(law, target, 300.0, EXACT, {}, verify_settings=SolverSettings(),
                                  results_dir=tmp_path, correct=True)
     assert note in rep["note"]
     assert len(rep["iterations"]) == 1 and rep["chosen_iteration"] == 0 and not rep["within_tolerance"]
@@ -255,7 +258,7 @@ def test_cone_loop_with_several_corrections_converges_on_a_power_law_bias(monkey
         return {"cone_angle_fit_deg": math.degrees(math.atan(1.5 * m ** 0.8))}, RUN
 
     monkeypatch.setattr(loop, "measure_cone", fake)
-    _, rep = loop.cone_loop(law, target, 300.0, FabricationLimits(), {}, verify_settings=SolverSettings(),
+    _, rep = loop.cone_loop(law, target, 300.0, EXACT, {}, verify_settings=SolverSettings(),
                             results_dir=tmp_path, correct=3, tolerance=1e-9)
     errs = [abs(i["comparison"]["cone_angle"]["rel_error"]) for i in rep["iterations"]]
     assert len(errs) == 3 and errs[1] > 1e-4                # through-origin step: not exact for b != 1
@@ -273,7 +276,7 @@ def test_loop_stops_after_the_requested_number_of_corrections(monkeypatch, tmp_p
         return {"kappa_b_per_mm": 1.2 * law.kappa(g.width, g.gap, g.depth, time) ** 1.05}, RUN
 
     monkeypatch.setattr(loop, "measure_curvature", fake)
-    _, rep = loop.curvature_loop(law, 0.012, 300.0, FabricationLimits(), {"width": 1.5, "depth": 1.0},
+    _, rep = loop.curvature_loop(law, 0.012, 300.0, EXACT, {"width": 1.5, "depth": 1.0},
                                  SolverSettings(), tmp_path, correct=2, tolerance=1e-12)
     assert len(rep["iterations"]) == 3 == len(calls)
     assert [c.name for c in calls] == ["iter_0", "iter_1", "iter_2"]

@@ -66,6 +66,11 @@ def _add_common(p, design=True):
     p.add_argument("--min-width", default="0.5 mm", help="fabrication limit: narrowest groove (default 0.5 mm)")
     p.add_argument("--min-gap", default="0.5 mm", help="fabrication limit: thinnest wall between grooves (default 0.5 mm)")
     p.add_argument("--max-depth-fraction", default="0.8", help="fabrication limit: largest depth / thickness (default 0.8)")
+    p.add_argument("--length-step", default="0.001 mm", help="the solved length (gap, depth or width) is rounded to "
+                   "this, and predicted as rounded (default 0.001 mm; 0mm: not rounded)")
+    p.add_argument("--angle-step", default="0.01 deg", help="beta and a cone's angular period are rounded to this "
+                   "(default 0.01 deg; 0deg: not rounded)")
+    p.add_argument("--time-step", default="0.1 s", help="a peak time is rounded to this (default 0.1 s; 0s: not rounded)")
     p.add_argument("--width", help="hold the groove width at this value")
     p.add_argument("--gap", help="hold the gap at this value (curvature/helix)")
     p.add_argument("--depth", help="hold the groove depth at this value")
@@ -142,7 +147,10 @@ def _limits(args):
 
     return FabricationLimits(min_width=parse(args.min_width, "length", "--min-width"),
                              min_gap=parse(args.min_gap, "length", "--min-gap"),
-                             max_depth_fraction=parse(args.max_depth_fraction, "dimensionless", "--max-depth-fraction"))
+                             max_depth_fraction=parse(args.max_depth_fraction, "dimensionless", "--max-depth-fraction"),
+                             length_step=parse(args.length_step, "length", "--length-step"),
+                             angle_step=parse(args.angle_step, "angle", "--angle-step"),
+                             time_step=parse(args.time_step, "time", "--time-step"))
 
 
 def _fixed(args, keys=("width", "gap", "depth")):

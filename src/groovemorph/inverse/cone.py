@@ -130,12 +130,12 @@ def design_cone(target: ConeTarget, law: StripLaw, limits: FabricationLimits = F
             table = law.a_table(w, d)
             if a_store is not None:
                 save_A_table(table, a_store)
-            t, A = table.peak() if time is None else (float(time), table.at(time))
-            A *= A_scale
+            t = limits.round_time(table.peak()[0], table.times[0], table.times[-1]) if time is None else float(time)
+            A = table.at(t) * A_scale   # (at a peak time rounded to the limits' step: the flat top)
             if not A > 0:
                 rejected.append(f"w {w:g} d {d:g}: A = {A:.3g} <= 0")
                 continue
-            dtheta = angle_period_for(A, cone_angle=target.cone_angle)
+            dtheta = limits.round_angle(angle_period_for(A, cone_angle=target.cone_angle))   # as the file says it
             gap1 = target.inner_radius * dtheta - w
             gap2 = target.outer_radius * dtheta - w
             if gap1 < limits.min_gap - 1e-12:

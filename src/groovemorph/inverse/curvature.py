@@ -27,8 +27,10 @@ _ORDER = ("gap", "depth", "width")
 @dataclass(frozen=True)
 class CurvatureSolution:
     """Groove ``width``, ``gap``, ``depth`` [mm] whose strip law value at ``time`` [s] is
-    ``kappa`` [1/mm] (= ``target`` to the root tolerance). ``solved`` names the parameter
-    solved for; ``at_peak``: time is the (predicted) time of the curvature peak."""
+    ``kappa`` [1/mm]: ``target`` to the rounding of the solved length (and of a peak time) to
+    the limits' steps (inverse/limits.py; exactly, to the root tolerance, with steps 0).
+    ``solved`` names the parameter solved for; ``at_peak``: time is the (predicted) time of
+    the curvature peak."""
 
     width: float
     gap: float
@@ -163,9 +165,13 @@ def solve_curvature(law: StripLaw, target: float, time: float | None = None,
         return (round(float(np.min(np.abs(axis - x))) / spacing, 9), -p["gap"])
 
     sols.sort(key=score)
+    sols = [(limits.round_length(x, lo, hi), combo) for x, combo in sols]   # to what a file says (limits.py)
     x, combo = sols[0]
     p = params(x, combo)
-    t, k = law.value(p["width"], p["gap"], p["depth"], time)
+    when = time
+    if when is None:   # the peak's time, rounded: the curvature there is the (flat) peak's
+        when = limits.round_time(law.value(p["width"], p["gap"], p["depth"], None)[0], 0.0, law.t_max)
+    t, k = law.value(p["width"], p["gap"], p["depth"], when)
     alts = tuple({f"{n}_mm": v for n, v in sorted(params(xx, cc).items())} for xx, cc in sols[1:6])
     return CurvatureSolution(width=p["width"], gap=p["gap"], depth=p["depth"], time=t, kappa=k, target=target,
                              solved=solve, at_peak=time is None, alternatives=alts)

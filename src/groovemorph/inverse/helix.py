@@ -106,7 +106,7 @@ def design_helix(target: HelixTarget, law: StripLaw, limits: FabricationLimits =
     if not (math.isfinite(kappa_scale) and kappa_scale > 0):
         raise GroovemorphError(f"helix design: curvature correction factor {kappa_scale!r} must be positive")
     sol = solve_curvature(law, target.kappa_b / kappa_scale, time, limits, **fixed)
-    beta = target.groove_angle + gamma_offset
+    beta = limits.round_angle(target.groove_angle + gamma_offset, 0.0, 0.5 * math.pi)   # as the file says it
     design = helix_design(target, law, sol, beta, strip_width, name)
     pred = predict_helix(target.length, beta, sol.kappa * kappa_scale, target.helix_angle if gamma_offset else None)
     return design, sol, pred.to_dict()
