@@ -31,8 +31,6 @@ def test_render_one_row_per_claim_in_order(tmp_path):
     assert "**match**" in table[0] and "differs" in table[1] and "not run" in table[2]
     assert "ours 0.03 /mm (quick)" in table[1], "the mode a row ran in is shown"
     assert "![a](a.png)" in md and "run a: 2D [ok, 3 s CPU]" in md
-    import groovemorph
-
     assert f"(groovemorph {groovemorph.__version__})" in md.splitlines()[2], "the version that made it"
     p = write_report(tmp_path, _cases(), results)
     assert p.read_text() == md

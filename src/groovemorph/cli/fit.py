@@ -112,16 +112,16 @@ def _run_swelling(args) -> int:
 
     t, ratio = read_swelling_csv(args.data)
     check_swelling_data(t, args.fit_td)   # before announcing minutes of work
-    progress = None
+    def progress(k, D, td, rms, seconds):
+        print(f"  evaluation {k}: D = {D * 1e-6:.4g} m^2/s" + (f", t_d = {td:.4g} s" if args.fit_td else "")
+              + f", rms misfit {rms:.2e} ({seconds:.0f} s)", file=sys.stderr, flush=True)
+
     if not args.quiet:   # on stderr: stdout stays the result (and valid JSON with --json)
         print(f"fitting {'D and t_d' if args.fit_td else 'D'} to {len(t)} points: each evaluation runs one disk "
               f"simulation to t = {t.max():g} s (about 30-60 s for 10 min on a small machine); "
               f"usually 5-20 evaluations", file=sys.stderr, flush=True)
-
-        def progress(k, D, td, rms, seconds):
-            print(f"  evaluation {k}: D = {D * 1e-6:.4g} m^2/s" + (f", t_d = {td:.4g} s" if args.fit_td else "")
-                  + f", rms misfit {rms:.2e} ({seconds:.0f} s)", file=sys.stderr, flush=True)
-    fit = fit_swelling(t, ratio, m, args.thickness, args.radius, fit_t_d=args.fit_td, progress=progress)
+    fit = fit_swelling(t, ratio, m, args.thickness, args.radius, fit_t_d=args.fit_td,
+                       progress=None if args.quiet else progress)
     out = {"diffusivity_m2_per_s": fit.diffusivity * 1e-6, "t_d_s": fit.t_d, "rms_misfit": fit.rms,
            "tau_s": args.thickness ** 2 / fit.diffusivity, "evaluations": fit.evaluations}
     if args.material_out:
