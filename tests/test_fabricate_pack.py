@@ -135,7 +135,7 @@ def test_results_folder_2d_section(tmp_path, symmetric):
     # a time with its unit: the nearest frame (as analyze --time); outside the frames an error
     assert pack_results(out, frame="4 min", width=W).source["morphed_frame"] == "fields_00001.vtu"
     assert pack_results(out, frame="590s", width=W).source["morphed_time_s"] == 600.0
-    with pytest.raises(GroovemorphError, match="the frames span t = 0 to 600 s"):
+    with pytest.raises(GroovemorphError, match="frame '11 min': t = 660 s is outside the run's frames, t = 0 s to 600 s"):
         pack_results(out, frame="11 min", width=W)
     with pytest.raises(GroovemorphError, match="or a time with its unit"):
         pack_results(out, frame="middle", width=W)

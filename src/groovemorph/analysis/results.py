@@ -88,16 +88,22 @@ class Results:
             return len(self.frames) - 1
         if not is_real(time):   # "10 s" from a notebook: the API takes seconds
             raise ResultsError(f"time {time!r}: a number of seconds (the Python API takes s; the CLI's --time takes '10 s')")
-        t = self.times
-        slack = 1e-8 * max(1.0, float(np.abs(t).max()))
-        if not math.isfinite(time) or time < t[0] - slack or time > t[-1] + slack:
-            raise ResultsError(f"{self.path}: t = {time:.6g} s is outside the run's frames, "
-                               f"t = {t[0]:.6g} s to {t[-1]:.6g} s")
-        return int(np.argmin(np.abs(t - time)))
+        return nearest_frame(self.times, time, str(self.path))
 
     @property
     def times(self) -> np.ndarray:
         return np.array([t for t, _ in self.frames], dtype=float)
+
+
+def nearest_frame(times, time: float, where: str) -> int:
+    """Index of the time in ``times`` (sorted, s) nearest ``time`` [s]. A time outside their
+    range (beyond 1e-8 of it: fields.pvd keeps 9 digits) is a ResultsError naming the range
+    (``where``: what the frames are of): the nearest frame would silently be another time."""
+    t = np.asarray(times, dtype=float)
+    slack = 1e-8 * max(1.0, float(np.abs(t).max()))
+    if not math.isfinite(time) or time < t[0] - slack or time > t[-1] + slack:
+        raise ResultsError(f"{where}: t = {time:.6g} s is outside the run's frames, t = {t[0]:.6g} s to {t[-1]:.6g} s")
+    return int(np.argmin(np.abs(t - time)))
 
 
 def read_pvd(path) -> list[tuple[float, Path]]:
@@ -264,6 +270,17 @@ def open_results(path) -> Results:
     return Results(path, frames, summary, design, dim, notes)
 
 
+def _ends_whole(path) -> bool:
+    """True when the VTU file ends with its closing tag (a file cut off while written does not)."""
+    try:
+        with open(path, "rb") as f:
+            f.seek(0, 2)
+            f.seek(max(0, f.tell() - 64))
+            return f.read().rstrip().endswith(b"</VTKFile>")
+    except OSError:
+        return False
+
+
 def _without_a_torn_last_frame(frames, summary, notes) -> list:
     """``frames`` without its last one when a run that did not finish (no summary.json, or a
     status other than ok: killed while writing) left it unreadable, with a note; a finished
@@ -271,7 +288,7 @@ def _without_a_torn_last_frame(frames, summary, notes) -> list:
     from ..io.frames import read_vtu
 
     finished = isinstance(summary, dict) and summary.get("status") == "ok"
-    if finished or not frames:
+    if finished or not frames or _ends_whole(frames[-1][1]):   # (a whole file is not parsed twice)
         return frames
     try:
         read_vtu(frames[-1][1])

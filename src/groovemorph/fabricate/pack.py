@@ -221,7 +221,8 @@ def _frame_index(frames, frame, summary, results_dir) -> int:
 
 def _frame_at_time(frames, frame) -> int | None:
     """The frame nearest a time with its unit ("482 s", "8 min"), as analyze --time takes it; None
-    for what is no time; a time outside the frames' is an error."""
+    for what is no time; a time outside the frames' is an error (analysis.results.nearest_frame)."""
+    from ..analysis.results import nearest_frame
     from ..units import parse
 
     if not isinstance(frame, str):
@@ -230,11 +231,7 @@ def _frame_at_time(frames, frame) -> int | None:
         t = parse(frame, "time", "frame")
     except GroovemorphError:
         return None
-    times = [ft for ft, _ in frames]
-    span = max(times[-1] - times[0], 1e-9)
-    if not times[0] - 1e-6 * span <= t <= times[-1] + 1e-6 * span:
-        raise GroovemorphError(f"frame {frame!r}: the frames span t = {times[0]:g} to {times[-1]:g} s")
-    return int(np.argmin([abs(ft - t) for ft in times]))
+    return nearest_frame([ft for ft, _ in frames], t, f"frame {frame!r}")
 
 
 def pack_results(results_dir, frame="last", width: float | None = None) -> PackSaving:
