@@ -62,3 +62,25 @@ def test_bad_angles_are_errors_in_deg(capsys, args, msg):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert msg in err and " rad " not in err
+
+
+def test_the_angles_have_one_name_each_and_options_are_never_abbreviated(capsys):
+    """--groove-angle (beta, model helix) and --cone-angle (alpha, model and design cone) are the
+    names; --angle stays their alias. Reference: the same JSON either way. argparse abbreviates
+    options by default, and took `model cone --angle 20deg` for --angle-period (before 0.8.6: a
+    groove period where a cone angle was meant); an abbreviation is now refused (rc 2)."""
+    runs = []
+    for args in (["model", "helix", "--length", "80mm", "--angle", "30deg"],
+                 ["model", "helix", "--length", "80mm", "--groove-angle", "30deg"]):
+        assert main([*args, "--curvature", "0.078/mm", "--json"]) == 0
+        runs.append(json.loads(capsys.readouterr().out))
+    cone = ["model", "cone", "--A", "0.05", "--inner-radius", "10mm", "--outer-radius", "30mm", "--json"]
+    for name in ("--angle", "--cone-angle"):
+        assert main([*cone, name, "20deg"]) == 0
+        runs.append(json.loads(capsys.readouterr().out))
+    assert runs[0] == runs[1] and runs[2] == runs[3]
+    assert runs[2]["cone_angle_deg"] == pytest.approx(20.0, rel=1e-12)
+    assert runs[2]["angle_period_deg"] == pytest.approx(math.degrees(0.05 / math.tan(math.radians(20))), rel=1e-12)
+    with pytest.raises(SystemExit) as stop:
+        main([*cone, "--angle-per", "10deg"])
+    assert stop.value.code == 2 and "--angle-per" in capsys.readouterr().err

@@ -43,11 +43,14 @@ class _Parser(argparse.ArgumentParser):
     """argparse reads an argument starting with "-" as an option unless it is a plain number:
     ``--target -0.05/mm`` or ``--time -3min`` failed with "expected one argument" and the whole
     usage. Here anything that starts like a negative number ("-0.05/mm", "-3 min", "-.5mm") is
-    a value (no option of ours starts with a digit); subparsers are made of this class too."""
+    a value (no option of ours starts with a digit); subparsers are made of this class too.
+    Options are never abbreviated: argparse took ``model cone --angle 20deg`` for
+    ``--angle-period`` (a groove period where a cone angle was meant: a silent wrong answer)."""
 
     def __init__(self, *args, **kwargs):
         import re
 
+        kwargs.setdefault("allow_abbrev", False)
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = re.compile(r"^-(?:\.?\d|inf|nan)", re.I)
 

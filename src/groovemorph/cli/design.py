@@ -325,7 +325,8 @@ def _run_helix(args) -> int:
 
 def _add_cone(p):
     t = p.add_mutually_exclusive_group(required=True)
-    t.add_argument("--angle", help="cone angle alpha (Eq. 5), e.g. 20deg")
+    t.add_argument("--cone-angle", "--angle", dest="angle", help="cone angle alpha (Eq. 5), e.g. 20deg (--angle: "
+                   "the same, its name before 0.8.6; `model cone` calls it --cone-angle too)")
     t.add_argument("--height", help="frustum height h (Eq. 6), e.g. 6mm")
     p.add_argument("--inner-radius", required=True, help="inner radius s1, e.g. 12mm")
     p.add_argument("--outer-radius", required=True, help="outer radius s2, e.g. 36mm")
@@ -341,7 +342,7 @@ def _run_cone(args) -> int:
         raise GroovemorphError("--gap: a cone's gap grows with the radius (g = s Delta theta - w); hold --width/--depth only")
     target = cone_target(parse(args.inner_radius, "length", "--inner-radius"),
                          parse(args.outer_radius, "length", "--outer-radius"),
-                         angle=None if args.angle is None else parse(args.angle, "angle", "--angle"),
+                         angle=None if args.angle is None else parse(args.angle, "angle", "--cone-angle"),
                          height=None if args.height is None else parse(args.height, "length", "--height"),
                          sector_angle=parse(args.sector_angle, "angle", "--sector-angle"))
     out, name = _out(args)

@@ -26,7 +26,8 @@ def add_args(parser):
 
     h = sub.add_parser("helix", help="helix from a strip with inclined parallel grooves (Eq. 1)")
     h.add_argument("--length", required=True, help="strip length L, e.g. 80mm")
-    h.add_argument("--angle", required=True, help="groove angle beta to the strip axis, e.g. 30deg")
+    h.add_argument("--groove-angle", "--angle", dest="angle", required=True,
+                   help="groove angle beta to the strip axis, e.g. 30deg (--angle: the same, its name before 0.8.6)")
     h.add_argument("--curvature", required=True,
                    help="bending curvature kappa_b of the same grooves at beta = 90 deg, e.g. '0.078 1/mm' "
                         "(negative, as analyze reports reversed bending: the mirror-image helix)")
@@ -48,7 +49,8 @@ def add_args(parser):
     c.add_argument("--time", help="with --a-table: time, e.g. '8 min', or 'peak' (largest A; default)")
     target = c.add_mutually_exclusive_group(required=True)
     target.add_argument("--angle-period", help="angle period dtheta of the radial grooves, e.g. 10deg")
-    target.add_argument("--cone-angle", help="inverse: target cone angle alpha -> dtheta")
+    target.add_argument("--cone-angle", "--angle", dest="cone_angle",
+                        help="inverse: target cone angle alpha -> dtheta (--angle: the same, as `design cone` takes it)")
     target.add_argument("--height", help="inverse: target frustum height -> dtheta (Eq. 6)")
     c.add_argument("--inner-radius", required=True, help="inner radius s1, e.g. 10mm")
     c.add_argument("--outer-radius", required=True, help="outer radius s2, e.g. 30mm")
@@ -63,7 +65,7 @@ def run(args) -> int:
 
 def _run_helix(args) -> int:
     gamma = None if args.helix_angle is None else parse(args.helix_angle, "angle", "--helix-angle")
-    pred = predict_helix(parse(args.length, "length", "--length"), parse(args.angle, "angle", "--angle"),
+    pred = predict_helix(parse(args.length, "length", "--length"), parse(args.angle, "angle", "--groove-angle"),
                          parse(args.curvature, "curvature", "--curvature"), gamma)
     out = pred.to_dict()
     if args.json:
