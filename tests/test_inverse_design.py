@@ -177,6 +177,7 @@ def test_rounding_steps_are_checked():
         FabricationLimits(length_step=-1e-3)
     assert FabricationLimits(length_step=0).round_length(1.23456789) == 1.23456789
     assert FabricationLimits().round_length(0.4996, lo=0.5) == 0.5   # within the limits
+    assert FabricationLimits(length_step=0.125).round_length(2.44) == 2.5   # any step, not only decades
 
 
 def test_a_cone_design_with_room_for_one_groove_is_refused():

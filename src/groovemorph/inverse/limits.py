@@ -106,9 +106,8 @@ def _snap(x: float, step: float, lo: float, hi: float, kind: str, unit: float) -
     for k in (n, n + 1, n - 1):
         y = k * step
         if lo - 1e-12 <= y <= hi + 1e-12:
-            digits = max(0, -math.floor(math.log10(step / unit) + 1e-9)) + 1
-            text = f"{round(y / unit, digits):.{digits}f} {_FILE_UNIT[kind]}"
-            return parse(text, kind)
+            shown = float(f"{y / unit:.12g}")   # the decimal the file will say (12 digits: no float noise)
+            return parse(f"{shown!r} {_FILE_UNIT[kind]}", kind)
     return x
 
 
