@@ -14,9 +14,10 @@ from .base import Case, CaseResult
 
 
 def all_cases() -> list[Case]:
-    from . import cases_3d, cases_disk_period, cases_fig6, cases_strips
+    from . import cases_3d, cases_disk_period, cases_fig5, cases_fig6, cases_strips
 
-    return sorted(cases_strips.CASES + cases_disk_period.CASES + cases_3d.CASES + cases_fig6.CASES, key=lambda c: c.order)
+    return sorted(cases_strips.CASES + cases_disk_period.CASES + cases_3d.CASES + cases_fig5.CASES + cases_fig6.CASES,
+                  key=lambda c: c.order)
 
 
 def run_validation(out, quick: bool = False, only=None, keep_raw: bool = False, log=None, threads: int = 1):
