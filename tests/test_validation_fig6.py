@@ -77,3 +77,38 @@ def test_patch_outside_the_sheet_is_an_error():
 def test_reduced_fig6_designs_are_valid(name):
     """The suite's reduced Fig. 6 shapes pass design validation (no impossible grooves)."""
     assert validate(SHAPES[name][0]()) == []
+
+
+class _FakeContext:
+    """Stands in for the validation runner: every 3D shape "ran" and left a flat mid-surface
+    and the packing savings given (the verdict's logic only; pack_results itself is tested on
+    analytic boxes in test_fabricate_pack.py)."""
+
+    def __init__(self, savings):
+        self.savings = savings
+
+    def simulate3d(self, design, settings, label, extract=None):
+        x, y = np.meshgrid(np.linspace(-20, 40, 61), np.linspace(-20, 40, 61))
+        pts = np.column_stack([x.ravel(), y.ravel(), np.zeros(x.size)])
+        name = next(n for n in self.savings if n in label or n in design.name)
+        s = self.savings[name]
+        pack = {"saving": {"obb": s + 0.05}, "saving_equal_volume": {"obb": s}, "volume_ratio": 1.1}
+        return {"status": "ok", "label": label, "mesh": "fake", "extra": {"points": pts, "ref": pts, "pack": pack}}
+
+
+@pytest.mark.parametrize("savings, verdict", [
+    ({"helix": 0.60, "wing": 0.70, "ring": 0.80, "twist": 0.65}, "match"),
+    ({"helix": 0.30, "wing": 0.70, "ring": 0.80, "twist": 0.65}, "differs"),
+    ({"helix": 0.60, "wing": 0.90, "ring": 0.80, "twist": 0.65}, "differs"),
+], ids=["all within", "one below", "one above"])
+def test_the_packaging_row_holds_every_shape_to_the_papers_59_to_86_percent(savings, verdict):
+    """Reference: the paper's range (Applications: 59-86 % for the Fig. 6 examples), judged on
+    the equal-volume minimum-box saving of each shape; the row names those outside and gives
+    both readings."""
+    from groovemorph.validation.cases_fig6 import run_packaging
+
+    r = run_packaging(_FakeContext(savings))
+    assert r.status == verdict
+    assert "helix 60 % (65 %)" in r.ours or "helix 30 % (35 %)" in r.ours
+    if verdict == "differs":
+        assert ("below it: helix" in r.why) or ("above it: wing" in r.why)

@@ -8,6 +8,8 @@ shape: a quadric fitted to the deformed mid-surface over a patch (in the patch's
 so large rotations do not matter), whose principal curvatures k_big, k_small (|k_big| >=
 |k_small|) give the ratio rho = k_small / k_big: 0 for a developable (cylinder, cone) patch,
 -1 for a symmetric saddle or twist, +1 for a sphere. Pointwise K maps are shown as pictures.
+The same runs give the Applications' flat-pack savings (59-86 % for the Fig. 6 examples):
+fabricate.pack's boxes of the as-made sheet and of the last frame's shape.
 """
 from __future__ import annotations
 
@@ -101,6 +103,18 @@ def shape_picture(raw, design) -> dict:
     return {"points": ms.points, "ref": ms.reference, "triangles": ms.triangles, "K": c.K, "time_s": fr.time}
 
 
+def shape_and_packing(raw, design) -> dict:
+    """:func:`shape_picture` and the flat-pack saving of the last frame against the as-made
+    sheet (fabricate.pack.pack_results: boxes and hull, as they are and at equal volume)."""
+    from ..fabricate.pack import pack_results
+
+    out = shape_picture(raw, design)
+    p = pack_results(raw).to_dict()
+    out["pack"] = {k: p[k] for k in ("saving", "saving_equal_volume", "volume_ratio")}
+    out["pack"]["extents_mm"] = {"flat": p["flat"]["obb_extents_mm"], "morphed": p["morphed"]["obb_extents_mm"]}
+    return out
+
+
 def patch_quadric(points, ref, centre, radius) -> dict:
     """Quadric fit of the deformed points whose reference (x, y) lies within ``radius`` of
     ``centre``, in the frame of their best-fit plane: z' = z0 + p x' + q y' + a x'^2 + b x'y' +
@@ -126,7 +140,7 @@ def _run_shapes(ctx, names):
     runs, fits = {}, {}
     for name in names:
         make, fig, centre, radius, label = SHAPES[name]
-        run = ctx.simulate3d(make(), _settings(4), f"3D {label}, 0-{END:.0f} s", extract=shape_picture)
+        run = ctx.simulate3d(make(), _settings(4), f"3D {label}, 0-{END:.0f} s", extract=shape_and_packing)
         runs[name] = run
         ex = run.get("extra", {})
         if run.get("status") == "ok" and "points" in ex:
@@ -190,10 +204,56 @@ def run_twist(ctx) -> CaseResult:
                      f"no negative Gaussian curvature (rho > {TWIST_RHO:g})", ctx)
 
 
+#: Applications: "save space (59 to 86%, based on volumetric calculations comparing flat shapes
+#: with morphed shapes with regard to the examples shown in Fig. 6)"; "up to 60%" for a helix
+PAPER_SAVING = (0.59, 0.86)
+PACK_SHAPES = ("helix", "wing", "ring", "twist")
+
+
+def run_packaging(ctx) -> CaseResult:
+    """The Fig. 6 shapes' flat-pack savings: the minimum oriented box of the as-made sheet
+    against the morphed one's, at equal volume (the swelling taken out: our reading) and as
+    they are; the paper's 59-86 % are for fully cooked pieces of its own sizes."""
+    runs, _ = _run_shapes(ctx, PACK_SHAPES)
+    bad = _failed("applications-packaging", list(runs.values()))
+    if bad:
+        return bad
+    packs = {n: runs[n].get("extra", {}).get("pack") for n in PACK_SHAPES}
+    missing = [n for n, p in packs.items() if not p]
+    if missing:
+        return CaseResult("applications-packaging", "failed", f"no packing volumes for {', '.join(missing)}",
+                          why="the pack measure failed", runs=[_run_line(r) for r in runs.values()])
+    eq = {n: p["saving_equal_volume"]["obb"] for n, p in packs.items()}
+    raw = {n: p["saving"]["obb"] for n, p in packs.items()}
+    lo, hi = PAPER_SAVING
+    below, above = [n for n, v in eq.items() if v < lo], [n for n, v in eq.items() if v > hi]
+    inside = not below and not above
+    ours = ("minimum-box saving of packing the flat sheet instead of the shape at " + f"{END:.0f} s, at equal volume "
+            "(as it is): " + "; ".join(f"{n} {100 * eq[n]:.0f} % ({100 * raw[n]:.0f} %)" for n in PACK_SHAPES))
+    why = f"every shape within the paper's {100 * lo:.0f}-{100 * hi:.0f} %" if inside else (
+        f"outside the paper's {100 * lo:.0f}-{100 * hi:.0f} %"
+        + (f", below it: {', '.join(below)} -- the suite's reduced shapes (see the runs) after {END:.0f} s of cooking "
+           "are less morphed than the paper's pieces (maximum bending within 7 to 12 min, Applications), and a piece "
+           "bent less packs nearly as flat as the sheet" if below else "")
+        + (f", above it: {', '.join(above)}" if above else ""))
+    plain_inside = all(lo <= v <= hi for v in raw.values())
+    why += (f". As they are (the swelling counted as space saved) the savings are {100 * min(raw.values()):.0f}-"
+            f"{100 * max(raw.values()):.0f} %, " + ("all within the paper's range" if plain_inside else "not all within it")
+            + f"; the helix at equal volume, {100 * eq['helix']:.0f} %, sits by the paper's 'up to 60 %' for a helix")
+    why += (". The paper does not define its 'volumetric calculations'; we compare minimum oriented boxes "
+            "(fabricate.pack: also axis-aligned boxes and convex hulls), the morphed one divided by the material's "
+            "volume ratio J so that the swelling itself saves nothing (the plain ratio in brackets)")
+    return CaseResult("applications-packaging", "match" if inside else "differs", ours, why,
+                      numbers={n: packs[n] for n in PACK_SHAPES}, runs=[_run_line(runs[n]) for n in PACK_SHAPES])
+
+
 CASES = [
     Case("fig6ab-developable", "Fig. 6A/B",
          "Pasta with groups of parallel (helix) or radial (wing, ring) grooves on one face at a time morphs into "
          "shapes of zero Gaussian curvature", run_developable, three_d=True, order=58),
+    Case("applications-packaging", "Applications (Fig. 6)",
+         "Packing the Fig. 6 pasta shapes flat instead of morphed saves 59 to 86 % of the space (volumetric "
+         "calculations; up to 60 % for a helix)", run_packaging, three_d=True, order=64),
     Case("fig6c-twist", "Fig. 6C",
          "Pasta with orthogonal inclined grooves on opposite faces forms a twist (negative Gaussian curvature)",
          run_twist, three_d=True, order=62),
