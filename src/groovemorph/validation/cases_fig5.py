@@ -131,8 +131,9 @@ def run_fig5c(ctx) -> CaseResult:
     t, k = np.asarray(ex["times"], float), np.asarray(ex["bending"], float)
     m = rises_returns_reverses(t, k, SWELL)
     ok = m["rises"] and m["reverses"]
-    ours = (f"the petal's middle ({PATCH:g} mm patch at {CENTRE} mm) bends toward its grooves while swelling, "
-            f"{m['peak_per_mm']:+.3g} /mm at {m['time_of_peak_s']:.0f} s, and "
+    ours = (f"the petal's middle ({PATCH:g} mm patch at {CENTRE} mm) "
+            + ("bends toward its grooves while swelling" if m["rises"] else "does not bend toward its grooves while swelling")
+            + f", at most {m['peak_per_mm']:+.3g} /mm at {m['time_of_peak_s']:.0f} s, and "
             + (f"the other way after the switch to air, {m['min_after_switch_per_mm']:+.3g} /mm at {m['time_of_min_s']:.0f} s"
                if m["reverses"] else f"stays at or above {m['min_after_switch_per_mm']:+.3g} /mm after the switch to air"))
     why = ("swelling and drying bend it to opposite sides, as Fig. 5C's petal and the Fig. 1A strips"
