@@ -328,10 +328,14 @@ def fit_helix(points) -> HelixFit:
         raise ValueError("fit_helix: all points coincide")
     q = q / scale
     sv, vt = np.linalg.svd(q, full_matrices=False)[1:]
-    if sv[1] <= 1e-9 * sv[0]:
+
+    def straight():   # a straight line: its direction, an infinite radius
         d = vt[0] if vt[0] @ (q[-1] - q[0]) >= 0 else -vt[0]
         return HelixFit(tuple(float(v) for v in d), tuple(float(v) for v in p[0]), math.inf, math.nan,
                         math.pi / 2, 0.0, 1, 0.0, arc)
+
+    if sv[1] <= 1e-9 * sv[0]:
+        return straight()
     starts = _starts(q, np.array(_candidate_axes(q)))
     best = None
     for cost0, a0, e1, e2, c0, x0 in starts[:_N_REFINED]:
@@ -341,9 +345,7 @@ def fit_helix(points) -> HelixFit:
         if best is None or cost < best[0]:
             best = (cost, x, a0, e1, e2, c0)
     if best is None:  # every projection looked straight: a planar, nearly straight curve
-        d = vt[0] if vt[0] @ (q[-1] - q[0]) >= 0 else -vt[0]
-        return HelixFit(tuple(float(v) for v in d), tuple(float(v) for v in p[0]), math.inf, math.nan,
-                        math.pi / 2, 0.0, 1, 0.0, arc)
+        return straight()
     cost, x, a0, e1, e2, c0 = best
     a = a0 + x[0] * e1 + x[1] * e2
     a /= np.linalg.norm(a)

@@ -208,7 +208,9 @@ def _frame_index(frames, frame, summary, results_dir) -> int:
         t_peak = summary.get("time_of_peak_s")
         if t_peak is None:
             raise GroovemorphError(f"{results_dir}: summary.json has no time_of_peak_s for --frame peak")
-        return int(np.argmin([abs(t - t_peak) for t, _ in frames]))
+        from ..analysis.results import nearest_frame
+
+        return nearest_frame([t for t, _ in frames], t_peak, str(results_dir))
     try:
         index = int(frame)
     except (TypeError, ValueError):
