@@ -239,7 +239,7 @@ def run_packaging(ctx) -> CaseResult:
     plain_inside = all(lo <= v <= hi for v in raw.values())
     why += (f". As they are (the swelling counted as space saved) the savings are {100 * min(raw.values()):.0f}-"
             f"{100 * max(raw.values()):.0f} %, " + ("all within the paper's range" if plain_inside else "not all within it")
-            + f"; the helix at equal volume, {100 * eq['helix']:.0f} %, sits by the paper's 'up to 60 %' for a helix")
+            + f"; the helix at equal volume {100 * eq['helix']:.0f} % against the paper's 'up to 60 %' for a helix")
     why += (". The paper does not define its 'volumetric calculations'; we compare minimum oriented boxes "
             "(fabricate.pack: also axis-aligned boxes and convex hulls), the morphed one divided by the material's "
             "volume ratio J so that the swelling itself saves nothing (the plain ratio in brackets)")
